@@ -1,0 +1,112 @@
+"""The one in-memory motion type every reader produces.
+
+Conventions (asserted in ``Motion.__post_init__``):
+
+- ``positions``: ``(n_frames, n_points, 3)`` float32, metres, **Y up** (readers rotate
+  Z-up data and say so in the ingest report), right-handed.
+- ``orientations``: ``(n_frames, n_points, 4)`` float32 unit quaternions in scalar-last
+  order ``(x, y, z, w)`` (scipy's), the point's global orientation in the same Y-up
+  world, or NaN where a point has none (``has_orientation[p]`` is False) or a sample is
+  missing. The rest frame of an orientation is whatever the format defines; features
+  never depend on it (they use orientations relative to the waist and to a reference
+  frame of the take).
+- Missing position samples are NaN.
+- ``parents[p]`` is the index of the point drawn connected to ``p`` (-1 for none).
+- ``is_end_site[p]``: BVH End Sites, kept for drawing but never used as features.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+@dataclass
+class IngestReport:
+    """What a reader found and assumed; shown to users, so it is data, not log lines."""
+
+    format: str
+    file: str
+    fps: float
+    n_frames: int
+    n_points: int
+    source_units: str
+    scale_to_metres: float
+    up_axis: str  # the file's up axis as detected or assumed: "Y" or "Z"
+    up_axis_source: str  # "format", "parameter", "assumed", "override"
+    rotation_orders: dict[str, str] = field(default_factory=dict)
+    mixed_rotation_orders: bool = False
+    channel_layout: dict[str, list[str]] = field(default_factory=dict)
+    point_sources: dict[str, list[str]] = field(default_factory=dict)
+    part_map: dict[str, Any] = field(default_factory=dict)
+    missing_share: dict[str, float] = field(default_factory=dict)
+    assumptions: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass
+class Motion:
+    positions: np.ndarray
+    fps: float
+    names: tuple[str, ...]
+    parents: tuple[int, ...]
+    orientations: np.ndarray | None = None
+    is_end_site: np.ndarray | None = None
+    metadata: dict[str, Any] = field(default_factory=dict)
+    report: IngestReport | None = None
+
+    def __post_init__(self) -> None:
+        pos = np.asarray(self.positions, dtype=np.float32)
+        if pos.ndim != 3 or pos.shape[2] != 3:
+            raise ValueError(f"positions must be (n_frames, n_points, 3), got {pos.shape}")
+        self.positions = pos
+        n_points = pos.shape[1]
+        if len(self.names) != n_points or len(self.parents) != n_points:
+            raise ValueError("names and parents need one entry per point")
+        if self.orientations is not None:
+            ori = np.asarray(self.orientations, dtype=np.float32)
+            if ori.shape != (pos.shape[0], n_points, 4):
+                raise ValueError(f"orientations must be {(pos.shape[0], n_points, 4)}")
+            self.orientations = ori
+        if self.is_end_site is None:
+            self.is_end_site = np.zeros(n_points, dtype=bool)
+        if not (self.fps > 0 and np.isfinite(self.fps)):
+            raise ValueError(f"fps must be a positive number, got {self.fps}")
+        self.names = tuple(self.names)
+        self.parents = tuple(int(p) for p in self.parents)
+
+    @property
+    def n_frames(self) -> int:
+        return int(self.positions.shape[0])
+
+    @property
+    def n_points(self) -> int:
+        return int(self.positions.shape[1])
+
+    @property
+    def duration(self) -> float:
+        """Seconds from the first to one frame past the last."""
+        return self.n_frames / self.fps
+
+    @property
+    def has_orientation(self) -> np.ndarray:
+        """``(n_points,)`` bool: the point carries orientations at least somewhere."""
+        if self.orientations is None:
+            return np.zeros(self.n_points, dtype=bool)
+        return np.any(np.isfinite(self.orientations[..., 3]), axis=0)
+
+    def index(self, name: str) -> int:
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise KeyError(name) from None
+
+    def point(self, name: str) -> np.ndarray:
+        """``(n_frames, 3)`` positions of one point, metres."""
+        return self.positions[:, self.index(name), :]

@@ -1,0 +1,85 @@
+"""Readers: every supported capture format becomes one :class:`~buyofu.motion.Motion`.
+
+``read_motion(path, ...)`` picks the reader from the file's extension (``.bvh``,
+``.amc`` with ``asf=``, ``.asf`` with ``amc=``, ``.c3d`` with an optional marker map,
+``.csv`` six-DOF sensor data). Every reader raises
+:class:`~buyofu.errors.MotionFormatError` for bad input and attaches an
+:class:`~buyofu.motion.IngestReport` to the motion it returns.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from buyofu.errors import MotionFormatError
+from buyofu.motion import Motion
+
+FORMATS = {
+    ".bvh": "bvh",
+    ".amc": "asf_amc",
+    ".asf": "asf_amc",
+    ".c3d": "c3d",
+    ".csv": "sensor_csv",
+}
+
+
+def detect_format(path: str | Path) -> str:
+    ext = Path(path).suffix.lower()
+    try:
+        return FORMATS[ext]
+    except KeyError:
+        raise MotionFormatError(
+            str(path),
+            "",
+            f"unsupported file type {ext or '(no extension)'!r}; expected one of "
+            + ", ".join(sorted(FORMATS)),
+        ) from None
+
+
+def read_motion(
+    path: str | Path,
+    *,
+    asf: str | Path | None = None,
+    markers: str | Path | dict[str, Any] | None = None,
+    units: str | None = None,
+    up_axis: str | None = None,
+    name: str | None = None,
+) -> Motion:
+    """Read any supported capture. ``units`` and ``up_axis`` override detection.
+
+    ``name`` is the file name to use in messages (defaults to ``path``'s name), so a
+    service reading an uploaded temporary file can name the user's file.
+    """
+    fmt = detect_format(name or path)
+    display = name or Path(path).name
+    if fmt == "bvh":
+        from buyofu.readers.bvh import read_bvh
+
+        return read_bvh(path, units=units, name=display)
+    if fmt == "asf_amc":
+        from buyofu.readers.asf_amc import read_asf_amc
+
+        p = Path(path)
+        if p.suffix.lower() == ".asf":
+            raise MotionFormatError(
+                display,
+                "",
+                "an ASF file is a skeleton only; give the AMC motion file"
+                " and the ASF as its skeleton",
+            )
+        if asf is None:
+            raise MotionFormatError(
+                display, "", "an AMC motion file needs its ASF skeleton (--asf SKELETON.asf)"
+            )
+        return read_asf_amc(asf, path, units=units, name=display)
+    if fmt == "c3d":
+        from buyofu.readers.c3d import read_c3d
+
+        return read_c3d(path, markers=markers, units=units, up_axis=up_axis, name=display)
+    from buyofu.readers.sensor_csv import read_sensor_csv
+
+    return read_sensor_csv(path, units=units, up_axis=up_axis, name=display)
+
+
+__all__ = ["FORMATS", "detect_format", "read_motion"]

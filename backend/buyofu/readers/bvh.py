@@ -1,0 +1,395 @@
+"""BVH (Biovision hierarchy) reader.
+
+- Rotation order per joint, taken from the order of its rotation channels (files mix
+  orders from joint to joint; the report flags it). Any joint may carry 3 or 6 channels
+  (or any subset of the six); position channels are applied before rotations.
+- End Sites become points (``is_end_site``) for drawing; they are never features.
+- Several ROOTs are supported: each is its own tree in one motion.
+- CRLF, tabs, scientific notation. ``Frame Time`` gives fps.
+- The motion block, most of the file, is parsed vectorised with numpy's C parser
+  (``np.loadtxt``); per-line Python only runs to locate an error.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from buyofu.errors import MotionFormatError
+from buyofu.kinematics import euler_matrices, forward_kinematics, matrices_to_quaternions
+from buyofu.motion import IngestReport, Motion
+from buyofu.readers.units import guess_units_from_height, scale_for
+
+VALID_CHANNELS = {
+    "xposition": "Xposition",
+    "yposition": "Yposition",
+    "zposition": "Zposition",
+    "xrotation": "Xrotation",
+    "yrotation": "Yrotation",
+    "zrotation": "Zrotation",
+}
+
+# Frames are converted in chunks so memory stays near the size of the parsed numbers.
+CHUNK_FRAMES = 16384
+
+
+@dataclass
+class BvhJoint:
+    name: str
+    parent: int
+    offset: np.ndarray
+    channels: list[str] = field(default_factory=list)
+    end_site: bool = False
+    line: int = 0
+
+    @property
+    def rotation_order(self) -> str:
+        return "".join(c[0] for c in self.channels if c.endswith("rotation"))
+
+
+@dataclass
+class BvhHierarchy:
+    joints: list[BvhJoint]
+    motion_line: int  # 1-based line of the first frame
+    n_frames: int
+    frame_time: float
+    motion_offset: int  # byte offset of the first frame
+
+
+class _Lines:
+    """Tokenised lines of the hierarchy, with 1-based line numbers for messages."""
+
+    def __init__(self, text: str, file: str) -> None:
+        self.lines = text.split("\n")
+        self.i = 0
+        self.file = file
+
+    def next_tokens(self) -> tuple[int, list[str]]:
+        while self.i < len(self.lines):
+            toks = self.lines[self.i].split()
+            self.i += 1
+            if toks:
+                return self.i, toks
+        raise MotionFormatError(self.file, f"line {self.i}", "unexpected end of file in HIERARCHY")
+
+
+def _float(tok: str, file: str, line: int, what: str) -> float:
+    try:
+        value = float(tok)
+    except ValueError:
+        raise MotionFormatError(
+            file, f"line {line}", f"{what}: expected a number, got {tok!r}"
+        ) from None
+    if not np.isfinite(value):
+        raise MotionFormatError(
+            file, f"line {line}", f"{what}: expected a finite number, got {tok!r}"
+        )
+    return value
+
+
+def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
+    """Parse everything up to the first frame. ``data`` is the whole file."""
+    m = re.search(rb"^[ \t]*MOTION[ \t]*\r?$", data, flags=re.MULTILINE)
+    if not data.strip():
+        raise MotionFormatError(file, "", "empty file; expected a BVH starting with HIERARCHY")
+    head_end = m.start() if m else len(data)
+    try:
+        head = data[:head_end].decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise MotionFormatError(
+            file, f"byte {exc.start}", "not a text file; expected a BVH starting with HIERARCHY"
+        ) from None
+    lines = _Lines(head, file)
+    ln, toks = lines.next_tokens()
+    if toks[0].upper() != "HIERARCHY":
+        raise MotionFormatError(file, f"line {ln}", f"expected HIERARCHY, got {toks[0][:40]!r}")
+    joints: list[BvhJoint] = []
+    stack: list[int] = []  # open joints
+    pending: BvhJoint | None = None
+    while True:
+        if lines.i >= len(lines.lines) or not any(s.strip() for s in lines.lines[lines.i :]):
+            break
+        ln, toks = lines.next_tokens()
+        key = toks[0].upper()
+        if key in ("ROOT", "JOINT"):
+            if key == "JOINT" and not stack:
+                raise MotionFormatError(file, f"line {ln}", "JOINT outside any ROOT")
+            if key == "ROOT" and stack:
+                raise MotionFormatError(file, f"line {ln}", "ROOT inside another joint")
+            name = " ".join(toks[1:]) or f"joint{len(joints)}"
+            pending = BvhJoint(name, stack[-1] if stack else -1, np.zeros(3), line=ln)
+        elif key == "END":
+            if not stack:
+                raise MotionFormatError(file, f"line {ln}", "End Site outside any joint")
+            parent = joints[stack[-1]]
+            pending = BvhJoint(f"{parent.name}_end", stack[-1], np.zeros(3), end_site=True, line=ln)
+        elif key == "{":
+            if pending is None:
+                raise MotionFormatError(file, f"line {ln}", "'{' without ROOT, JOINT or End Site")
+            joints.append(pending)
+            stack.append(len(joints) - 1)
+            pending = None
+        elif key == "}":
+            if not stack:
+                raise MotionFormatError(file, f"line {ln}", "unbalanced '}'")
+            stack.pop()
+        elif key == "OFFSET":
+            if not stack:
+                raise MotionFormatError(file, f"line {ln}", "OFFSET outside a joint")
+            if len(toks) != 4:
+                raise MotionFormatError(
+                    file, f"line {ln}", f"OFFSET needs 3 numbers, got {len(toks) - 1}"
+                )
+            joints[stack[-1]].offset = np.array([_float(t, file, ln, "OFFSET") for t in toks[1:]])
+        elif key == "CHANNELS":
+            if not stack or joints[stack[-1]].end_site:
+                raise MotionFormatError(file, f"line {ln}", "CHANNELS outside a joint")
+            try:
+                count = int(toks[1])
+            except (IndexError, ValueError):
+                raise MotionFormatError(file, f"line {ln}", "CHANNELS needs a count") from None
+            names = toks[2:]
+            if count != len(names) or not 1 <= count <= 6:
+                raise MotionFormatError(
+                    file, f"line {ln}", f"CHANNELS declares {count} channels but names {len(names)}"
+                )
+            chans = []
+            for c in names:
+                canon = VALID_CHANNELS.get(c.lower())
+                if canon is None:
+                    raise MotionFormatError(file, f"line {ln}", f"unknown channel {c!r}")
+                chans.append(canon)
+            if len(set(chans)) != len(chans):
+                raise MotionFormatError(file, f"line {ln}", "a channel is listed twice")
+            joints[stack[-1]].channels = chans
+        else:
+            raise MotionFormatError(file, f"line {ln}", f"unexpected {toks[0][:40]!r} in HIERARCHY")
+    if stack:
+        raise MotionFormatError(file, f"line {lines.i}", "HIERARCHY ends with an unclosed joint")
+    if not joints:
+        raise MotionFormatError(file, "line 1", "HIERARCHY has no ROOT")
+    if m is None:
+        raise MotionFormatError(file, f"line {len(lines.lines)}", "no MOTION section")
+    # MOTION header: Frames and Frame Time lines.
+    motion_line = head.count("\n") + 2
+    rest_start = m.end()
+    n_frames = None
+    frame_time = None
+    pos = rest_start
+    for _ in range(2):
+        # skip to the next non-empty line
+        nl = data.find(b"\n", pos)
+        start = nl + 1 if nl >= 0 else len(data)
+        while start < len(data) and data[start : start + 1] in (b"\r", b"\n"):
+            if data[start : start + 1] == b"\n":
+                motion_line += 1
+            start += 1
+        motion_line += 1
+        end = data.find(b"\n", start)
+        end = len(data) if end < 0 else end
+        line = data[start:end].decode("utf-8", "replace").strip()
+        pos = start
+        low = line.lower()
+        if low.startswith("frames:"):
+            try:
+                n_frames = int(line.split(":", 1)[1])
+            except ValueError:
+                raise MotionFormatError(
+                    file, f"line {motion_line}", f"bad frame count {line!r}"
+                ) from None
+        elif low.startswith("frame time:"):
+            frame_time = _float(line.split(":", 1)[1].strip(), file, motion_line, "Frame Time")
+        else:
+            raise MotionFormatError(
+                file,
+                f"line {motion_line}",
+                f"expected 'Frames:' and 'Frame Time:', got {line[:40]!r}",
+            )
+        pos = end
+    if n_frames is None or frame_time is None:
+        raise MotionFormatError(
+            file, f"line {motion_line}", "MOTION needs 'Frames:' and 'Frame Time:'"
+        )
+    if n_frames <= 0:
+        raise MotionFormatError(
+            file, f"line {motion_line - 1}", f"{n_frames} frames; a capture needs at least 2"
+        )
+    if frame_time <= 0:
+        raise MotionFormatError(
+            file, f"line {motion_line}", f"Frame Time must be positive, got {frame_time}"
+        )
+    body_start = pos + 1 if pos < len(data) else len(data)
+    return BvhHierarchy(joints, motion_line + 1, n_frames, frame_time, body_start)
+
+
+def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> np.ndarray:
+    """``(n_frames, n_channels)`` float64 from the motion block, vectorised."""
+    n_channels = sum(len(j.channels) for j in h.joints)
+    body = data[h.motion_offset :]
+    if n_channels == 0:
+        raise MotionFormatError(file, "HIERARCHY", "no joint has CHANNELS")
+    try:
+        values = np.loadtxt(
+            io.BytesIO(body), dtype=np.float64, ndmin=2, max_rows=h.n_frames, comments=None
+        )
+    except ValueError as exc:
+        raise _locate_motion_error(body, h, n_channels, file, str(exc)) from None
+    if values.shape[0] < h.n_frames:
+        raise MotionFormatError(
+            file,
+            f"line {h.motion_line + values.shape[0]}",
+            f"'Frames: {h.n_frames}' declared but the file holds {values.shape[0]} frames",
+        )
+    if values.shape[1] != n_channels:
+        raise MotionFormatError(
+            file,
+            f"line {h.motion_line}",
+            f"frames have {values.shape[1]} values; the HIERARCHY declares {n_channels} channels",
+        )
+    bad = ~np.isfinite(values)
+    if bad.any():
+        row, col = (int(x) for x in np.argwhere(bad)[0])
+        raise MotionFormatError(
+            file,
+            f"line {h.motion_line + row}",
+            f"value {col + 1} of frame {row} is {values[row, col]}; expected a finite number",
+        )
+    return values
+
+
+def _locate_motion_error(
+    body: bytes, h: BvhHierarchy, n_channels: int, file: str, msg: str
+) -> MotionFormatError:
+    """Find the first bad motion line (slow path, only on error)."""
+    row = 0
+    for k, raw in enumerate(io.BytesIO(body)):
+        if row >= h.n_frames:
+            break
+        toks = raw.split()
+        if not toks:
+            continue
+        line = f"line {h.motion_line + k}"
+        if len(toks) != n_channels:
+            return MotionFormatError(
+                file, line, f"frame {row} has {len(toks)} values; expected {n_channels} channels"
+            )
+        for c, t in enumerate(toks):
+            try:
+                float(t)
+            except ValueError:
+                return MotionFormatError(
+                    file, line, f"value {c + 1} of frame {row}: expected a number, got {t[:40]!r}"
+                )
+        row += 1
+    return MotionFormatError(file, f"line {h.motion_line}", f"motion data unreadable ({msg[:120]})")
+
+
+def read_bvh(path: str | Path, *, units: str | None = None, name: str | None = None) -> Motion:
+    """Read a BVH file into a :class:`Motion` (metres, Y up)."""
+    file = name or Path(path).name
+    try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        raise MotionFormatError(file, "", f"cannot read file ({exc.strerror})") from None
+    h = parse_hierarchy(data, file)
+    values = _parse_motion_block(data, h, file)
+    joints = h.joints
+    n_frames = h.n_frames
+    n_joints = len(joints)
+    parents = [j.parent for j in joints]
+    offsets = np.array([j.offset for j in joints])
+
+    # Units: BVH has none; guess from the rest-pose height, unless given.
+    rest = forward_kinematics(parents, offsets, np.broadcast_to(np.eye(3), (1, n_joints, 3, 3)))[0][
+        0
+    ]
+    height = float(np.ptp(rest[:, 1])) if n_joints > 1 else 0.0
+    assumptions: list[str] = []
+    if units is None:
+        src_units = guess_units_from_height(height)
+        assumptions.append(f"BVH has no unit; rest-pose height {height:.3g} read as {src_units}")
+    else:
+        src_units = units
+    scale = scale_for(src_units, file)
+
+    # Column index of every channel.
+    col = 0
+    rot_cols: list[list[int]] = []
+    pos_cols: list[list[int | None]] = []
+    for j in joints:
+        rc: list[int] = []
+        pc: list[int | None] = [None, None, None]
+        for c in j.channels:
+            if c.endswith("rotation"):
+                rc.append(col)
+            else:
+                pc["XYZ".index(c[0])] = col
+            col += 1
+        rot_cols.append(rc)
+        pos_cols.append(pc)
+
+    positions = np.empty((n_frames, n_joints, 3), dtype=np.float32)
+    orientations = np.empty((n_frames, n_joints, 4), dtype=np.float32)
+    has_translation = any(any(c is not None for c in pc) for pc in pos_cols)
+    for start in range(0, n_frames, CHUNK_FRAMES):
+        v = values[start : start + CHUNK_FRAMES]
+        f = v.shape[0]
+        local = np.empty((f, n_joints, 3, 3))
+        local[:] = np.eye(3)
+        trans = np.zeros((f, n_joints, 3)) if has_translation else None
+        for k, j in enumerate(joints):
+            if rot_cols[k]:
+                order = j.rotation_order
+                local[:, k] = euler_matrices(v[:, rot_cols[k]], order)
+            if trans is not None:
+                for axis, c in enumerate(pos_cols[k]):
+                    if c is not None:
+                        # A position channel replaces the offset on that axis (the
+                        # common reading: root offsets are 0 and CMU/Mixamo agree).
+                        trans[:, k, axis] = v[:, c] - offsets[k, axis]
+        pos, rot = forward_kinematics(parents, offsets, local, trans)
+        positions[start : start + f] = pos * scale
+        orientations[start : start + f] = matrices_to_quaternions(rot)
+
+    orders = {j.name: j.rotation_order for j in joints if j.rotation_order}
+    distinct = sorted(set(orders.values()))
+    roots = [j.name for j in joints if j.parent < 0]
+    if len(roots) > 1:
+        assumptions.append(f"{len(roots)} ROOTs ({', '.join(roots)}): each is its own tree")
+    report = IngestReport(
+        format="bvh",
+        file=file,
+        fps=1.0 / h.frame_time,
+        n_frames=n_frames,
+        n_points=n_joints,
+        source_units=src_units,
+        scale_to_metres=scale,
+        up_axis="Y",
+        up_axis_source="format",
+        rotation_orders=orders,
+        mixed_rotation_orders=len(distinct) > 1,
+        channel_layout={j.name: list(j.channels) for j in joints if j.channels},
+        missing_share={},
+        assumptions=assumptions,
+        extra={
+            "roots": roots,
+            "n_channels": int(values.shape[1]),
+            "frame_time": h.frame_time,
+            "distinct_rotation_orders": distinct,
+            "end_sites": sum(1 for j in joints if j.end_site),
+        },
+    )
+    return Motion(
+        positions=positions,
+        orientations=orientations,
+        fps=1.0 / h.frame_time,
+        names=tuple(j.name for j in joints),
+        parents=tuple(parents),
+        is_end_site=np.array([j.end_site for j in joints]),
+        metadata={"format": "bvh"},
+        report=report,
+    )
