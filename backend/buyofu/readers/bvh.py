@@ -295,6 +295,11 @@ def read_bvh(path: str | Path, *, units: str | None = None, name: str | None = N
         data = Path(path).read_bytes()
     except OSError as exc:
         raise MotionFormatError(file, "", f"cannot read file ({exc.strerror})") from None
+    return parse_bvh(data, file, units=units)
+
+
+def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
+    """Parse BVH bytes (the whole file) into a :class:`Motion`; ``file`` names it in errors."""
     h = parse_hierarchy(data, file)
     values = _parse_motion_block(data, h, file)
     joints = h.joints
@@ -360,10 +365,11 @@ def read_bvh(path: str | Path, *, units: str | None = None, name: str | None = N
     roots = [j.name for j in joints if j.parent < 0]
     if len(roots) > 1:
         assumptions.append(f"{len(roots)} ROOTs ({', '.join(roots)}): each is its own tree")
+    fps = _round_fps(1.0 / h.frame_time)
     report = IngestReport(
         format="bvh",
         file=file,
-        fps=1.0 / h.frame_time,
+        fps=fps,
         n_frames=n_frames,
         n_points=n_joints,
         source_units=src_units,
@@ -386,10 +392,18 @@ def read_bvh(path: str | Path, *, units: str | None = None, name: str | None = N
     return Motion(
         positions=positions,
         orientations=orientations,
-        fps=1.0 / h.frame_time,
+        fps=fps,
         names=tuple(j.name for j in joints),
         parents=tuple(parents),
         is_end_site=np.array([j.end_site for j in joints]),
         metadata={"format": "bvh"},
         report=report,
     )
+
+
+def _round_fps(fps: float) -> float:
+    """``Frame Time: 0.00833333`` means 120 fps: snap to a whole rate within 0.01 %."""
+    nearest = round(fps)
+    if nearest > 0 and abs(fps - nearest) <= 1e-4 * nearest:
+        return float(nearest)
+    return fps

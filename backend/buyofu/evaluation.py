@@ -1,0 +1,278 @@
+"""Scoring runs against truth files, over folders, and the accuracy report.
+
+Datasets (``shared/data``): ``dfki`` (C3D with ``markers.json``, scored on ``RAM``) and
+``cmu`` (BVH and ASF/AMC of the same takes, scored on the union of all parts), as
+``shared/data/README.md`` prescribes.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from buyofu.errors import MotionFormatError
+from buyofu.metrics import Score, Truth, evenly_spaced, load_truth, pooled, score
+
+TOLERANCES = (5.0, 10.0, 15.0)
+
+
+def boundaries_for_scoring(result: dict[str, Any], part: str | None) -> list[int]:
+    """A result JSON's boundaries for one part, or the union of all available parts."""
+    parts = result.get("parts", {})
+    if part is None:
+        part = "RAM" if parts.get("RAM", {}).get("available") and len(parts) == 1 else None
+    if part is not None:
+        pr = parts.get(part)
+        if pr is None or not pr.get("available"):
+            raise MotionFormatError(
+                "result", f"parts.{part}", "part not in the result or unavailable"
+            )
+        return list(pr["boundaries"])
+    out: set[int] = set()
+    for pr in parts.values():
+        if pr.get("available"):
+            out.update(pr["boundaries"])
+    return sorted(out)
+
+
+def _load_result(path: Path) -> dict[str, Any]:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MotionFormatError(path.name, "", f"cannot read result: {exc}") from None
+    except json.JSONDecodeError as exc:
+        raise MotionFormatError(
+            path.name, f"line {exc.lineno} column {exc.colno}", f"invalid JSON: {exc.msg}"
+        ) from None
+    if (
+        not isinstance(data, dict)
+        or "parts" not in data
+        or "fps" not in data
+        or "n_frames" not in data
+    ):
+        raise MotionFormatError(
+            path.name, "", "not a 'buyofu segment --json' result (needs fps, n_frames, parts)"
+        )
+    return data
+
+
+def score_result(result: dict[str, Any], truth: Truth, part: str | None, tolerance: float) -> Score:
+    det = boundaries_for_scoring(result, part)
+    return score(
+        det,
+        truth.boundaries,
+        fps=float(result["fps"]),
+        n_frames=int(result["n_frames"]),
+        tolerance=tolerance,
+        truth_fps=truth.fps,
+    )
+
+
+def evaluate_paths(
+    truth: Path, results: Path, *, part: str | None, tolerances: Iterable[float]
+) -> list[dict[str, Any]]:
+    """Pair truth files with result files (by name stem) and score every pair."""
+    if truth.is_dir():
+        truths = sorted(truth.glob("*.truth.json"))
+        if not truths:
+            raise MotionFormatError(str(truth), "", "no *.truth.json files in this folder")
+    else:
+        truths = [truth]
+    rows = []
+    for t in truths:
+        stem = t.name[: -len(".truth.json")] if t.name.endswith(".truth.json") else t.stem
+        if results.is_dir():
+            candidates = [results / f"{stem}.json", results / f"{stem}.result.json"]
+            rpath = next((c for c in candidates if c.exists()), None)
+            if rpath is None:
+                raise MotionFormatError(str(results), "", f"no result {stem}.json for {t.name}")
+        else:
+            rpath = results
+        tr = load_truth(t)
+        res = _load_result(rpath)
+        row: dict[str, Any] = {"name": stem, "scores": {}}
+        for tol in tolerances:
+            row["scores"][str(tol)] = score_result(res, tr, part, tol).to_dict()
+        rows.append(row)
+    return rows
+
+
+def format_table(rows: list[dict[str, Any]], tolerances: Iterable[float]) -> str:
+    lines = [
+        f"{'recording':24} {'tol':>4} {'N_c':>4} {'N_d':>4} {'C_n%':>6} {'E_n':>5} {'P':>5} {'R':>5} {'F1':>5}"
+    ]
+    for row in rows:
+        for tol in tolerances:
+            s = row["scores"][str(tol)]
+            lines.append(
+                f"{row['name'][:24]:24} {tol:4g} {s['n_c']:4d} {s['n_d']:4d} {s['c_n']:6.1f} {s['e_n']:5.2f}"
+                f" {s['precision']:5.2f} {s['recall']:5.2f} {s['f1']:5.2f}"
+            )
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------
+# The shared development data
+
+
+@dataclass
+class Recording:
+    dataset: str
+    name: str
+    truth: Truth
+    files: dict[str, Path]
+    scored_part: str | None  # None: the union of all parts
+
+
+def shared_recordings(data: Path) -> list[Recording]:
+    out: list[Recording] = []
+    dfki = data / "dfki"
+    for t in sorted(dfki.glob("*.truth.json"), key=lambda p: _natural(p.name)):
+        stem = t.name[: -len(".truth.json")]
+        out.append(
+            Recording(
+                "dfki",
+                stem,
+                load_truth(t),
+                {"c3d": dfki / f"{stem}.c3d", "markers": dfki / "markers.json"},
+                "RAM",
+            )
+        )
+    cmu = data / "cmu"
+    for t in sorted(cmu.glob("*.truth.json")):
+        stem = t.name[: -len(".truth.json")]
+        tr = load_truth(t)
+        files = {k: cmu / v for k, v in tr.extra.get("files", {}).items()}
+        out.append(Recording("cmu", stem, tr, files, None))
+    return out
+
+
+def _natural(name: str) -> tuple[Any, ...]:
+    import re
+
+    return tuple(int(x) if x.isdigit() else x for x in re.split(r"(\d+)", name))
+
+
+def read_recording(rec: Recording, source: str | None = None) -> Any:
+    from buyofu.readers import read_motion
+
+    if rec.dataset == "dfki":
+        from buyofu.readers.marker_maps import load_marker_map
+
+        return read_motion(rec.files["c3d"], markers=load_marker_map(rec.files["markers"]))
+    if source == "asf_amc":
+        return read_motion(rec.files["amc"], asf=rec.files["asf"])
+    return read_motion(rec.files["bvh"])
+
+
+def run_recording(
+    rec: Recording, motion: Any, method: str, params: dict[str, Any] | None = None
+) -> tuple[list[int], Any]:
+    from buyofu.segment import segment
+
+    parts = [rec.scored_part] if rec.scored_part else None
+    result = segment(motion, method=method, params=params, parts=parts)
+    if rec.scored_part:
+        return result.parts[rec.scored_part].boundaries, result
+    return result.union_boundaries(), result
+
+
+def score_recording(
+    rec: Recording, detected: list[int], fps: float, n_frames: int, tol: float
+) -> Score:
+    return score(
+        detected,
+        rec.truth.boundaries,
+        fps=fps,
+        n_frames=n_frames,
+        tolerance=tol,
+        truth_fps=rec.truth.fps,
+    )
+
+
+def chance_score(rec: Recording, count: int, fps: float, n_frames: int, tol: float) -> Score:
+    return score_recording(rec, evenly_spaced(count, n_frames), fps, n_frames, tol)
+
+
+def table1(
+    recs: list[Recording],
+    motions: dict[str, Any],
+    method: str,
+    params: dict[str, Any] | None = None,
+    thr_ds: Iterable[int] = (5, 10, 15),
+) -> dict[str, Any]:
+    """The paper's Table 1 (thr_d = n, tolerance n) plus P/R/F1 and the chance F1."""
+    table: dict[str, Any] = {"per_recording": {}, "pooled": {}}
+    per_n: dict[int, list[Score]] = {}
+    chance_n: dict[int, list[Score]] = {}
+    for n in thr_ds:
+        p = dict(params or {})
+        p.setdefault("thr_d_s", n / 30.0) if method == "yukawa2004" else None
+        for rec in recs:
+            motion = motions[rec.name]
+            det, _ = run_recording(rec, motion, method, p)
+            s = score_recording(rec, det, motion.fps, motion.n_frames, float(n))
+            c = chance_score(rec, len(det), motion.fps, motion.n_frames, float(n))
+            table["per_recording"].setdefault(rec.name, {})[n] = {
+                "score": s.to_dict(),
+                "chance": c.to_dict(),
+            }
+            per_n.setdefault(n, []).append(s)
+            chance_n.setdefault(n, []).append(c)
+    for n in per_n:
+        table["pooled"][n] = {
+            "score": pooled(per_n[n]).to_dict(),
+            "chance": pooled(chance_n[n]).to_dict(),
+        }
+    return table
+
+
+def _fmt(v: float, d: int = 1) -> str:
+    return "–" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{d}f}"
+
+
+def table1_markdown(table: dict[str, Any], names: list[str]) -> str:
+    cols = [*names, "all"]
+    head = "| | " + " | ".join(cols) + " |\n|---|" + "---|" * len(cols) + "\n"
+
+    def cell(name: str, n: int, key: str, which: str = "score") -> float:
+        src = table["pooled"] if name == "all" else table["per_recording"][name]
+        return src[n][which][key]
+
+    ns = sorted(table["pooled"])
+    rows = ["| N_c | " + " | ".join(str(cell(c, ns[0], "n_c")) for c in cols) + " |"]
+    for n in ns:
+        rows.append(
+            f"| N_d (thr_d = {n}) | " + " | ".join(str(cell(c, n, "n_d")) for c in cols) + " |"
+        )
+    for n in ns:
+        rows.append(
+            f"| N_d / N_c ({n}) | " + " | ".join(_fmt(cell(c, n, "ratio"), 2) for c in cols) + " |"
+        )
+    for n in ns:
+        rows.append(
+            f"| E_{n} (frames) | " + " | ".join(_fmt(cell(c, n, "e_n"), 1) for c in cols) + " |"
+        )
+    for n in ns:
+        rows.append(f"| C_{n} (%) | " + " | ".join(_fmt(cell(c, n, "c_n"), 1) for c in cols) + " |")
+    for n in ns:
+        rows.append(
+            f"| P / R at ±{n} | "
+            + " | ".join(
+                f"{cell(c, n, 'precision'):.2f} / {cell(c, n, 'recall'):.2f}" for c in cols
+            )
+            + " |"
+        )
+    for n in ns:
+        rows.append(f"| F1 at ±{n} | " + " | ".join(_fmt(cell(c, n, "f1"), 2) for c in cols) + " |")
+    for n in ns:
+        rows.append(
+            f"| chance F1 at ±{n} | "
+            + " | ".join(_fmt(cell(c, n, "f1", "chance"), 2) for c in cols)
+            + " |"
+        )
+    return head + "\n".join(rows) + "\n"

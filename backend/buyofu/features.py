@@ -1,0 +1,206 @@
+"""Features per body part, prepared the paper's way (section 2.1).
+
+- Head, torso and arm points are taken relative to the waist: ``R_w(t)^T (p(t) - w(t))``,
+  so they do not depend on where the body is, how high, or which way it faces.
+- Leg points are turned about the vertical axis through the waist so the body always
+  faces front: ``w_h(t) + Y(t)^T (p(t) - w_h(t))`` with ``w_h`` the waist's horizontal
+  position and ``Y(t)`` the waist's heading change since the reference frame. The
+  translation of walking is kept (the legs carry the root).
+- Speed (m/s) is the norm of the central-difference velocity of the prepared point.
+- Rotation: ``Qw`` of the point's orientation relative to the waist (for legs: to the
+  waist's heading) and to the same relative orientation at the reference frame (the
+  first frame where both are known). Taken relative like this, the feature does not
+  depend on how a format defines a joint's rest frame (a constant re-basing ``C`` only
+  conjugates the relative rotation, which keeps its angle). Quaternion signs are made
+  continuous along time, starting from ``+1`` at the reference frame, so ``Qw`` is
+  ``cos(theta/2)`` of the rotation since the reference, continuous through theta = pi.
+
+Missing samples (NaN) are filled by linear interpolation along time before
+differentiating; the share filled is returned with the feed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from buyofu.body import PART_ROLES, WAIST_ROLE, PartMap
+from buyofu.motion import Motion
+
+
+@dataclass
+class Feed:
+    """One representative point of a part, prepared for segmentation.
+
+    ``positions``: ``(n_frames, 3)`` metres; ``speed``: ``(n_frames,)`` m/s;
+    ``rotation``: ``(n_frames,)`` Qw, or None when the point has no orientation.
+    """
+
+    role: str
+    point: str
+    positions: np.ndarray
+    speed: np.ndarray
+    rotation: np.ndarray | None
+    missing_share: float
+    notes: list[str]
+
+
+class PartUnavailable(Exception):
+    """A part cannot be segmented from this capture; the message says why."""
+
+
+def fill_missing(x: np.ndarray) -> tuple[np.ndarray, float]:
+    """Linear interpolation of NaN rows along axis 0; ``(filled, share of rows filled)``.
+
+    ``x``: ``(n_frames, k)``. Rows before the first / after the last valid row take the
+    nearest valid value. Raises :class:`PartUnavailable` when no row is valid.
+    """
+    x = np.asarray(x, dtype=np.float64)
+    bad = ~np.all(np.isfinite(x), axis=1)
+    if not bad.any():
+        return x, 0.0
+    if bad.all():
+        raise PartUnavailable("no valid sample")
+    good = np.flatnonzero(~bad)
+    t = np.arange(x.shape[0])
+    out = np.empty_like(x)
+    for k in range(x.shape[1]):
+        out[:, k] = np.interp(t, good, x[good, k])
+    return out, float(bad.mean())
+
+
+def speed_of(positions: np.ndarray, fps: float) -> np.ndarray:
+    """``(n_frames, 3)`` metres → ``(n_frames,)`` speed in m/s (central differences)."""
+    if positions.shape[0] < 2:
+        return np.zeros(positions.shape[0])
+    vel = np.gradient(positions, axis=0) * fps
+    return np.linalg.norm(vel, axis=1)
+
+
+def continuous_quaternions(q: np.ndarray) -> np.ndarray:
+    """Flip signs of ``(n, 4)`` quaternions so consecutive ones lie in one hemisphere."""
+    q = np.array(q, dtype=np.float64)
+    if len(q) < 2:
+        return q
+    dots = np.einsum("ij,ij->i", q[1:], q[:-1])
+    flips = np.concatenate([[False], dots < 0])
+    sign = np.where(np.cumsum(flips) % 2 == 1, -1.0, 1.0)
+    return q * sign[:, None]
+
+
+def heading_quaternions(q_waist: np.ndarray) -> np.ndarray:
+    """Twist about the vertical (Y) axis of ``(n, 4)`` (x, y, z, w) orientations."""
+    twist = np.zeros_like(q_waist)
+    twist[:, 1] = q_waist[:, 1]
+    twist[:, 3] = q_waist[:, 3]
+    norm = np.linalg.norm(twist, axis=1)
+    norm[norm < 1e-12] = 1.0  # a 180 degree swing: heading undefined, take none
+    twist /= norm[:, None]
+    twist[np.linalg.norm(twist, axis=1) < 1e-12] = (0.0, 0.0, 0.0, 1.0)
+    return twist
+
+
+def _orientation(motion: Motion, index: int) -> tuple[np.ndarray | None, float]:
+    if motion.orientations is None:
+        return None, 1.0
+    q = motion.orientations[:, index, :]
+    if not np.isfinite(q).any():
+        return None, 1.0
+    filled, share = fill_missing(q)
+    filled /= np.linalg.norm(filled, axis=1, keepdims=True)
+    return filled, share
+
+
+def _relative_feature(q_ref_frame: np.ndarray, q_point: np.ndarray) -> np.ndarray:
+    """Qw of ``q_ref_frame^-1 q_point`` relative to its value at frame 0, sign-continuous."""
+    rel = Rotation.from_quat(q_ref_frame).inv() * Rotation.from_quat(q_point)
+    rel = rel[0].inv() * rel
+    quat = continuous_quaternions(rel.as_quat())
+    w = quat[:, 3]
+    return w if w[0] >= 0 else -w
+
+
+def prepare_part(motion: Motion, part_map: PartMap, part: str) -> list[Feed]:
+    """The feeds of one part: one per representative role the capture has.
+
+    Raises :class:`PartUnavailable` when the part's points are missing.
+    """
+    roles = PART_ROLES[part]
+    present = [r for r in roles if r in part_map.roles]
+    if not present:
+        wanted = " or ".join(roles)
+        raise PartUnavailable(f"no joint or marker is mapped to {wanted}")
+    fps = motion.fps
+    waist_name = part_map.roles.get(WAIST_ROLE)
+    waist_pos = waist_q = None
+    notes: list[str] = []
+    if waist_name is not None:
+        wi = motion.index(waist_name)
+        waist_pos, _ = fill_missing(motion.positions[:, wi, :])
+        waist_q, _ = _orientation(motion, wi)
+        if waist_q is None:
+            notes.append(
+                "the waist has no orientation: positions are relative to the waist origin only"
+            )
+    else:
+        notes.append("no waist point: positions are taken in the world frame")
+    feeds = []
+    for role in present:
+        name = part_map.roles[role]
+        pi = motion.index(name)
+        try:
+            pos, share = fill_missing(motion.positions[:, pi, :])
+        except PartUnavailable:
+            raise PartUnavailable(f"{name} ({role}) has no valid sample") from None
+        q_point, _ = _orientation(motion, pi)
+        if part == "LG":
+            heading = None
+            if waist_pos is not None and waist_q is not None:
+                head_q = heading_quaternions(waist_q)
+                heading = Rotation.from_quat(head_q[0]).inv() * Rotation.from_quat(head_q)
+                hub = waist_pos.copy()
+                hub[:, 1] = 0.0
+                prepared = hub + heading.inv().apply(pos - hub)
+            else:
+                prepared = pos
+            if q_point is not None:
+                frame_q = (
+                    heading_quaternions(waist_q)
+                    if waist_q is not None
+                    else np.tile([0.0, 0.0, 0.0, 1.0], (len(pos), 1))
+                )
+                rotation = _relative_feature(frame_q, q_point)
+            else:
+                rotation = None
+        else:
+            if waist_pos is not None:
+                rel = pos - waist_pos
+                if waist_q is not None:
+                    rel = Rotation.from_quat(waist_q).inv().apply(rel)
+                prepared = rel
+            else:
+                prepared = pos
+            if q_point is not None:
+                frame_q = (
+                    waist_q if waist_q is not None else np.tile([0.0, 0.0, 0.0, 1.0], (len(pos), 1))
+                )
+                rotation = _relative_feature(frame_q, q_point)
+            else:
+                rotation = None
+        point_notes = list(notes)
+        if rotation is None:
+            point_notes.append(f"{name} has no orientation: no rotation feature (case 4)")
+        feeds.append(
+            Feed(
+                role=role,
+                point=name,
+                positions=prepared,
+                speed=speed_of(prepared, fps),
+                rotation=rotation,
+                missing_share=share,
+                notes=point_notes,
+            )
+        )
+    return feeds

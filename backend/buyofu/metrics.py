@@ -1,0 +1,213 @@
+"""The paper's metrics (C_n, E_n, N_d / N_c) plus one-to-one precision, recall and F1.
+
+Exactly as ``shared/data/README.md`` defines them:
+
+- Scoring is in 30 fps frames: boundaries map by ``b * 30 / fps``, not rounded.
+- The tolerance ``n`` (30 fps frames) is the matching window, independent of thr_d.
+- The first and last frames are implicit boundaries: detections within ``n`` frames of
+  either end are dropped before scoring.
+- ``C_n``: share of manual boundaries with a detection within ``n``. ``E_n``: mean
+  absolute distance from each manual boundary to the nearest detection. Precision,
+  recall and F1 use a one-to-one matching within ``n`` (maximum cardinality; on a line
+  the greedy sweep over sorted lists is optimal).
+- Chance floor: evenly spaced boundaries, as many as the detector gave, scored alike.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from buyofu.errors import MotionFormatError
+
+SCORING_FPS = 30.0
+
+
+@dataclass
+class Truth:
+    fps: float
+    n_frames: int
+    boundaries: list[int]
+    labels: list[str] = field(default_factory=list)
+    source: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def load_truth(path: str | Path) -> Truth:
+    """Read a ``<name>.truth.json`` file, checking every field the format defines."""
+    name = Path(path).name
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise MotionFormatError(name, "", f"cannot read truth file ({exc.strerror})") from None
+    except json.JSONDecodeError as exc:
+        raise MotionFormatError(
+            name, f"line {exc.lineno} column {exc.colno}", f"invalid JSON: {exc.msg}"
+        ) from None
+    except UnicodeDecodeError:
+        raise MotionFormatError(name, "", "not a UTF-8 text file") from None
+    return truth_from_dict(data, name)
+
+
+def truth_from_dict(data: Any, name: str = "truth") -> Truth:
+    if not isinstance(data, dict):
+        raise MotionFormatError(name, "", "a truth file is a JSON object")
+    for key in ("fps", "n_frames", "boundaries"):
+        if key not in data:
+            raise MotionFormatError(name, key, "missing field")
+    fps, n_frames, bounds = data["fps"], data["n_frames"], data["boundaries"]
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not fps > 0:
+        raise MotionFormatError(name, "fps", f"expected a positive number, got {fps!r}")
+    if isinstance(n_frames, bool) or not isinstance(n_frames, int) or n_frames < 2:
+        raise MotionFormatError(name, "n_frames", f"expected an integer >= 2, got {n_frames!r}")
+    if not isinstance(bounds, list) or not all(
+        isinstance(b, int) and not isinstance(b, bool) for b in bounds
+    ):
+        raise MotionFormatError(name, "boundaries", "expected a list of integer frame indices")
+    base = data.get("frame_index_base", 0)
+    if base not in (0, 1):
+        raise MotionFormatError(name, "frame_index_base", f"expected 0 or 1, got {base!r}")
+    bounds = [b - base for b in bounds]
+    if any(b2 <= b1 for b1, b2 in zip(bounds, bounds[1:], strict=False)):
+        raise MotionFormatError(name, "boundaries", "must be strictly increasing")
+    if bounds and not (0 < bounds[0] and bounds[-1] < n_frames):
+        raise MotionFormatError(name, "boundaries", f"must lie in 1 .. {n_frames - 1}")
+    labels = data.get("labels", [])
+    if labels and len(labels) != len(bounds) + 1:
+        raise MotionFormatError(
+            name,
+            "labels",
+            f"expected {len(bounds) + 1} labels (one per segment), got {len(labels)}",
+        )
+    extra = {
+        k: v
+        for k, v in data.items()
+        if k not in ("fps", "n_frames", "boundaries", "labels", "source")
+    }
+    return Truth(
+        float(fps), n_frames, bounds, [str(x) for x in labels], str(data.get("source", "")), extra
+    )
+
+
+@dataclass
+class Score:
+    tolerance: float
+    n_c: int
+    n_d: int
+    c_n: float  # percent
+    e_n: float  # 30 fps frames
+    precision: float
+    recall: float
+    f1: float
+    matched: int
+    mean_offset: float  # mean signed offset detected - manual of matched pairs, 30 fps frames
+    ratio: float  # N_d / N_c
+
+    def to_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+
+def to_scoring_frames(boundaries: list[int] | np.ndarray, fps: float) -> np.ndarray:
+    return np.asarray(boundaries, dtype=np.float64) * SCORING_FPS / fps
+
+
+def match_one_to_one(manual: np.ndarray, detected: np.ndarray, tol: float) -> list[tuple[int, int]]:
+    """Maximum one-to-one matching of sorted 1-D points within ``tol`` (index pairs)."""
+    pairs = []
+    i = j = 0
+    while i < len(manual) and j < len(detected):
+        d = detected[j] - manual[i]
+        if abs(d) <= tol:
+            pairs.append((i, j))
+            i += 1
+            j += 1
+        elif d < -tol:
+            j += 1
+        else:
+            i += 1
+    return pairs
+
+
+def score(
+    detected: list[int] | np.ndarray,
+    manual: list[int] | np.ndarray,
+    *,
+    fps: float,
+    n_frames: int,
+    tolerance: float = 10.0,
+    truth_fps: float | None = None,
+) -> Score:
+    """Score detected against manual boundaries (both at their files' frame rates)."""
+    det = np.sort(to_scoring_frames(detected, fps))
+    man = np.sort(to_scoring_frames(manual, truth_fps or fps))
+    last = (n_frames - 1) * SCORING_FPS / fps
+    det = det[(det >= tolerance) & (det <= last - tolerance)]
+    n_c, n_d = len(man), len(det)
+    if n_c and n_d:
+        nearest = np.abs(man[:, None] - det[None, :]).min(axis=1)
+        c_n = float(np.mean(nearest <= tolerance) * 100)
+        e_n = float(nearest.mean())
+    else:
+        c_n = 0.0 if n_c else 100.0
+        e_n = float("nan")
+    pairs = match_one_to_one(man, det, tolerance)
+    matched = len(pairs)
+    precision = matched / n_d if n_d else (1.0 if not n_c else 0.0)
+    recall = matched / n_c if n_c else 1.0
+    f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
+    offset = float(np.mean([det[j] - man[i] for i, j in pairs])) if pairs else float("nan")
+    return Score(
+        tolerance,
+        n_c,
+        n_d,
+        c_n,
+        e_n,
+        precision,
+        recall,
+        f1,
+        matched,
+        offset,
+        n_d / n_c if n_c else float("nan"),
+    )
+
+
+def evenly_spaced(count: int, n_frames: int) -> list[int]:
+    """``count`` boundaries spread evenly over a take: the chance floor."""
+    return sorted(
+        {int(round(k * n_frames / (count + 1))) for k in range(1, count + 1)} - {0, n_frames}
+    )
+
+
+def pooled(scores: list[Score]) -> Score:
+    """Pool several files' scores: counts added, C_n and E_n over all manual boundaries."""
+    if not scores:
+        raise ValueError("nothing to pool")
+    tol = scores[0].tolerance
+    n_c = sum(s.n_c for s in scores)
+    n_d = sum(s.n_d for s in scores)
+    matched = sum(s.matched for s in scores)
+    c_n = sum(s.c_n * s.n_c for s in scores) / n_c if n_c else 100.0
+    e_vals = [(s.e_n, s.n_c) for s in scores if s.n_c and s.e_n == s.e_n]
+    e_n = sum(e * n for e, n in e_vals) / sum(n for _, n in e_vals) if e_vals else float("nan")
+    precision = matched / n_d if n_d else 0.0
+    recall = matched / n_c if n_c else 1.0
+    f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
+    offs = [(s.mean_offset, s.matched) for s in scores if s.matched]
+    offset = sum(o * m for o, m in offs) / matched if matched else float("nan")
+    return Score(
+        tol,
+        n_c,
+        n_d,
+        c_n,
+        e_n,
+        precision,
+        recall,
+        f1,
+        matched,
+        offset,
+        n_d / n_c if n_c else float("nan"),
+    )

@@ -1,0 +1,126 @@
+"""What a segmentation method is, and the candidate type the procedures pass around."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from typing import Any, ClassVar, Protocol
+
+from buyofu.errors import ParameterError
+from buyofu.features import Feed
+from buyofu.segment.result import FeedCurves
+
+
+@dataclass
+class Candidate:
+    """A candidate boundary: frame, the cases behind it, and which feeds produced it."""
+
+    frame: int
+    cases: set[int]
+    sources: dict[str, set[int]] = field(default_factory=dict)
+
+
+@dataclass
+class PartOutput:
+    boundaries: list[int]
+    cases: list[list[int]]
+    sources: list[dict[str, list[int]]]
+    thresholds: dict[str, float]
+    curves: list[FeedCurves]
+
+
+class Params:
+    """Base for a method's parameters: a dataclass with documented defaults.
+
+    ``from_dict`` rejects unknown names and values of the wrong type, naming them.
+    Times are in seconds (``*_s``).
+    """
+
+    DOC: ClassVar[dict[str, str]] = {}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any] | None) -> Any:
+        data = dict(data or {})
+        known = {f.name: f for f in fields(cls)}  # type: ignore[arg-type]
+        unknown = sorted(set(data) - set(known))
+        if unknown:
+            raise ParameterError(
+                f"unknown parameter(s) {', '.join(unknown)}; expected {', '.join(known)}"
+            )
+        values: dict[str, Any] = {}
+        for name, value in data.items():
+            default = getattr(cls, name, None)
+            if isinstance(default, bool):
+                if not isinstance(value, bool):
+                    raise ParameterError(f"parameter {name} must be true or false, got {value!r}")
+            elif isinstance(default, (int, float)):
+                if isinstance(value, bool) or not isinstance(value, (int, float)):
+                    raise ParameterError(f"parameter {name} must be a number, got {value!r}")
+                value = type(default)(value) if isinstance(default, float) else value
+            elif isinstance(default, str) and not isinstance(value, str):
+                raise ParameterError(f"parameter {name} must be a string, got {value!r}")
+            values[name] = value
+        params = cls(**values)
+        params.validate()  # type: ignore[attr-defined]
+        return params
+
+    def validate(self) -> None:  # pragma: no cover - overridden
+        pass
+
+    def to_dict(self) -> dict[str, Any]:
+        return {f.name: getattr(self, f.name) for f in fields(self)}  # type: ignore[arg-type]
+
+
+class Method(Protocol):
+    name: str
+    version: str
+    summary: str
+    params_type: type
+
+    def run_part(self, part: str, feeds: list[Feed], fps: float, params: Any) -> PartOutput: ...
+
+
+def merge_close(candidates: list[Candidate], thr_d_frames: float) -> list[Candidate]:
+    """Procedure 3 (and the case-3 merge of procedure 1): chain-merge close candidates.
+
+    Walk the sorted candidates; while the next one is closer than ``thr_d_frames`` to
+    the current one, replace both by ``floor((n1 + n2) / 2)`` with the union of their
+    cases; the merged candidate is compared with the next in turn.
+    """
+    ordered = sorted(candidates, key=lambda c: c.frame)
+    out: list[Candidate] = []
+    for cand in ordered:
+        if out and cand.frame - out[-1].frame < thr_d_frames:
+            cur = out[-1]
+            merged_sources = {k: set(v) for k, v in cur.sources.items()}
+            for k, v in cand.sources.items():
+                merged_sources.setdefault(k, set()).update(v)
+            out[-1] = Candidate(
+                (cur.frame + cand.frame) // 2, cur.cases | cand.cases, merged_sources
+            )
+        else:
+            out.append(
+                Candidate(cand.frame, set(cand.cases), {k: set(v) for k, v in cand.sources.items()})
+            )
+    return out
+
+
+def finish(
+    candidates: list[Candidate], n_frames: int
+) -> tuple[list[int], list[list[int]], list[dict[str, list[int]]]]:
+    """Apply the output convention: frames in 1 .. n_frames - 1, strictly increasing."""
+    frames: list[int] = []
+    cases: list[list[int]] = []
+    sources: list[dict[str, list[int]]] = []
+    for c in sorted(candidates, key=lambda c: c.frame):
+        f = min(max(int(c.frame), 1), n_frames - 1)
+        if n_frames < 2:
+            break
+        if frames and f <= frames[-1]:
+            cases[-1] = sorted(set(cases[-1]) | c.cases)
+            for k, v in c.sources.items():
+                sources[-1][k] = sorted(set(sources[-1].get(k, [])) | v)
+            continue
+        frames.append(f)
+        cases.append(sorted(c.cases))
+        sources.append({k: sorted(v) for k, v in c.sources.items()})
+    return frames, cases, sources

@@ -1,0 +1,124 @@
+"""Results of a segmentation run: the one shape the CLI, the service and the viewer use.
+
+A boundary ``b`` is a 0-based frame index at the capture's own frame rate meaning
+"a new primitive starts at frame b"; boundaries are sorted, unique, in
+``1 .. n_frames - 1``. ``cases[i]`` lists the paper's cases behind boundary ``i``:
+1 deceleration → constant speed, 2 constant → acceleration, 3 deceleration →
+acceleration, 4 a macroscopic extremum of the rotation feature; 5 and up are reserved
+for other methods (see ``buyofu methods``). Primitives are ``[start, end)`` ranges that
+tile ``[0, n_frames)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+def primitives_from(boundaries: list[int], n_frames: int) -> list[list[int]]:
+    edges = [0, *boundaries, n_frames]
+    return [[edges[i], edges[i + 1]] for i in range(len(edges) - 1)]
+
+
+def check_boundaries(boundaries: list[int], n_frames: int) -> None:
+    """Assert the output convention."""
+    for a, b in zip(boundaries, boundaries[1:], strict=False):
+        if not a < b:
+            raise AssertionError(f"boundaries not strictly increasing: {a}, {b}")
+    if boundaries and not (1 <= boundaries[0] and boundaries[-1] <= n_frames - 1):
+        raise AssertionError("boundary outside 1 .. n_frames - 1")
+
+
+@dataclass
+class FeedCurves:
+    """Curves of one representative point, for plotting. Arrays are ``(n_frames,)``."""
+
+    role: str
+    point: str
+    speed: np.ndarray
+    speed_step: np.ndarray
+    rotation: np.ndarray | None
+    extra: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def to_dict(self, decimals: int = 5) -> dict[str, Any]:
+        def arr(a: np.ndarray | None) -> list[float] | None:
+            if a is None:
+                return None
+            return [round(float(v), decimals) for v in a]
+
+        out: dict[str, Any] = {
+            "role": self.role,
+            "point": self.point,
+            "speed": arr(self.speed),
+            "speed_step": arr(self.speed_step),
+            "rotation": arr(self.rotation),
+        }
+        for k, v in self.extra.items():
+            out[k] = arr(v)
+        return out
+
+
+@dataclass
+class PartResult:
+    part: str
+    available: bool
+    reason: str = ""
+    boundaries: list[int] = field(default_factory=list)
+    cases: list[list[int]] = field(default_factory=list)
+    values: list[dict[str, float | None]] = field(default_factory=list)
+    primitives: list[list[int]] = field(default_factory=list)
+    thresholds: dict[str, float] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+    curves: list[FeedCurves] = field(default_factory=list)
+
+    def to_dict(self, curves: bool = False) -> dict[str, Any]:
+        if not self.available:
+            return {"available": False, "reason": self.reason}
+        out: dict[str, Any] = {
+            "available": True,
+            "boundaries": list(self.boundaries),
+            "cases": [list(c) for c in self.cases],
+            "values": self.values,
+            "primitives": self.primitives,
+            "thresholds": self.thresholds,
+            "points": [c.point for c in self.curves],
+            "notes": self.notes,
+        }
+        if curves:
+            out["curves"] = [c.to_dict() for c in self.curves]
+        return out
+
+
+@dataclass
+class SegmentationResult:
+    method: str
+    version: str
+    fps: float
+    n_frames: int
+    params: dict[str, Any]
+    parts: dict[str, PartResult]
+    part_map: dict[str, Any]
+    ingest: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self, curves: bool = False) -> dict[str, Any]:
+        return {
+            "method": self.method,
+            "version": self.version,
+            "fps": self.fps,
+            "n_frames": self.n_frames,
+            "duration_s": self.n_frames / self.fps,
+            "parts": {k: v.to_dict(curves=curves) for k, v in self.parts.items()},
+            "params": self.params,
+            "part_map": self.part_map,
+            "ingest": self.ingest,
+        }
+
+    def union_boundaries(self) -> list[int]:
+        """Every available part's boundaries together (the CMU whole-body scoring)."""
+        out: set[int] = set()
+        for r in self.parts.values():
+            if r.available:
+                out.update(r.boundaries)
+        return sorted(out)

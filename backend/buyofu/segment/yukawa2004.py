@@ -1,0 +1,187 @@
+"""Method ``yukawa2004``: Yukawa, Obara & Tamamoto, IPSJ Journal 2004, section 3.
+
+1. Speed → Haar step function (:func:`buyofu.wavelet.haar_step`).
+2. Procedure 1 (:func:`speed_candidates`): jumps of the step function larger than
+   ``thr_v``; every negative jump directly followed by a positive one gives a case-1
+   candidate at the negative jump and a case-2 candidate at the positive one, or, when
+   they are closer than ``thr_d``, one case-3 candidate at their floored mean.
+3. Procedure 2 (:func:`rotation_extrema`): the macroscopic extrema of the rotation
+   feature Qw: local extrema whose swing to the neighbouring kept extrema is at least
+   ``thr_r`` (a zigzag / hysteresis scan), case 4.
+4. Procedure 3 (:func:`buyofu.segment.base.merge_close`): the union of both lists,
+   sorted; consecutive candidates closer than ``thr_d`` are replaced by their floored
+   mean.
+
+Every reading of the paper made here is listed in ``docs/algorithm.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from buyofu.errors import ParameterError
+from buyofu.features import Feed
+from buyofu.segment.base import Candidate, Params, PartOutput, finish, merge_close
+from buyofu.segment.result import FeedCurves
+from buyofu.wavelet import haar_step, level_for
+
+
+@dataclass(frozen=True)
+class Yukawa2004Params(Params):
+    thr_v: float = 0.02
+    thr_r: float = 0.05
+    thr_d_s: float = 10 / 30
+    step_block_s: float = 4 / 30
+    speed_range: str = "step"
+
+    DOC: ClassVar[dict[str, str]] = {
+        "thr_v": "speed-jump threshold, a share of (max - min) of the step speed (paper: 2 %)",
+        "thr_r": "rotation swing threshold, a share of (max - min) of Qw (paper: 5 %)",
+        "thr_d_s": "merge distance in seconds (paper: 5/10/15 frames at 30 fps; default 10)",
+        "step_block_s": "Haar step block length in seconds (2**level frames; 4 frames at 30 fps)",
+        "speed_range": "'step' or 'raw': which speed curve's range thr_v is a share of",
+    }
+
+    def validate(self) -> None:
+        if not 0 <= self.thr_v < 1:
+            raise ParameterError(f"thr_v must be a share in [0, 1), got {self.thr_v}")
+        if not 0 <= self.thr_r < 1:
+            raise ParameterError(f"thr_r must be a share in [0, 1), got {self.thr_r}")
+        if not 0 <= self.thr_d_s <= 10:
+            raise ParameterError(f"thr_d_s must be between 0 and 10 seconds, got {self.thr_d_s}")
+        if not 0 < self.step_block_s <= 5:
+            raise ParameterError(f"step_block_s must be in (0, 5] seconds, got {self.step_block_s}")
+        if self.speed_range not in ("step", "raw"):
+            raise ParameterError(f"speed_range must be 'step' or 'raw', got {self.speed_range!r}")
+
+
+def speed_candidates(step: np.ndarray, thr_v_abs: float, thr_d_frames: float) -> list[Candidate]:
+    """Procedure 1 on a step-approximated speed ``(n,)``; cases 1, 2 and 3.
+
+    ``a_n = v[n+1] - v[n]`` is recorded where ``|a_n| > thr_v_abs``. Consecutive
+    recorded jumps ``(a_i, a_j)`` with ``a_i < 0 < a_j`` (deceleration, then
+    acceleration) give ``i`` (case 1) and ``j`` (case 2); if ``j - i < thr_d`` they are
+    one case-3 candidate ``floor((i + j) / 2)``.
+    """
+    jumps = np.diff(step)
+    idx = np.flatnonzero(np.abs(jumps) > thr_v_abs)
+    if idx.size < 2:
+        return []
+    a = jumps[idx]
+    pair = np.flatnonzero((a[:-1] < 0) & (a[1:] > 0))
+    i = idx[pair]
+    j = idx[pair + 1]
+    out: list[Candidate] = []
+    for ii, jj in zip(i.tolist(), j.tolist(), strict=True):
+        if jj - ii < thr_d_frames:
+            out.append(Candidate((ii + jj) // 2, {3}))
+        else:
+            out.append(Candidate(ii, {1}))
+            out.append(Candidate(jj, {2}))
+    return out
+
+
+def local_extrema(r: np.ndarray) -> np.ndarray:
+    """Indices of strict local extrema of ``(n,)``: sign changes of the difference.
+
+    Plateaus count once, at their first frame.
+    """
+    d = np.sign(np.diff(r))
+    nz = np.flatnonzero(d != 0)
+    if nz.size < 2:
+        return np.zeros(0, dtype=np.int64)
+    s = d[nz]
+    change = np.flatnonzero(s[1:] != s[:-1])
+    # the extremum sits after the last step of the earlier run
+    return nz[change] + 1
+
+
+def rotation_extrema(r: np.ndarray, thr_r_abs: float) -> np.ndarray:
+    """Procedure 2: macroscopic extrema of the rotation feature ``(n,)``.
+
+    The paper finds every local extremum, then removes those whose max-min swing is
+    under ``thr_r``; its two printed conditions overlap, so we implement the stated
+    intent as a zigzag scan: an extremum is kept when the curve moves away from it by
+    at least ``thr_r_abs`` before the next kept extremum of the other kind, and it is
+    the most extreme value in that stretch. Consecutive kept extrema alternate max/min
+    and differ by at least ``thr_r_abs``; the first and last frames are never extrema.
+    """
+    ext = local_extrema(r)
+    if ext.size == 0:
+        return ext
+    n = r.shape[0]
+    # Scan the extrema plus both ends, tracking the running high and low.
+    points = np.concatenate([[0], ext, [n - 1]])
+    vals = r[points]
+    kept: list[int] = []
+    trend = 0  # +1 rising towards a max, -1 falling towards a min, 0 unknown
+    hi_i = lo_i = 0
+    for k in range(1, len(points)):
+        v = vals[k]
+        if trend >= 0 and v > vals[hi_i]:
+            hi_i = k
+        if trend <= 0 and v < vals[lo_i]:
+            lo_i = k
+        if trend == 0:
+            if vals[hi_i] - v >= thr_r_abs and hi_i != 0:
+                kept.append(hi_i)
+                trend, lo_i = -1, k
+            elif v - vals[lo_i] >= thr_r_abs and lo_i != 0:
+                kept.append(lo_i)
+                trend, hi_i = 1, k
+            elif vals[hi_i] - v >= thr_r_abs:  # fell from the start: heading to a min
+                trend, lo_i = -1, k
+            elif v - vals[lo_i] >= thr_r_abs:
+                trend, hi_i = 1, k
+        elif trend > 0:
+            if vals[hi_i] - v >= thr_r_abs:
+                kept.append(hi_i)
+                trend, lo_i = -1, k
+        else:
+            if v - vals[lo_i] >= thr_r_abs:
+                kept.append(lo_i)
+                trend, hi_i = 1, k
+    idx = points[kept]
+    return idx[(idx > 0) & (idx < n - 1)]
+
+
+class Yukawa2004:
+    name = "yukawa2004"
+    version = "1.0"
+    summary = (
+        "the 2004 paper, faithful: Haar step speed (cases 1-3) + macroscopic Qw extrema"
+        " (case 4), merged within thr_d"
+    )
+    params_type = Yukawa2004Params
+
+    def run_part(
+        self, part: str, feeds: list[Feed], fps: float, params: Yukawa2004Params
+    ) -> PartOutput:
+        thr_d = params.thr_d_s * fps
+        level = level_for(params.step_block_s, fps)
+        candidates: list[Candidate] = []
+        curves: list[FeedCurves] = []
+        thresholds: dict[str, float] = {"thr_d_frames": thr_d, "haar_level": level}
+        for feed in feeds:
+            step = haar_step(feed.speed, level)
+            ref = step if params.speed_range == "step" else feed.speed
+            thr_v_abs = params.thr_v * float(np.ptp(ref)) if ref.size else 0.0
+            found = speed_candidates(step, thr_v_abs, thr_d)
+            thresholds[f"thr_v_abs[{feed.point}]"] = thr_v_abs
+            if feed.rotation is not None and feed.rotation.size:
+                thr_r_abs = params.thr_r * float(np.ptp(feed.rotation))
+                thresholds[f"thr_r_abs[{feed.point}]"] = thr_r_abs
+                found += [
+                    Candidate(int(e), {4}) for e in rotation_extrema(feed.rotation, thr_r_abs)
+                ]
+            for c in found:
+                c.sources = {feed.point: set(c.cases)}
+            candidates += found
+            curves.append(FeedCurves(feed.role, feed.point, feed.speed, step, feed.rotation))
+        merged = merge_close(candidates, thr_d)
+        n_frames = feeds[0].speed.shape[0]
+        boundaries, cases, sources = finish(merged, n_frames)
+        return PartOutput(boundaries, cases, sources, thresholds, curves)

@@ -1,0 +1,194 @@
+"""Synthetic captures whose answer is known (the product's demo capture too).
+
+A 31-joint skeleton with CMU/ASF joint names performs, on each body part
+independently, a sequence of primitives: minimum-jerk movements of that part's joint
+angles, separated by rests. The planted boundaries of a part are the onset and the end
+of each movement (where a new primitive, a movement or a rest, begins). The motion is
+written as BVH text (centimetres, ``Zrotation Yrotation Xrotation``), so it goes
+through the same reader as a real file.
+
+>>> take = generate(seconds=10, fps=30, seed=0)
+>>> take.channels.shape[1]
+96
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from buyofu.body import PARTS
+from buyofu.motion import Motion
+
+# name, parent, offset (cm). 31 joints, like the CMU ASF skeletons.
+SKELETON: list[tuple[str, str | None, tuple[float, float, float]]] = [
+    ("root", None, (0.0, 0.0, 0.0)),
+    ("lhipjoint", "root", (0.0, 0.0, 0.0)),
+    ("lfemur", "lhipjoint", (8.5, -8.0, 0.0)),
+    ("ltibia", "lfemur", (0.0, -42.0, 0.0)),
+    ("lfoot", "ltibia", (0.0, -42.0, 0.0)),
+    ("ltoes", "lfoot", (0.0, -6.0, 12.0)),
+    ("rhipjoint", "root", (0.0, 0.0, 0.0)),
+    ("rfemur", "rhipjoint", (-8.5, -8.0, 0.0)),
+    ("rtibia", "rfemur", (0.0, -42.0, 0.0)),
+    ("rfoot", "rtibia", (0.0, -42.0, 0.0)),
+    ("rtoes", "rfoot", (0.0, -6.0, 12.0)),
+    ("lowerback", "root", (0.0, 2.0, 0.0)),
+    ("upperback", "lowerback", (0.0, 12.0, 0.0)),
+    ("thorax", "upperback", (0.0, 12.0, 0.0)),
+    ("lowerneck", "thorax", (0.0, 12.0, 0.0)),
+    ("upperneck", "lowerneck", (0.0, 6.0, 0.0)),
+    ("head", "upperneck", (0.0, 6.0, 0.0)),
+    ("lclavicle", "lowerneck", (0.0, 0.0, 0.0)),
+    ("lhumerus", "lclavicle", (17.0, -2.0, 0.0)),
+    ("lradius", "lhumerus", (28.0, 0.0, 0.0)),
+    ("lwrist", "lradius", (24.0, 0.0, 0.0)),
+    ("lhand", "lwrist", (2.0, 0.0, 0.0)),
+    ("lfingers", "lhand", (6.0, 0.0, 0.0)),
+    ("lthumb", "lhand", (2.0, 0.0, 3.0)),
+    ("rclavicle", "lowerneck", (0.0, 0.0, 0.0)),
+    ("rhumerus", "rclavicle", (-17.0, -2.0, 0.0)),
+    ("rradius", "rhumerus", (-28.0, 0.0, 0.0)),
+    ("rwrist", "rradius", (-24.0, 0.0, 0.0)),
+    ("rhand", "rwrist", (-2.0, 0.0, 0.0)),
+    ("rfingers", "rhand", (-6.0, 0.0, 0.0)),
+    ("rthumb", "rhand", (-2.0, 0.0, 3.0)),
+]
+JOINT_INDEX = {name: i for i, (name, _, _) in enumerate(SKELETON)}
+
+# Joints each part moves (channel order Z, Y, X), with the amplitude range in degrees.
+PART_JOINTS: dict[str, list[tuple[str, float]]] = {
+    "HD": [("upperneck", 25.0), ("head", 15.0)],
+    "BD": [("lowerback", 15.0), ("thorax", 12.0)],
+    "RAM": [("rhumerus", 70.0), ("rradius", 60.0)],
+    "LAM": [("lhumerus", 70.0), ("lradius", 60.0)],
+    "LG": [("rfemur", 45.0), ("rtibia", 50.0), ("lfemur", 45.0), ("ltibia", 50.0)],
+}
+
+
+@dataclass
+class SyntheticTake:
+    fps: float
+    channels: np.ndarray  # (n_frames, 96): root position cm, then ZYX degrees per joint
+    boundaries: dict[str, list[int]] = field(default_factory=dict)
+
+    @property
+    def n_frames(self) -> int:
+        return int(self.channels.shape[0])
+
+
+def min_jerk(tau: np.ndarray) -> np.ndarray:
+    """Minimum-jerk profile 0 → 1 on tau in [0, 1]."""
+    t = np.clip(tau, 0.0, 1.0)
+    return t**3 * (10 - 15 * t + 6 * t**2)
+
+
+def _schedule(rng: np.random.Generator, total: float) -> list[tuple[float, float]]:
+    """Movements (start, end) in seconds with rests between them."""
+    out = []
+    t = rng.uniform(0.5, 1.2)
+    while True:
+        dur = rng.uniform(0.6, 1.4)
+        if t + dur > total - 0.6:
+            break
+        out.append((t, t + dur))
+        t += dur + rng.uniform(0.5, 1.2)
+    return out
+
+
+def generate(
+    seconds: float = 60.0, fps: float = 30.0, seed: int = 0, noise_deg: float = 0.0
+) -> SyntheticTake:
+    """A take of ``seconds`` at ``fps``; ``boundaries[part]`` are the planted frames."""
+    rng = np.random.default_rng(seed)
+    n = int(round(seconds * fps))
+    t = np.arange(n) / fps
+    angles = np.zeros((n, len(SKELETON), 3))  # Z, Y, X degrees
+    # A relaxed base pose: arms down.
+    angles[:, JOINT_INDEX["rhumerus"], 0] = 70.0
+    angles[:, JOINT_INDEX["lhumerus"], 0] = -70.0
+    bounds: dict[str, list[int]] = {}
+    for part in PARTS:
+        joints = PART_JOINTS[part]
+        pose = np.zeros((len(joints), 3))
+        frames: list[int] = []
+        for start, end in _schedule(rng, seconds):
+            target = np.array(
+                [
+                    [rng.uniform(-a, a) * 0.6, rng.uniform(-a, a) * 0.4, rng.uniform(-a, a)]
+                    for _, a in joints
+                ]
+            )
+            if part == "LG":
+                target[2:] = 0.0 if rng.random() < 0.5 else target[2:]
+                target[:2] = 0.0 if np.any(target[2:]) else target[:2]
+                target[:, :2] *= 0.2
+                target[:, 2] = -np.abs(target[:, 2]) * np.array([1, -1, 1, -1])  # knee bends
+            # angle(t) = pose_0 + sum_k delta_k * s_k(t); s_k is 0 before, 1 after movement k
+            s = min_jerk((t - start) / (end - start))[:, None]
+            for k, (name, _) in enumerate(joints):
+                angles[:, JOINT_INDEX[name], :] += s * (target[k] - pose[k])[None, :]
+            pose = target
+            frames += [int(round(start * fps)), int(round(end * fps))]
+        bounds[part] = sorted(set(f for f in frames if 0 < f < n))
+    root_pos = np.zeros((n, 3))
+    root_pos[:, 1] = 92.0
+    if noise_deg:
+        angles += rng.normal(0.0, noise_deg, angles.shape)
+    channels = np.concatenate([root_pos, angles.reshape(n, -1)], axis=1)
+    return SyntheticTake(float(fps), channels, bounds)
+
+
+def bvh_text(take: SyntheticTake, decimals: int = 4) -> bytes:
+    """The take as a BVH file (bytes)."""
+    lines = ["HIERARCHY"]
+    children: dict[str | None, list[int]] = {}
+    for i, (_, parent, _) in enumerate(SKELETON):
+        children.setdefault(parent, []).append(i)
+
+    def emit(i: int, depth: int) -> None:
+        name, parent, off = SKELETON[i]
+        pad = "  " * depth
+        lines.append(f"{pad}{'ROOT' if parent is None else 'JOINT'} {name}")
+        lines.append(pad + "{")
+        lines.append(f"{pad}  OFFSET {off[0]:.6f} {off[1]:.6f} {off[2]:.6f}")
+        if parent is None:
+            lines.append(
+                f"{pad}  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation"
+            )
+        else:
+            lines.append(f"{pad}  CHANNELS 3 Zrotation Yrotation Xrotation")
+        kids = children.get(name, [])
+        for k in kids:
+            emit(k, depth + 1)
+        if not kids:
+            lines.append(f"{pad}  End Site")
+            lines.append(pad + "  {")
+            lines.append(f"{pad}    OFFSET 0.000000 -3.000000 0.000000")
+            lines.append(pad + "  }")
+        lines.append(pad + "}")
+
+    emit(0, 0)
+    lines.append("MOTION")
+    lines.append(f"Frames: {take.n_frames}")
+    lines.append(f"Frame Time: {1.0 / take.fps:.8f}")
+    buf = io.StringIO()
+    buf.write("\n".join(lines) + "\n")
+    np.savetxt(buf, take.channels, fmt=f"%.{decimals}f", delimiter=" ")
+    return buf.getvalue().encode("ascii")
+
+
+def to_motion(take: SyntheticTake) -> Motion:
+    from buyofu.readers.bvh import parse_bvh
+
+    return parse_bvh(bvh_text(take), "synthetic.bvh", units="cm")
+
+
+def demo_motion(
+    seconds: float = 30.0, fps: float = 30.0, seed: int = 0
+) -> tuple[Motion, dict[str, list[int]]]:
+    """A synthetic :class:`Motion` and its planted boundaries per part."""
+    take = generate(seconds, fps, seed)
+    return to_motion(take), take.boundaries

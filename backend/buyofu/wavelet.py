@@ -1,0 +1,44 @@
+"""Haar-wavelet step approximation of a speed curve (paper section 3.1).
+
+The paper denoises the speed and approximates it by a piecewise-constant (step)
+function with a Haar wavelet transform, without saying to which level or how the
+details are treated. Our reading: decompose to level ``L`` with PyWavelets, drop every
+detail coefficient, reconstruct. The result is the mean of the speed over consecutive
+blocks of ``2**L`` frames, the coarsest Haar approximation at that scale. ``L`` is
+chosen from a block length in seconds, so the same blocks of time are used at any frame
+rate (at 30 fps the default 0.133 s block is 4 frames, at 120 fps 16 frames).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pywt
+
+
+def level_for(block_s: float, fps: float) -> int:
+    """Haar level whose blocks (``2**level`` frames) are closest to ``block_s`` seconds."""
+    frames = max(block_s * fps, 1.0)
+    return max(0, int(round(math.log2(frames))))
+
+
+def haar_step(signal: np.ndarray, level: int) -> np.ndarray:
+    """``(n,)`` → ``(n,)`` step approximation: Haar approximation at ``level``, details dropped.
+
+    The signal is padded at its end with its last value to a multiple of ``2**level`` so
+    every block is whole; the padding is cut off again.
+
+    >>> haar_step(np.array([1.0, 3.0, 5.0, 7.0]), 1).tolist()
+    [2.0, 2.0, 6.0, 6.0]
+    """
+    x = np.asarray(signal, dtype=np.float64)
+    n = x.shape[0]
+    if level <= 0 or n == 0:
+        return x.copy()
+    block = 2**level
+    padded_len = -(-n // block) * block
+    padded = np.concatenate([x, np.full(padded_len - n, x[-1])]) if padded_len > n else x
+    coeffs = pywt.wavedec(padded, "haar", mode="periodization", level=level)
+    coeffs = [coeffs[0]] + [np.zeros_like(c) for c in coeffs[1:]]
+    return np.asarray(pywt.waverec(coeffs, "haar", mode="periodization")[:n])
