@@ -3,7 +3,8 @@
 A 31-joint skeleton with CMU/ASF joint names performs, on each body part
 independently, a sequence of primitives: minimum-jerk movements of that part's joint
 angles, separated by rests. The planted boundaries of a part are the onset and the end
-of each movement (where a new primitive, a movement or a rest, begins). The motion is
+of each movement (where a new primitive, a movement or a rest, begins); head and arms
+also inherit the torso's, since their points ride on it. The motion is
 written as BVH text (centimetres, ``Zrotation Yrotation Xrotation``), so it goes
 through the same reader as a real file.
 
@@ -60,7 +61,7 @@ JOINT_INDEX = {name: i for i, (name, _, _) in enumerate(SKELETON)}
 
 # Joints each part moves (channel order Z, Y, X), with the amplitude range in degrees.
 PART_JOINTS: dict[str, list[tuple[str, float]]] = {
-    "HD": [("upperneck", 25.0), ("head", 15.0)],
+    "HD": [("lowerneck", 30.0), ("upperneck", 30.0)],
     "BD": [("lowerback", 15.0), ("thorax", 12.0)],
     "RAM": [("rhumerus", 70.0), ("rradius", 60.0)],
     "LAM": [("lhumerus", 70.0), ("lradius", 60.0)],
@@ -115,12 +116,12 @@ def generate(
         pose = np.zeros((len(joints), 3))
         frames: list[int] = []
         for start, end in _schedule(rng, seconds):
-            target = np.array(
-                [
-                    [rng.uniform(-a, a) * 0.6, rng.uniform(-a, a) * 0.4, rng.uniform(-a, a)]
-                    for _, a in joints
-                ]
+            # every movement is substantial: each channel swings to the other side
+            amp = np.array([[a * 0.6, a * 0.4, a] for _, a in joints])
+            side = np.where(
+                pose > 0, -1.0, np.where(pose < 0, 1.0, rng.choice([-1.0, 1.0], pose.shape))
             )
+            target = side * amp * rng.uniform(0.5, 1.0, pose.shape)
             if part == "LG":
                 target[2:] = 0.0 if rng.random() < 0.5 else target[2:]
                 target[:2] = 0.0 if np.any(target[2:]) else target[:2]
@@ -133,6 +134,16 @@ def generate(
             pose = target
             frames += [int(round(start * fps)), int(round(end * fps))]
         bounds[part] = sorted(set(f for f in frames if 0 < f < n))
+    # Head and arms ride on the torso: their points (taken relative to the waist) start
+    # a new primitive whenever the torso does too.
+    own = dict(bounds)
+    for part in ("HD", "RAM", "LAM"):
+        merged: list[int] = []
+        for f in sorted(set(own[part]) | set(own["BD"])):
+            if merged and f - merged[-1] < 0.1 * fps:
+                continue
+            merged.append(f)
+        bounds[part] = merged
     root_pos = np.zeros((n, 3))
     root_pos[:, 1] = 92.0
     if noise_deg:

@@ -96,6 +96,9 @@ def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
     m = re.search(rb"^[ \t]*MOTION[ \t]*\r?$", data, flags=re.MULTILINE)
     if not data.strip():
         raise MotionFormatError(file, "", "empty file; expected a BVH starting with HIERARCHY")
+    nul = data.find(b"\x00", 0, 4096)
+    if nul >= 0:
+        raise MotionFormatError(file, f"byte {nul}", "binary data: not a text file; expected a BVH")
     head_end = m.start() if m else len(data)
     try:
         head = data[:head_end].decode("utf-8")
@@ -174,42 +177,37 @@ def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
         raise MotionFormatError(file, "line 1", "HIERARCHY has no ROOT")
     if m is None:
         raise MotionFormatError(file, f"line {len(lines.lines)}", "no MOTION section")
-    # MOTION header: Frames and Frame Time lines.
-    motion_line = head.count("\n") + 2
-    rest_start = m.end()
+    # MOTION header: the next two non-empty lines are Frames and Frame Time.
+    line_no = data.count(b"\n", 0, m.start()) + 1  # the MOTION line
+    pos = data.find(b"\n", m.start())
+    pos = len(data) if pos < 0 else pos + 1
     n_frames = None
     frame_time = None
-    pos = rest_start
-    for _ in range(2):
-        # skip to the next non-empty line
-        nl = data.find(b"\n", pos)
-        start = nl + 1 if nl >= 0 else len(data)
-        while start < len(data) and data[start : start + 1] in (b"\r", b"\n"):
-            if data[start : start + 1] == b"\n":
-                motion_line += 1
-            start += 1
-        motion_line += 1
-        end = data.find(b"\n", start)
+    header_lines = 0
+    while header_lines < 2 and pos < len(data):
+        end = data.find(b"\n", pos)
         end = len(data) if end < 0 else end
-        line = data[start:end].decode("utf-8", "replace").strip()
-        pos = start
+        line_no += 1
+        line = " ".join(data[pos:end].decode("utf-8", "replace").split())
+        pos = end + 1
+        if not line:
+            continue
+        header_lines += 1
         low = line.lower()
         if low.startswith("frames:"):
             try:
                 n_frames = int(line.split(":", 1)[1])
             except ValueError:
                 raise MotionFormatError(
-                    file, f"line {motion_line}", f"bad frame count {line!r}"
+                    file, f"line {line_no}", f"bad frame count {line!r}"
                 ) from None
         elif low.startswith("frame time:"):
-            frame_time = _float(line.split(":", 1)[1].strip(), file, motion_line, "Frame Time")
+            frame_time = _float(line.split(":", 1)[1].strip(), file, line_no, "Frame Time")
         else:
             raise MotionFormatError(
-                file,
-                f"line {motion_line}",
-                f"expected 'Frames:' and 'Frame Time:', got {line[:40]!r}",
+                file, f"line {line_no}", f"expected 'Frames:' and 'Frame Time:', got {line[:40]!r}"
             )
-        pos = end
+    motion_line = line_no
     if n_frames is None or frame_time is None:
         raise MotionFormatError(
             file, f"line {motion_line}", "MOTION needs 'Frames:' and 'Frame Time:'"
@@ -222,8 +220,7 @@ def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
         raise MotionFormatError(
             file, f"line {motion_line}", f"Frame Time must be positive, got {frame_time}"
         )
-    body_start = pos + 1 if pos < len(data) else len(data)
-    return BvhHierarchy(joints, motion_line + 1, n_frames, frame_time, body_start)
+    return BvhHierarchy(joints, motion_line + 1, n_frames, frame_time, min(pos, len(data)))
 
 
 def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> np.ndarray:

@@ -1,0 +1,156 @@
+"""The BVH reader: against bvhio on real files, and every kind of bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import needs_shared
+
+from buyofu.errors import MotionFormatError
+from buyofu.readers.bvh import parse_bvh, read_bvh
+
+SIMPLE = """HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Spine
+  {
+    OFFSET 0 10 0
+    CHANNELS 3 Xrotation Yrotation Zrotation
+    JOINT RightHand
+    {
+      OFFSET -20 0 0
+      CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation
+      End Site
+      {
+        OFFSET -5 0 0
+      }
+    }
+  }
+}
+MOTION
+Frames: 3
+Frame Time: 0.0333333
+0 90 0 0 0 0 0 0 0 -20 0 0 0 0 0
+1 90 0 10 0 0 0 0 30 -20 0 0 0 0 0
+2 90 0 20 0 0 0 0 60 -20 0 0 0 0 0
+"""
+
+
+def test_it_matches_bvhio_on_the_cmu_take():
+    bvhio = pytest.importorskip("bvhio")
+    path = needs_shared("cmu", "86_01.bvh")
+    motion = read_bvh(path)
+    root = bvhio.readAsHierarchy(str(path))
+    for frame in (0, 1234, motion.n_frames - 1):
+        root.loadPose(frame)
+        for joint, _, _ in root.layout():
+            theirs = np.array(joint.PositionWorld, dtype=np.float64)
+            ours = motion.point(joint.Name)[frame].astype(np.float64) / 0.01  # back to cm
+            np.testing.assert_allclose(
+                ours, theirs, rtol=1e-4, atol=1e-4 * max(1.0, np.abs(theirs).max())
+            )
+
+
+def test_it_reads_fps_units_and_orders():
+    motion = read_bvh(needs_shared("cmu", "86_01.bvh"))
+    assert motion.fps == 120.0
+    assert motion.n_frames == 4579
+    rep = motion.report
+    assert rep.source_units == "cm" and rep.scale_to_metres == 0.01
+    assert rep.rotation_orders["root"] == "ZYX"
+    assert not rep.mixed_rotation_orders
+    # metres: a person's hips are about a metre above the floor
+    assert 0.5 < float(np.nanmedian(motion.point("root")[:, 1])) < 1.5
+
+
+def test_it_handles_mixed_orders_six_channel_joints_and_end_sites():
+    motion = parse_bvh(SIMPLE.encode(), "simple.bvh", units="cm")
+    rep = motion.report
+    assert rep.mixed_rotation_orders
+    assert rep.rotation_orders == {"Hips": "ZXY", "Spine": "XYZ", "RightHand": "ZYX"}
+    assert motion.is_end_site.tolist() == [False, False, False, True]
+    # the 6-channel RightHand: its position channel (-20 cm in x) replaces the offset
+    np.testing.assert_allclose(motion.point("RightHand")[0], [-0.2, 1.0, 0.0], atol=1e-6)
+    # frame 1: Hips turned 10 degrees about Z, Spine 30 more; computed by hand
+    c40, s40, c10, s10 = (
+        np.cos(np.radians(40)),
+        np.sin(np.radians(40)),
+        np.cos(np.radians(10)),
+        np.sin(np.radians(10)),
+    )
+    hand = np.array([1 - 10 * s10 - 20 * c40, 90 + 10 * c10 - 20 * s40, 0.0])
+    end = hand + np.array([-5 * c40, -5 * s40, 0.0])
+    np.testing.assert_allclose(motion.positions[1, 2] / 0.01, hand, atol=1e-4)
+    np.testing.assert_allclose(motion.positions[1, 3] / 0.01, end, atol=1e-4)
+
+
+def test_crlf_tabs_and_scientific_notation_read_the_same():
+    plain = parse_bvh(SIMPLE.encode(), "a.bvh", units="cm")
+    odd = SIMPLE.replace("\n", "\r\n").replace(" ", "\t").replace("90", "9.0e1")
+    other = parse_bvh(odd.encode(), "b.bvh", units="cm")
+    np.testing.assert_array_equal(plain.positions, other.positions)
+
+
+def test_it_supports_several_roots():
+    two = SIMPLE.replace(
+        "MOTION",
+        SIMPLE.split("MOTION")[0]
+        .replace("HIERARCHY\n", "")
+        .replace("Hips", "Prop")
+        .replace("Spine", "PropSpine")
+        .replace("RightHand", "PropTip")
+        + "MOTION",
+    )
+    lines = two.split("\n")
+    motion_at = lines.index("MOTION")
+    for k in range(motion_at + 3, motion_at + 6):
+        lines[k] = lines[k] + " " + lines[k]
+    motion = parse_bvh("\n".join(lines).encode(), "two.bvh", units="cm")
+    assert motion.parents.count(-1) == 2
+    assert "2 ROOTs" in " ".join(motion.report.assumptions)
+
+
+def _bad(text: str | bytes) -> MotionFormatError:
+    data = text.encode() if isinstance(text, str) else text
+    with pytest.raises(MotionFormatError) as info:
+        parse_bvh(data, "bad.bvh")
+    return info.value
+
+
+@pytest.mark.parametrize(
+    ("text", "where", "words"),
+    [
+        ("", "", "empty"),
+        ("\x00\x01\x02garbage\xff\xfe" * 10, "", "not a text file"),
+        ("hello world\n", "line 1", "expected HIERARCHY"),
+        (SIMPLE.split("MOTION")[0], "line", "no MOTION"),
+        (SIMPLE.replace("Frames: 3", "Frames: 0"), "line", "0 frames"),
+        (SIMPLE.replace("Frames: 3", "Frames: 30000000"), "line 27", "holds 3 frames"),
+        (SIMPLE.replace("2 90 0 20", "2 90 0 nan"), "line 26", "finite"),
+        (SIMPLE.replace("1 90 0 10", "1 90 zz 10"), "line 25", "expected a number"),
+        (SIMPLE.replace("1 90 0 10 0 0", "1 90 0 10 0"), "line 25", "expected 15 channels"),
+        (SIMPLE.replace("CHANNELS 3 X", "CHANNELS 4 X"), "line 9", "declares 4"),
+        (
+            SIMPLE.replace("Zrotation Xrotation Yrotation", "Zrotation Xrotation Wrotation"),
+            "line 5",
+            "unknown channel",
+        ),
+        (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: 0"), "line", "positive"),
+        (SIMPLE.rsplit("}", 1)[0].replace("MOTION", ""), "line", "unclosed"),
+    ],
+)
+def test_bad_input_gets_a_message_naming_the_place(text, where, words):
+    err = _bad(text)
+    assert err.file == "bad.bvh"
+    assert err.where.startswith(where)
+    assert words in err.message
+
+
+def test_a_truncated_real_file_names_the_missing_frames(tmp_path, shared_data):
+    data = (shared_data / "cmu" / "86_01.bvh").read_bytes()
+    cut = data[: len(data) // 2]
+    cut = cut[: cut.rfind(b"\n")]  # whole lines only: frames are missing, not cut
+    err = _bad(cut)
+    assert "'Frames: 4579' declared" in err.message

@@ -1,0 +1,115 @@
+"""The yukawa2004 procedures on known curves, and on synthetic takes with planted boundaries."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from buyofu.errors import ParameterError
+from buyofu.metrics import score
+from buyofu.segment import segment
+from buyofu.segment.base import Candidate, merge_close
+from buyofu.segment.yukawa2004 import local_extrema, rotation_extrema, speed_candidates
+from buyofu.synthetic import demo_motion, generate, to_motion
+from buyofu.wavelet import haar_step, level_for
+
+
+def test_haar_step_is_the_block_mean():
+    x = np.arange(10, dtype=float)
+    step = haar_step(x, 2)
+    np.testing.assert_allclose(step[:4], 1.5)
+    np.testing.assert_allclose(step[4:8], 5.5)
+    assert step.shape == x.shape
+
+
+def test_haar_level_is_chosen_in_seconds():
+    assert level_for(4 / 30, 30) == 2
+    assert level_for(4 / 30, 120) == 4
+    assert level_for(4 / 30, 60) == 3
+
+
+def test_procedure_1_finds_cases_1_2_and_3():
+    # rest, move, slow down to a constant, speed up again far later, then a quick dip
+    v = np.array([0, 0, 5, 5, 1, 1, 1, 1, 1, 1, 1, 1, 6, 6, 2, 7, 7], dtype=float)
+    found = speed_candidates(v, thr_v_abs=0.5, thr_d_frames=3)
+    got = [(c.frame, sorted(c.cases)) for c in found]
+    # 3 -> 4 decelerates, 11 -> 12 accelerates: cases 1 and 2, far apart
+    assert (3, [1]) in got and (11, [2]) in got
+    # 13 -> 14 decelerates and 14 -> 15 accelerates at once: one case 3 at floor((13+14)/2)
+    assert (13, [3]) in got
+
+
+def test_procedure_2_keeps_only_macroscopic_extrema():
+    t = np.linspace(0, 4 * np.pi, 400)
+    r = np.sin(t) + 0.01 * np.sin(40 * t)  # big swings with ripple
+    ext = local_extrema(r)
+    assert len(ext) > 20
+    kept = rotation_extrema(r, thr_r_abs=0.1)
+    assert len(kept) == 4  # two maxima and two minima
+    np.testing.assert_allclose(
+        t[kept], [np.pi / 2, 3 * np.pi / 2, 5 * np.pi / 2, 7 * np.pi / 2], atol=0.1
+    )
+
+
+def test_procedure_3_merges_close_candidates_to_their_floored_mean():
+    cands = [Candidate(10, {1}), Candidate(13, {4}), Candidate(40, {2})]
+    merged = merge_close(cands, thr_d_frames=5)
+    assert [(c.frame, sorted(c.cases)) for c in merged] == [(11, [1, 4]), (40, [2])]
+
+
+@pytest.mark.parametrize("fps", [30, 60, 120])
+def test_it_finds_the_planted_boundaries(fps):
+    motion, truth = demo_motion(seconds=60, fps=fps, seed=11)
+    result = segment(motion)
+    for part, pr in result.parts.items():
+        assert pr.available, part
+        # The paper's procedure 1 needs a deceleration before a case-1/2 pair, so the very
+        # first onset from rest at the start of a take is its known blind spot.
+        planted = truth[part][1:]
+        s = score(pr.boundaries, planted, fps=fps, n_frames=motion.n_frames, tolerance=10)
+        assert s.c_n >= 90.0, (part, s)
+        assert s.e_n <= 5.0, (part, s)
+
+
+def test_results_follow_the_output_convention():
+    motion, _ = demo_motion(seconds=20, fps=30, seed=2)
+    result = segment(motion)
+    for pr in result.parts.values():
+        b = pr.boundaries
+        assert b == sorted(set(b)) and all(1 <= x < motion.n_frames for x in b)
+        assert len(pr.cases) == len(b) and all(set(c) <= {1, 2, 3, 4} and c for c in pr.cases)
+        assert pr.primitives[0][0] == 0 and pr.primitives[-1][1] == motion.n_frames
+        assert [p[0] for p in pr.primitives[1:]] == b
+        assert len(pr.curves[0].speed) == motion.n_frames
+
+
+def test_legs_are_fed_by_both_feet():
+    motion, _ = demo_motion(seconds=10, fps=30, seed=4)
+    result = segment(motion, parts=["LG"])
+    assert [c.point for c in result.parts["LG"].curves] == ["rfoot", "lfoot"]
+
+
+def test_unknown_parameters_and_parts_are_refused():
+    motion, _ = demo_motion(seconds=5, fps=30, seed=1)
+    with pytest.raises(ParameterError, match="unknown parameter"):
+        segment(motion, params={"thr_x": 1})
+    with pytest.raises(ParameterError, match="must be a number"):
+        segment(motion, params={"thr_v": "high"})
+    with pytest.raises(ParameterError, match="unknown body part"):
+        segment(motion, parts=["ARM"])
+    with pytest.raises(ParameterError, match="unknown method"):
+        segment(motion, method="magic")
+
+
+def test_a_part_the_capture_lacks_is_unavailable_with_the_reason():
+    take = generate(seconds=5, fps=30, seed=0)
+    motion = to_motion(take)
+    names = list(motion.names)
+    names[names.index("head")] = "cranium"
+    names[names.index("upperneck")] = "neckbone"
+    motion.names = tuple(names)
+    result = segment(motion)
+    assert not result.parts["HD"].available
+    assert "head" in result.parts["HD"].reason
+    with pytest.raises(ParameterError, match="HD"):
+        segment(motion, parts=["HD"], strict_parts=True)
