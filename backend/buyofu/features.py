@@ -204,3 +204,38 @@ def prepare_part(motion: Motion, part_map: PartMap, part: str) -> list[Feed]:
             )
         )
     return feeds
+
+
+def analysis_times(n_frames: int, fps: float, analysis_fps: float) -> np.ndarray:
+    """Positions (in native frames, float) of the analysis-rate samples of a take."""
+    n_out = int(np.floor((n_frames - 1) * analysis_fps / fps)) + 1
+    return np.arange(n_out) * (fps / analysis_fps)
+
+
+def resample_feed(feed: Feed, fps: float, analysis_fps: float) -> Feed:
+    """The feed at ``analysis_fps``: decimated when ``fps`` is a whole multiple of it
+    (exactly what resampling the capture to that rate gives), otherwise linearly
+    interpolated. Speed is recomputed at the new rate.
+    """
+    if analysis_fps <= 0 or abs(analysis_fps - fps) < 1e-9:
+        return feed
+    n = feed.positions.shape[0]
+    ratio = fps / analysis_fps
+    if abs(ratio - round(ratio)) < 1e-9 and round(ratio) >= 1:
+        step = int(round(ratio))
+        pos = feed.positions[::step]
+        rot = None if feed.rotation is None else feed.rotation[::step]
+    else:
+        t = analysis_times(n, fps, analysis_fps)
+        frames = np.arange(n)
+        pos = np.stack([np.interp(t, frames, feed.positions[:, k]) for k in range(3)], axis=1)
+        rot = None if feed.rotation is None else np.interp(t, frames, feed.rotation)
+    return Feed(
+        role=feed.role,
+        point=feed.point,
+        positions=pos,
+        speed=speed_of(pos, analysis_fps),
+        rotation=rot,
+        missing_share=feed.missing_share,
+        notes=feed.notes,
+    )

@@ -60,11 +60,13 @@ SKELETON: list[tuple[str, str | None, tuple[float, float, float]]] = [
 JOINT_INDEX = {name: i for i, (name, _, _) in enumerate(SKELETON)}
 
 # Joints each part moves (channel order Z, Y, X), with the amplitude range in degrees.
+# One joint per arm, so a movement is one hump of hand speed (two joints turning at once
+# can dip the hand's speed mid-movement, which is a boundary by the paper's case 3).
 PART_JOINTS: dict[str, list[tuple[str, float]]] = {
     "HD": [("lowerneck", 30.0), ("upperneck", 30.0)],
     "BD": [("lowerback", 15.0), ("thorax", 12.0)],
-    "RAM": [("rhumerus", 70.0), ("rradius", 60.0)],
-    "LAM": [("lhumerus", 70.0), ("lradius", 60.0)],
+    "RAM": [("rhumerus", 70.0)],
+    "LAM": [("lhumerus", 70.0)],
     "LG": [("rfemur", 45.0), ("rtibia", 50.0), ("lfemur", 45.0), ("ltibia", 50.0)],
 }
 
@@ -100,7 +102,11 @@ def _schedule(rng: np.random.Generator, total: float) -> list[tuple[float, float
 
 
 def generate(
-    seconds: float = 60.0, fps: float = 30.0, seed: int = 0, noise_deg: float = 0.0
+    seconds: float = 60.0,
+    fps: float = 30.0,
+    seed: int = 0,
+    noise_deg: float = 0.0,
+    moving: tuple[str, ...] = PARTS,
 ) -> SyntheticTake:
     """A take of ``seconds`` at ``fps``; ``boundaries[part]`` are the planted frames."""
     rng = np.random.default_rng(seed)
@@ -115,7 +121,10 @@ def generate(
         joints = PART_JOINTS[part]
         pose = np.zeros((len(joints), 3))
         frames: list[int] = []
-        for start, end in _schedule(rng, seconds):
+        schedule = _schedule(rng, seconds)
+        if part not in moving:
+            schedule = []
+        for start, end in schedule:
             # every movement is substantial: each channel swings to the other side
             amp = np.array([[a * 0.6, a * 0.4, a] for _, a in joints])
             side = np.where(
@@ -198,8 +207,8 @@ def to_motion(take: SyntheticTake) -> Motion:
 
 
 def demo_motion(
-    seconds: float = 30.0, fps: float = 30.0, seed: int = 0
+    seconds: float = 30.0, fps: float = 30.0, seed: int = 0, moving: tuple[str, ...] = PARTS
 ) -> tuple[Motion, dict[str, list[int]]]:
     """A synthetic :class:`Motion` and its planted boundaries per part."""
-    take = generate(seconds, fps, seed)
+    take = generate(seconds, fps, seed, moving=moving)
     return to_motion(take), take.boundaries

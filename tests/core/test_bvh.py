@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import needs_shared
 
 from buyofu.errors import MotionFormatError
 from buyofu.readers.bvh import parse_bvh, read_bvh
+from conftest import needs_shared
 
 SIMPLE = """HIERARCHY
 ROOT Hips

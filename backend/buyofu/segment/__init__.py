@@ -13,9 +13,9 @@ from typing import Any
 
 from buyofu.body import PartMap, auto_part_map, resolve_parts
 from buyofu.errors import ParameterError
-from buyofu.features import PartUnavailable, prepare_part
+from buyofu.features import PartUnavailable, prepare_part, resample_feed
 from buyofu.motion import Motion
-from buyofu.segment.base import Method
+from buyofu.segment.base import Method, PartOutput
 from buyofu.segment.result import PartResult, SegmentationResult, check_boundaries, primitives_from
 from buyofu.segment.yukawa2004 import Yukawa2004
 
@@ -74,26 +74,32 @@ def segment(
         if motion.n_frames < 2:
             out[part] = PartResult(part, False, reason="fewer than 2 frames")
             continue
-        res = m.run_part(part, feeds, fps, p)
-        check_boundaries(res.boundaries, motion.n_frames)
+        # Methods run at their analysis rate (the paper's 30 fps by default) and give
+        # boundaries in analysis frames; they are mapped back to the file's frames.
+        afps = float(getattr(p, "analysis_fps", 0.0)) or fps
+        feeds = [resample_feed(f, fps, afps) for f in feeds]
+        res = m.run_part(part, feeds, afps, p)
+        boundaries, cases, sources, at = _to_native(res, fps, afps, motion.n_frames)
+        check_boundaries(boundaries, motion.n_frames)
         values = []
-        for b, src in zip(res.boundaries, res.sources, strict=True):
+        for b, k, src in zip(boundaries, at, sources, strict=True):
             feed_vals = {}
             for c in res.curves:
                 feed_vals[c.point] = {
-                    "speed": float(c.speed[b]),
-                    "speed_step": float(c.speed_step[b]),
-                    "rotation": None if c.rotation is None else float(c.rotation[b]),
+                    "speed": float(c.speed[k]),
+                    "speed_step": float(c.speed_step[k]),
+                    "rotation": None if c.rotation is None else float(c.rotation[k]),
                 }
             values.append({"time_s": b / fps, "sources": src, "feeds": feed_vals})
         notes = sorted({n for f in feeds for n in f.notes})
         out[part] = PartResult(
             part,
             True,
-            boundaries=res.boundaries,
-            cases=res.cases,
+            boundaries=boundaries,
+            cases=cases,
             values=values,
-            primitives=primitives_from(res.boundaries, motion.n_frames),
+            primitives=primitives_from(boundaries, motion.n_frames),
+            curves_fps=afps,
             thresholds=res.thresholds,
             notes=notes,
             curves=res.curves,
@@ -108,6 +114,28 @@ def segment(
         part_map=pm.to_dict(),
         ingest=motion.report.to_dict() if motion.report else {},
     )
+
+
+def _to_native(
+    res: PartOutput, fps: float, afps: float, n_frames: int
+) -> tuple[list[int], list[list[int]], list[dict[str, list[int]]], list[int]]:
+    """Analysis-rate boundaries → the file's frames, keeping the convention."""
+    out_b: list[int] = []
+    out_c: list[list[int]] = []
+    out_s: list[dict[str, list[int]]] = []
+    out_at: list[int] = []
+    for b, c, s in zip(res.boundaries, res.cases, res.sources, strict=True):
+        f = min(max(int(round(b * fps / afps)), 1), n_frames - 1)
+        if out_b and f <= out_b[-1]:
+            out_c[-1] = sorted(set(out_c[-1]) | set(c))
+            for k, v in s.items():
+                out_s[-1][k] = sorted(set(out_s[-1].get(k, [])) | set(v))
+            continue
+        out_b.append(f)
+        out_c.append(list(c))
+        out_s.append(dict(s))
+        out_at.append(b)
+    return out_b, out_c, out_s, out_at
 
 
 __all__ = ["DEFAULT_METHOD", "METHODS", "get_method", "register", "segment"]

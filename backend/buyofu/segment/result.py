@@ -72,6 +72,7 @@ class PartResult:
     thresholds: dict[str, float] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
     curves: list[FeedCurves] = field(default_factory=list)
+    curves_fps: float = 0.0  # the analysis rate the curves are sampled at
 
     def to_dict(self, curves: bool = False) -> dict[str, Any]:
         if not self.available:
@@ -87,6 +88,7 @@ class PartResult:
             "notes": self.notes,
         }
         if curves:
+            out["curves_fps"] = self.curves_fps
             out["curves"] = [c.to_dict() for c in self.curves]
         return out
 

@@ -36,6 +36,7 @@ class Yukawa2004Params(Params):
     thr_d_s: float = 10 / 30
     step_block_s: float = 4 / 30
     speed_range: str = "step"
+    analysis_fps: float = 30.0
 
     DOC: ClassVar[dict[str, str]] = {
         "thr_v": "speed-jump threshold, a share of (max - min) of the step speed (paper: 2 %)",
@@ -43,6 +44,7 @@ class Yukawa2004Params(Params):
         "thr_d_s": "merge distance in seconds (paper: 5/10/15 frames at 30 fps; default 10)",
         "step_block_s": "Haar step block length in seconds (2**level frames; 4 frames at 30 fps)",
         "speed_range": "'step' or 'raw': which speed curve's range thr_v is a share of",
+        "analysis_fps": "rate the procedures run at (the paper's 30 fps); 0 runs at the file's rate",
     }
 
     def validate(self) -> None:
@@ -54,6 +56,8 @@ class Yukawa2004Params(Params):
             raise ParameterError(f"thr_d_s must be between 0 and 10 seconds, got {self.thr_d_s}")
         if not 0 < self.step_block_s <= 5:
             raise ParameterError(f"step_block_s must be in (0, 5] seconds, got {self.step_block_s}")
+        if not (self.analysis_fps == 0 or 5 <= self.analysis_fps <= 1000):
+            raise ParameterError(f"analysis_fps must be 0 or in [5, 1000], got {self.analysis_fps}")
         if self.speed_range not in ("step", "raw"):
             raise ParameterError(f"speed_range must be 'step' or 'raw', got {self.speed_range!r}")
 
