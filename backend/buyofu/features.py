@@ -122,11 +122,23 @@ def _relative_feature(q_ref_frame: np.ndarray, q_point: np.ndarray) -> np.ndarra
     return w if w[0] >= 0 else -w
 
 
-def prepare_part(motion: Motion, part_map: PartMap, part: str) -> list[Feed]:
+BODY_FRAMES = ("waist", "waist_heading", "waist_origin", "world")
+
+
+def prepare_part(
+    motion: Motion, part_map: PartMap, part: str, body_frame: str = "waist"
+) -> list[Feed]:
     """The feeds of one part: one per representative role the capture has.
 
+    ``body_frame`` says how head, torso and arm points are taken relative to the waist:
+    ``"waist"`` (default, the paper's reading): waist origin and full waist orientation,
+    so the point depends neither on where the body is, how high, nor which way it faces;
+    ``"waist_heading"``: origin, turned by the waist's heading (rotation about the
+    vertical) only; ``"waist_origin"``: origin only; ``"world"``: no transform. Legs always use the heading (the paper's "facing front").
     Raises :class:`PartUnavailable` when the part's points are missing.
     """
+    if body_frame not in BODY_FRAMES:
+        raise ValueError(f"body_frame must be one of {BODY_FRAMES}")
     roles = PART_ROLES[part]
     present = [r for r in roles if r in part_map.roles]
     if not present:
@@ -175,10 +187,14 @@ def prepare_part(motion: Motion, part_map: PartMap, part: str) -> list[Feed]:
             else:
                 rotation = None
         else:
-            if waist_pos is not None:
+            if waist_pos is not None and body_frame != "world":
                 rel = pos - waist_pos
-                if waist_q is not None:
+                if waist_q is not None and body_frame == "waist":
                     rel = Rotation.from_quat(waist_q).inv().apply(rel)
+                elif waist_q is not None and body_frame == "waist_heading":
+                    head_q = heading_quaternions(waist_q)
+                    turn = Rotation.from_quat(head_q[0]).inv() * Rotation.from_quat(head_q)
+                    rel = turn.inv().apply(rel)
                 prepared = rel
             else:
                 prepared = pos

@@ -23,7 +23,7 @@ from typing import ClassVar
 import numpy as np
 
 from buyofu.errors import ParameterError
-from buyofu.features import Feed
+from buyofu.features import BODY_FRAMES, Feed
 from buyofu.segment.base import Candidate, Params, PartOutput, finish, merge_close
 from buyofu.segment.result import FeedCurves
 from buyofu.wavelet import haar_step, level_for
@@ -37,6 +37,7 @@ class Yukawa2004Params(Params):
     step_block_s: float = 4 / 30
     speed_range: str = "step"
     analysis_fps: float = 30.0
+    body_frame: str = "waist"
 
     DOC: ClassVar[dict[str, str]] = {
         "thr_v": "speed-jump threshold, a share of (max - min) of the step speed (paper: 2 %)",
@@ -44,6 +45,9 @@ class Yukawa2004Params(Params):
         "thr_d_s": "merge distance in seconds (paper: 5/10/15 frames at 30 fps; default 10)",
         "step_block_s": "Haar step block length in seconds (2**level frames; 4 frames at 30 fps)",
         "speed_range": "'step' or 'raw': which speed curve's range thr_v is a share of",
+        "body_frame": "how head, torso and arm points are taken relative to the waist:"
+        " waist_heading (origin + heading), waist (origin + full orientation), waist_origin,"
+        " world",
         "analysis_fps": "rate the procedures run at (the paper's 30 fps); 0 runs at the file's rate",
     }
 
@@ -58,6 +62,10 @@ class Yukawa2004Params(Params):
             raise ParameterError(f"step_block_s must be in (0, 5] seconds, got {self.step_block_s}")
         if not (self.analysis_fps == 0 or 5 <= self.analysis_fps <= 1000):
             raise ParameterError(f"analysis_fps must be 0 or in [5, 1000], got {self.analysis_fps}")
+        if self.body_frame not in BODY_FRAMES:
+            raise ParameterError(
+                f"body_frame must be one of {', '.join(BODY_FRAMES)}, got {self.body_frame!r}"
+            )
         if self.speed_range not in ("step", "raw"):
             raise ParameterError(f"speed_range must be 'step' or 'raw', got {self.speed_range!r}")
 

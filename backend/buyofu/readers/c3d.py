@@ -1,0 +1,534 @@
+"""C3D reader (markers → body points), built on ezc3d.
+
+- Reading is ezc3d's. Before handing a file to it, the 512-byte header and the
+  parameter-section size are sanity-checked (ezc3d loops forever on some files cut inside
+  the parameter section, and silently returns fewer frames for files cut inside the
+  data); afterwards the frame count is checked against the header.
+- ``POINT:UNITS`` (mm, cm, m) gives the scale to metres (absent: mm, said in the
+  report); ``POINT:RATE`` the fps (the header rate when absent).
+- A sample whose residual is negative (ezc3d's ``meta_points['residuals']``) is missing
+  and becomes NaN, as does any non-finite coordinate.
+- Markers become points through a marker map (:mod:`buyofu.readers.marker_maps`): the
+  given one, else the first shipped default map that fits, else every marker is its own
+  point named by its label.
+- A point's position is the centroid of its markers. In a frame where some of them are
+  missing, it is the centroid of the ones present plus the offset from that subset's
+  centroid to the full centroid, taken at the nearest frame (in time) where all of them
+  were present (so the point does not jump when a marker drops out; with no full frame
+  anywhere, the plain centroid of those present). A frame where all are missing is NaN.
+- A point with three or more markers also gets an orientation from its first three
+  (``m0, m1, m2``): ``x = m1 - m0``, ``z = x × (m2 - m0)``, ``y = z × x`` (normalised),
+  computed in the file's frame and then rotated. NaN where any of the three is missing
+  or they are (nearly) collinear (angle at ``m0`` under 1°, or coincident).
+- Up axis: ``POINT:Y_SCREEN`` (``+Z`` means Z up, ``+Y`` Y up), else Z up assumed;
+  ``up_axis=`` overrides. Data are rotated into Y up with :mod:`buyofu.kinematics`.
+"""
+
+from __future__ import annotations
+
+import struct
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from buyofu.errors import MotionFormatError
+from buyofu.kinematics import matrices_to_quaternions, quaternions_to_y_up, to_y_up
+from buyofu.motion import IngestReport, Motion
+from buyofu.readers.marker_maps import (
+    MarkerMap,
+    ResolvedMap,
+    load_marker_map,
+    match_default_map,
+    resolve_map,
+    role_parents,
+)
+from buyofu.readers.units import scale_for
+
+# Markers closer than this (file units scaled to metres: 0.1 mm) count as coincident.
+_COINCIDENT_M = 1e-4
+# Sine of the smallest angle at m0 for which three markers define a frame.
+_MIN_SINE = np.sin(np.radians(1.0))
+_PROCESSORS = {84: "Intel", 85: "DEC", 86: "MIPS"}
+
+
+@dataclass
+class C3dMarkers:
+    """Raw marker data of a C3D file, before any map, in the file's own units and axes."""
+
+    labels: tuple[str, ...]
+    positions: np.ndarray  # (n_frames, n_markers, 3) float64, file units, NaN = missing
+    fps: float
+    units: str  # POINT:UNITS as written ("" when absent)
+    first_frame: int  # 0-based (ezc3d's header first_frame); the header stores it + 1
+    x_screen: str | None = None
+    y_screen: str | None = None
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def n_frames(self) -> int:
+        return int(self.positions.shape[0])
+
+
+def _check_header(data: bytes, file: str) -> dict[str, Any]:
+    """Sanity-check the header and the parameter-section size before ezc3d reads.
+
+    Returns the header fields used later (frame count when the header knows it).
+    """
+    size = len(data)
+    if size == 0:
+        raise MotionFormatError(file, "", "empty file; expected a C3D file")
+    if size < 512:
+        raise MotionFormatError(
+            file, f"byte {size}", f"file is {size} bytes; a C3D file has a 512-byte header"
+        )
+    if data[1] != 0x50:
+        raise MotionFormatError(
+            file, "byte 2", "not a C3D file (the header's key byte is not 0x50)"
+        )
+    param_block = data[0]
+    if param_block < 2:
+        raise MotionFormatError(
+            file, "byte 1", f"not a C3D file (parameter section at block {param_block})"
+        )
+    p0 = (param_block - 1) * 512
+    if size < p0 + 4:
+        raise MotionFormatError(
+            file, f"byte {size}", "file is truncated before its parameter section"
+        )
+    n_param_blocks = data[p0 + 2]
+    processor = data[p0 + 3]
+    if processor not in _PROCESSORS:
+        raise MotionFormatError(
+            file,
+            f"byte {p0 + 4}",
+            f"not a C3D file (unknown processor type {processor}; expected 84, 85 or 86)",
+        )
+    if n_param_blocks == 0:
+        raise MotionFormatError(file, f"byte {p0 + 3}", "C3D parameter section has no blocks")
+    if size < p0 + 512 * n_param_blocks:
+        raise MotionFormatError(
+            file,
+            f"byte {size}",
+            f"file is truncated inside its parameter section ({n_param_blocks} blocks of 512"
+            f" bytes from byte {p0}; the file has {size} bytes)",
+        )
+    endian = ">" if processor == 86 else "<"
+    _check_parameters(data, p0, endian, file)
+    n_points, n_analog, first, last = struct.unpack(endian + "4H", data[2:10])
+    data_start = struct.unpack(endian + "H", data[16:18])[0]
+    scale_bytes = data[12:16]
+    # Sign of the scale factor: negative means float data. IEEE (Intel little-endian,
+    # MIPS big-endian) or VAX (DEC: sign in the high bit of the second byte).
+    sign_byte = {84: scale_bytes[3], 85: scale_bytes[1], 86: scale_bytes[0]}[processor]
+    is_float = bool(sign_byte & 0x80)
+    n_frames = last - first + 1 if last >= first else 0
+    # The 16-bit last-frame word overflows on long takes; their frame count lives in
+    # parameters, which ezc3d reads, so only shorter takes are checked against it.
+    known = last < 65535
+    if known and data_start >= 2 and n_frames > 0:
+        word = 4 if is_float else 2
+        frame_bytes = (4 * n_points + n_analog) * word
+        expected = (data_start - 1) * 512 + n_frames * frame_bytes
+        if size < expected:
+            have = max(0, (size - (data_start - 1) * 512) // frame_bytes) if frame_bytes else 0
+            raise MotionFormatError(
+                file,
+                f"byte {size}",
+                f"file is truncated: the header declares {n_frames} frames ({expected} bytes)"
+                f" but the file has {size} bytes (about {have} whole frames)",
+            )
+    return {"n_frames": n_frames if known else None, "first_frame_number": first}
+
+
+def _check_parameters(data: bytes, p0: int, endian: str, file: str) -> None:
+    """Walk the parameter records and check that each one is within the file.
+
+    Only the structure is checked (name, type, dimensions, sizes, link to the next
+    record), not the values: ezc3d reads them, but crashes on some malformed records
+    (a dimension count past the C3D maximum of 7, for one).
+    """
+    size = len(data)
+    i = p0 + 4
+    for _ in range(100_000):
+        if i + 2 > size:
+            raise MotionFormatError(file, f"byte {i + 1}", "C3D parameter section is truncated")
+        n_chars = abs(struct.unpack("b", data[i : i + 1])[0])
+        group_id = struct.unpack("b", data[i + 1 : i + 2])[0]
+        if n_chars == 0 or group_id == 0:
+            return
+        where = f"byte {i + 1}"
+        link = i + 2 + n_chars
+        if link + 2 > size:
+            raise MotionFormatError(file, where, "C3D parameter record runs past the end of file")
+        name = data[i + 2 : link].decode("latin-1")
+        offset = struct.unpack(endian + "h", data[link : link + 2])[0]
+        j = link + 2
+        if group_id > 0:  # a parameter: type, dimensions, data
+            if j + 2 > size:
+                raise MotionFormatError(file, where, f"C3D parameter {name!r} is truncated")
+            ptype = struct.unpack("b", data[j : j + 1])[0]
+            n_dims = data[j + 1]
+            if ptype not in (-1, 1, 2, 4):
+                raise MotionFormatError(
+                    file, where, f"C3D parameter {name!r} has an invalid type {ptype}"
+                )
+            if n_dims > 7:
+                raise MotionFormatError(
+                    file, where, f"C3D parameter {name!r} has {n_dims} dimensions (at most 7)"
+                )
+            dims = data[j + 2 : j + 2 + n_dims]
+            count = int(np.prod(list(dims))) if n_dims else 1
+            j = j + 2 + n_dims + abs(ptype) * count
+        # the description
+        if j + 1 > size or j + 1 + data[j] > size:
+            raise MotionFormatError(file, where, f"C3D parameter record {name!r} is truncated")
+        end = j + 1 + data[j]
+        if offset == 0:
+            return
+        nxt = link + offset
+        if offset < 0 or nxt < end:
+            raise MotionFormatError(
+                file, where, f"C3D parameter record {name!r} overlaps the next one"
+            )
+        i = nxt
+    raise MotionFormatError(file, f"byte {p0 + 1}", "C3D parameter section does not end")
+
+
+def _param_value(params: Mapping[str, Any], group: str, name: str) -> Any:
+    try:
+        return params[group][name]["value"]
+    except (KeyError, TypeError):
+        return None
+
+
+def _param_str(params: Mapping[str, Any], group: str, name: str) -> str | None:
+    value = _param_value(params, group, name)
+    if isinstance(value, list | tuple) and value:
+        return str(value[0]).strip()
+    if isinstance(value, str):
+        return value.strip()
+    return None
+
+
+def _labels(params: Mapping[str, Any], n_markers: int, warns: list[str]) -> list[str]:
+    labels: list[str] = []
+    for key in ["LABELS"] + [f"LABELS{i}" for i in range(2, 100)]:
+        value = _param_value(params, "POINT", key)
+        if value is None:
+            if key != "LABELS":
+                break
+            continue
+        labels.extend(str(v).strip() for v in value)
+    labels = labels[:n_markers]
+    if len(labels) < n_markers:
+        warns.append(f"POINT:LABELS names {len(labels)} of {n_markers} markers; others numbered")
+        labels.extend("" for _ in range(n_markers - len(labels)))
+    out: list[str] = []
+    seen: dict[str, int] = {}
+    for i, lab in enumerate(labels):
+        base = lab or f"marker{i + 1}"
+        if base in seen:
+            seen[base] += 1
+            new = f"{base}#{seen[base]}"
+            warns.append(f"marker {i + 1}: label {base!r} repeats; named {new!r}")
+            base = new
+        else:
+            seen[base] = 1
+        out.append(base)
+    return out
+
+
+def read_c3d_markers(path: str | Path, *, name: str | None = None) -> C3dMarkers:
+    """Every marker of a C3D file, in the file's units and axes, before any map."""
+    file = name or Path(path).name
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise MotionFormatError(file, "", f"cannot read file ({exc.strerror})") from None
+    header = _check_header(raw, file)
+    import ezc3d
+
+    warns: list[str] = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            c = ezc3d.c3d(str(path))
+            points = np.asarray(c["data"]["points"], dtype=np.float64)
+            residuals = np.asarray(c["data"]["meta_points"]["residuals"], dtype=np.float64)
+            params = c["parameters"]
+            hdr = c["header"]["points"]
+        except Exception as exc:  # ezc3d raises OSError/RuntimeError/ValueError...
+            msg = str(exc).replace("\n", " ").strip() or type(exc).__name__
+            msg = msg.removesuffix(": iostream error")
+            raise MotionFormatError(file, "", f"not a readable C3D file ({msg[:160]})") from None
+    warns.extend(f"ezc3d: {w.message}" for w in caught)
+    if points.ndim != 3 or points.shape[0] < 3:
+        raise MotionFormatError(file, "POINT", f"unexpected point data shape {points.shape}")
+    n_markers, n_frames = points.shape[1], points.shape[2]
+    if n_markers == 0:
+        raise MotionFormatError(file, "POINT:USED", "the file has no 3D markers")
+    if n_frames == 0:
+        raise MotionFormatError(file, "header", "the file has zero frames")
+    if header["n_frames"] is not None and n_frames < header["n_frames"]:
+        raise MotionFormatError(
+            file,
+            "data",
+            f"file is truncated: the header declares {header['n_frames']} frames,"
+            f" the data hold {n_frames}",
+        )
+    labels = _labels(params, n_markers, warns)
+    pos = np.ascontiguousarray(points[:3].transpose(2, 1, 0))  # (F, M, 3)
+    if residuals.shape == (1, n_markers, n_frames):
+        pos[residuals[0].T < 0] = np.nan
+    pos[~np.all(np.isfinite(pos), axis=2)] = np.nan
+    rate = _param_value(params, "POINT", "RATE")
+    fps = float(np.ravel(rate)[0]) if rate is not None and np.size(rate) else 0.0
+    if not (np.isfinite(fps) and fps > 0):
+        fps = float(hdr.get("frame_rate", 0.0))
+        if not (np.isfinite(fps) and fps > 0):
+            raise MotionFormatError(file, "POINT:RATE", "no valid frame rate in the file")
+        warns.append(f"POINT:RATE absent or invalid; used the header rate {fps:g}")
+    return C3dMarkers(
+        labels=tuple(labels),
+        positions=pos,
+        fps=fps,
+        units=_param_str(params, "POINT", "UNITS") or "",
+        first_frame=int(hdr.get("first_frame", 0)),
+        x_screen=_param_str(params, "POINT", "X_SCREEN"),
+        y_screen=_param_str(params, "POINT", "Y_SCREEN"),
+        warnings=warns,
+    )
+
+
+def _up_axis(raw: C3dMarkers, up_axis: str | None, file: str) -> tuple[str, str, list[str]]:
+    notes: list[str] = []
+    if up_axis is not None:
+        key = up_axis.strip().upper().lstrip("+")
+        if key not in ("Y", "Z"):
+            raise MotionFormatError(file, "up_axis", f"up axis must be Y or Z, got {up_axis!r}")
+        return key, "override", notes
+    ys = (raw.y_screen or "").upper().replace(" ", "")
+    if ys in ("+Z", "Z"):
+        return "Z", "parameter", notes
+    if ys in ("+Y", "Y"):
+        return "Y", "parameter", notes
+    if ys:
+        notes.append(
+            f"POINT:Y_SCREEN is {raw.y_screen!r}; only +Y and +Z are supported, so Z up is"
+            " assumed (give up_axis= to override)"
+        )
+    else:
+        notes.append("no POINT:Y_SCREEN; Z up assumed (the C3D convention)")
+    return "Z", "assumed", notes
+
+
+def _centroids(pos: np.ndarray, cols: list[int]) -> tuple[np.ndarray, float]:
+    """``(F, 3)`` centroid of markers ``cols`` with gap offsets; and the partial share."""
+    sub = pos[:, cols, :]  # (F, k, 3)
+    present = np.all(np.isfinite(sub), axis=2)  # (F, k)
+    full = np.all(present, axis=1)
+    out = np.full((pos.shape[0], 3), np.nan)
+    if full.any():
+        out[full] = sub[full].mean(axis=1)
+    partial = present.any(axis=1) & ~full
+    if not partial.any():
+        return out, 0.0
+    full_idx = np.flatnonzero(full)
+    patterns, inverse = np.unique(present[partial], axis=0, return_inverse=True)
+    partial_idx = np.flatnonzero(partial)
+    for p, mask in enumerate(patterns):
+        frames = partial_idx[np.ravel(inverse) == p]
+        subset_mean = sub[frames][:, mask, :].mean(axis=1)
+        if full_idx.size:
+            # Nearest fully-observed frame to each gap frame.
+            j = np.searchsorted(full_idx, frames).clip(1, full_idx.size) - 1
+            k = np.minimum(j + 1, full_idx.size - 1)
+            nearest = np.where(
+                np.abs(full_idx[k] - frames) < np.abs(full_idx[j] - frames),
+                full_idx[k],
+                full_idx[j],
+            )
+            offset = out[nearest] - sub[nearest][:, mask, :].mean(axis=1)
+            out[frames] = subset_mean + offset
+        else:
+            out[frames] = subset_mean
+    return out, float(partial.mean())
+
+
+def _orientations(pos: np.ndarray, cols: list[int], scale: float) -> np.ndarray:
+    """``(F, 4)`` quaternions from the first three markers in ``cols`` (file frame)."""
+    m0, m1, m2 = (pos[:, c, :] for c in cols[:3])
+    x = m1 - m0
+    v = m2 - m0
+    z = np.cross(x, v)
+    nx = np.linalg.norm(x, axis=1)
+    nv = np.linalg.norm(v, axis=1)
+    nz = np.linalg.norm(z, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ok = (
+            np.isfinite(nz)
+            & (nx * scale > _COINCIDENT_M)
+            & (nv * scale > _COINCIDENT_M)
+            & (nz > _MIN_SINE * nx * nv)
+        )
+    out = np.full((pos.shape[0], 4), np.nan)
+    if ok.any():
+        xa = x[ok] / nx[ok, None]
+        za = z[ok] / nz[ok, None]
+        ya = np.cross(za, xa)
+        mats = np.stack([xa, ya, za], axis=2)  # columns are the frame's axes
+        out[ok] = matrices_to_quaternions(mats)
+    return out
+
+
+def _resolve(
+    raw: C3dMarkers, markers: str | Path | Mapping[str, Any] | MarkerMap | None, file: str
+) -> tuple[ResolvedMap | None, str]:
+    if markers is None:
+        return match_default_map(raw.labels, file=file), "default"
+    m = markers if isinstance(markers, MarkerMap) else load_marker_map(markers)
+    return resolve_map(m, raw.labels, file=file, strict=True), "given"
+
+
+def read_c3d(
+    path: str | Path,
+    *,
+    markers: str | Path | Mapping[str, Any] | MarkerMap | None = None,
+    units: str | None = None,
+    up_axis: str | None = None,
+    name: str | None = None,
+) -> Motion:
+    """Read a C3D file into a :class:`Motion` (metres, Y up).
+
+    ``markers``: a marker map (JSON path, parsed dict, :class:`MarkerMap`, or the name
+    of a shipped map such as ``"plug_in_gait"``); None tries the shipped maps.
+    ``units`` overrides ``POINT:UNITS``; ``up_axis`` (``"Y"``/``"Z"``) overrides
+    ``POINT:Y_SCREEN``.
+    """
+    file = name or Path(path).name
+    raw = read_c3d_markers(path, name=file)
+    assumptions: list[str] = []
+    report_warnings = list(raw.warnings)
+    if units is not None:
+        src_units = units
+        scale = scale_for(units, file, "units")
+        if raw.units and scale_for(raw.units, file, "POINT:UNITS") != scale:
+            assumptions.append(f"units {units!r} given; the file's POINT:UNITS says {raw.units!r}")
+    elif raw.units:
+        src_units = raw.units
+        scale = scale_for(raw.units, file, "POINT:UNITS")
+    else:
+        src_units = "mm"
+        scale = 0.001
+        assumptions.append("no POINT:UNITS; millimetres assumed (the C3D convention)")
+    up, up_source, notes = _up_axis(raw, up_axis, file)
+    assumptions.extend(notes)
+
+    resolved, map_kind = _resolve(raw, markers, file)
+    pos = raw.positions
+    n_frames = raw.n_frames
+    marker_missing = np.isnan(pos[..., 0]).mean(axis=0)
+    partial_share: dict[str, float] = {}
+    if resolved is None:
+        names = list(raw.labels)
+        point_cols = [[i] for i in range(len(names))]
+        map_info: dict[str, Any] = {"name": None, "source": "none"}
+        report_warnings.append(
+            "no body-part marker map matched the labels; every marker is its own point"
+            " (give a marker map to get body points)"
+        )
+    else:
+        names = list(resolved.indices)
+        point_cols = [resolved.indices[n] for n in names]
+        map_info = {**resolved.map.to_dict(), "source": map_kind}
+        report_warnings.extend(resolved.warnings)
+        if map_kind == "default":
+            assumptions.append(
+                f"marker map {resolved.map.name!r} chosen from the shipped maps"
+                f" ({resolved.label_share:.0%} of its labels present)"
+            )
+        if resolved.dropped:
+            report_warnings.append(
+                "points without any of their markers in the file: " + ", ".join(resolved.dropped)
+            )
+        if resolved.absent:
+            map_info["absent_labels"] = resolved.absent
+
+    n_points = len(names)
+    positions = np.empty((n_frames, n_points, 3))
+    orientations = np.full((n_frames, n_points, 4), np.nan)
+    with_orientation: list[str] = []
+    for p, cols in enumerate(point_cols):
+        if len(cols) == 1:
+            positions[:, p] = pos[:, cols[0]]
+        else:
+            positions[:, p], share = _centroids(pos, cols)
+            if share:
+                partial_share[names[p]] = share
+        if len(cols) >= 3:
+            orientations[:, p] = _orientations(pos, cols, scale)
+            if np.isfinite(orientations[:, p, 3]).any():
+                with_orientation.append(names[p])
+    positions = to_y_up(positions * scale, up)
+    orientations = quaternions_to_y_up(orientations, up)
+
+    missing = np.isnan(positions[..., 0]).mean(axis=0) if n_frames else np.zeros(n_points)
+    point_sources = {
+        n: [raw.labels[c] for c in cols] for n, cols in zip(names, point_cols, strict=True)
+    }
+    if partial_share:
+        assumptions.append(
+            "frames where some markers of a point are missing use the others, offset as at"
+            " the nearest frame with all of them"
+        )
+    report = IngestReport(
+        format="c3d",
+        file=file,
+        fps=raw.fps,
+        n_frames=n_frames,
+        n_points=n_points,
+        source_units=src_units,
+        scale_to_metres=scale,
+        up_axis=up,
+        up_axis_source=up_source,
+        point_sources=point_sources,
+        missing_share={n: float(s) for n, s in zip(names, missing, strict=True)},
+        assumptions=assumptions,
+        warnings=report_warnings,
+        extra={
+            "first_frame": raw.first_frame,
+            "first_frame_number": raw.first_frame + 1,
+            "labels": list(raw.labels),
+            "n_markers": len(raw.labels),
+            "marker_missing_share": {
+                lab: float(s) for lab, s in zip(raw.labels, marker_missing, strict=True)
+            },
+            "partial_share": partial_share,
+            "marker_map": map_info,
+            "points_with_orientation": with_orientation,
+            "point_units_param": raw.units or None,
+            "x_screen": raw.x_screen,
+            "y_screen": raw.y_screen,
+        },
+    )
+    return Motion(
+        positions=positions.astype(np.float32),
+        orientations=orientations.astype(np.float32),
+        fps=raw.fps,
+        names=tuple(names),
+        parents=role_parents(names),
+        metadata={
+            "format": "c3d",
+            "first_frame": raw.first_frame,
+            "labels": list(raw.labels),
+            "marker_map": map_info.get("name"),
+        },
+        report=report,
+    )
+
+
+__all__ = ["C3dMarkers", "read_c3d", "read_c3d_markers"]
