@@ -229,9 +229,16 @@ def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> np.ndarray:
     body = data[h.motion_offset :]
     if n_channels == 0:
         raise MotionFormatError(file, "HIERARCHY", "no joint has CHANNELS")
+    # Memory stays bounded by the file's real size, whatever 'Frames:' declares: a frame
+    # needs at least two bytes per channel ("0 "), so no more rows can be in the file.
+    possible_rows = len(body) // (2 * n_channels) + 1
     try:
         values = np.loadtxt(
-            io.BytesIO(body), dtype=np.float64, ndmin=2, max_rows=h.n_frames, comments=None
+            io.BytesIO(body),
+            dtype=np.float64,
+            ndmin=2,
+            max_rows=min(h.n_frames, possible_rows),
+            comments=None,
         )
     except ValueError as exc:
         raise _locate_motion_error(body, h, n_channels, file, str(exc)) from None
