@@ -169,14 +169,14 @@ def auto_part_map(motion: Motion) -> PartMap:
 
 def _membership(motion: Motion, roles: dict[str, str]) -> dict[str, str]:
     anchor_part: dict[int, str] = {}
-    for part, anchor_roles in PART_ANCHORS.items():
+    for code, anchor_roles in PART_ANCHORS.items():
         for role in anchor_roles:
             if role in roles:
-                anchor_part.setdefault(motion.index(roles[role]), part)
+                anchor_part.setdefault(motion.index(roles[role]), code)
     out: dict[str, str] = {}
     for i, name in enumerate(motion.names):
         j = i
-        part = None
+        part: str | None = None
         seen = 0
         while j >= 0 and seen <= len(motion.names):
             if j in anchor_part:

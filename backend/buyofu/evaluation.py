@@ -213,7 +213,7 @@ def table1(
 
     from buyofu.segment import get_method
 
-    has_thr_d = "thr_d_s" in {f.name for f in fields(get_method(method).params_type)}
+    has_thr_d = "thr_d_s" in {f.name for f in fields(get_method(method).params_type)}  # type: ignore[arg-type]
     for n in thr_ds:
         p = dict(params or {})
         if has_thr_d:  # the paper's protocol: thr_d = n, scored at tolerance n
@@ -306,7 +306,7 @@ def _plot_recording(rec: Recording, motion: Any, results: dict[str, Any], out: P
     for ax in axes:
         for b in manual:
             ax.axvline(b, color="k", lw=1.6, alpha=0.6)
-        for k, (name, res) in enumerate(results.items()):
+        for k, res in enumerate(results.values()):
             for b in np.asarray(res.parts[part].boundaries) / motion.fps:
                 ax.axvline(b, color=colours[k % 3], lw=0.9, ls="--", alpha=0.9)
     handles = [plt.Line2D([], [], color="k", lw=1.6, label="manual")]

@@ -10,10 +10,13 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from buyofu.errors import MotionFormatError
 from buyofu.motion import Motion
+
+if TYPE_CHECKING:
+    from buyofu.readers.marker_maps import MarkerMap
 
 FORMATS = {
     ".bvh": "bvh",
@@ -41,7 +44,7 @@ def read_motion(
     path: str | Path,
     *,
     asf: str | Path | None = None,
-    markers: str | Path | dict[str, Any] | None = None,
+    markers: str | Path | dict[str, Any] | MarkerMap | None = None,
     units: str | None = None,
     up_axis: str | None = None,
     name: str | None = None,

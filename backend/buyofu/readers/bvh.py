@@ -355,11 +355,11 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
                 order = j.rotation_order
                 local[:, k] = euler_matrices(v[:, rot_cols[k]], order)
             if trans is not None:
-                for axis, c in enumerate(pos_cols[k]):
-                    if c is not None:
+                for axis, pcol in enumerate(pos_cols[k]):
+                    if pcol is not None:
                         # A position channel replaces the offset on that axis (the
                         # common reading: root offsets are 0 and CMU/Mixamo agree).
-                        trans[:, k, axis] = v[:, c] - offsets[k, axis]
+                        trans[:, k, axis] = v[:, pcol] - offsets[k, axis]
         pos, rot = forward_kinematics(parents, offsets, local, trans)
         positions[start : start + f] = pos * scale
         orientations[start : start + f] = matrices_to_quaternions(rot)

@@ -81,9 +81,9 @@ def segment(
         res = m.run_part(part, feeds, afps, p)
         boundaries, cases, sources, at = _to_native(res, fps, afps, motion.n_frames)
         check_boundaries(boundaries, motion.n_frames)
-        values = []
+        values: list[dict[str, Any]] = []
         for b, k, src in zip(boundaries, at, sources, strict=True):
-            feed_vals = {}
+            feed_vals: dict[str, Any] = {}
             for c in res.curves:
                 feed_vals[c.point] = {
                     "speed": float(c.speed[k]),

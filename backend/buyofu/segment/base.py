@@ -60,7 +60,7 @@ class Params:
                 raise ParameterError(f"parameter {name} must be a string, got {value!r}")
             values[name] = value
         params = cls(**values)
-        params.validate()  # type: ignore[attr-defined]
+        params.validate()
         return params
 
     def validate(self) -> None:  # pragma: no cover - overridden
@@ -74,7 +74,9 @@ class Method(Protocol):
     name: str
     version: str
     summary: str
-    params_type: type
+
+    @property
+    def params_type(self) -> type[Params]: ...
 
     def run_part(self, part: str, feeds: list[Feed], fps: float, params: Any) -> PartOutput: ...
 

@@ -67,7 +67,7 @@ class PartResult:
     reason: str = ""
     boundaries: list[int] = field(default_factory=list)
     cases: list[list[int]] = field(default_factory=list)
-    values: list[dict[str, float | None]] = field(default_factory=list)
+    values: list[dict[str, Any]] = field(default_factory=list)
     primitives: list[list[int]] = field(default_factory=list)
     thresholds: dict[str, float] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
