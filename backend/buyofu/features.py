@@ -1,7 +1,8 @@
 """Features per body part, prepared the paper's way (section 2.1).
 
-- Head, torso and arm points are taken relative to the waist: ``R_w(t)^T (p(t) - w(t))``,
-  so they do not depend on where the body is, how high, or which way it faces.
+- Head, torso and arm points are taken relative to the waist origin, ``p(t) - w(t)``, so
+  they do not depend on where the body is or how high (``body_frame`` also offers the
+  full waist frame ``R_w(t)^T (p(t) - w(t))``, the heading only, or the world).
 - Leg points are turned about the vertical axis through the waist so the body always
   faces front: ``w_h(t) + Y(t)^T (p(t) - w_h(t))`` with ``w_h`` the waist's horizontal
   position and ``Y(t)`` the waist's heading change since the reference frame. The
@@ -122,19 +123,21 @@ def _relative_feature(q_ref_frame: np.ndarray, q_point: np.ndarray) -> np.ndarra
     return w if w[0] >= 0 else -w
 
 
-BODY_FRAMES = ("waist", "waist_heading", "waist_origin", "world")
+BODY_FRAMES = ("waist_origin", "waist", "waist_heading", "world")
 
 
 def prepare_part(
-    motion: Motion, part_map: PartMap, part: str, body_frame: str = "waist"
+    motion: Motion, part_map: PartMap, part: str, body_frame: str = "waist_origin"
 ) -> list[Feed]:
     """The feeds of one part: one per representative role the capture has.
 
     ``body_frame`` says how head, torso and arm points are taken relative to the waist:
-    ``"waist"`` (default, the paper's reading): waist origin and full waist orientation,
-    so the point depends neither on where the body is, how high, nor which way it faces;
-    ``"waist_heading"``: origin, turned by the waist's heading (rotation about the
-    vertical) only; ``"waist_origin"``: origin only; ``"world"``: no transform. Legs always use the heading (the paper's "facing front").
+    ``"waist_origin"`` (default, the paper's "waist position as the origin"): the point
+    minus the waist, so it depends neither on where the body is nor how high;
+    ``"waist"``: also turned into the waist's orientation (so it does not depend on which
+    way the body faces either; on marker data the waist's tilt comes from a few markers
+    on the back and moves the arms with the trunk); ``"waist_heading"``: origin, turned
+    by the waist's heading (rotation about the vertical) only; ``"world"``: no transform. Legs always use the heading (the paper's "facing front").
     Raises :class:`PartUnavailable` when the part's points are missing.
     """
     if body_frame not in BODY_FRAMES:

@@ -22,16 +22,18 @@ def boundaries(motion: Motion) -> dict[str, list[int]]:
 
 def assert_same_boundaries(a: dict[str, list[int]], b: dict[str, list[int]]) -> None:
     """Equal up to float32 rounding: positions are stored as float32, so a value that
-    sits on a threshold may cross it in one copy and not the other. Every boundary of
-    one must have a partner in the other within one Haar block (4 frames at 30 fps), and
-    at most one boundary per part may lack one."""
+    sits on a threshold may cross it in one copy and not the other, and two candidates
+    exactly thr_d apart may merge in one copy (to their mean) and not in the other. Every
+    boundary of one must have a partner in the other within thr_d / 2 (5 frames at
+    30 fps), but for at most 5 % of them (at least one)."""
     for part in a:
         x, y = np.asarray(a[part], dtype=float), np.asarray(b[part], dtype=float)
-        assert abs(len(x) - len(y)) <= 1, part
+        allowed = max(1, int(0.05 * max(len(x), len(y))))
+        assert abs(len(x) - len(y)) <= allowed, part
         for u, v in ((x, y), (y, x)):
             if len(u) and len(v):
-                far = np.abs(u[:, None] - v[None, :]).min(axis=1) > 4
-                assert far.sum() <= 1, (part, u[far])
+                far = np.abs(u[:, None] - v[None, :]).min(axis=1) > 5
+                assert far.sum() <= allowed, (part, u[far])
 
 
 @SETTINGS

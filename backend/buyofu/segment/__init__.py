@@ -63,7 +63,7 @@ def segment(
     fps = motion.fps
     for part in wanted:
         try:
-            feeds = prepare_part(motion, pm, part, getattr(p, "body_frame", "waist"))
+            feeds = prepare_part(motion, pm, part, getattr(p, "body_frame", "waist_origin"))
         except PartUnavailable as exc:
             if strict_parts:
                 raise ParameterError(

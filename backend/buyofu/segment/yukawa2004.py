@@ -37,7 +37,7 @@ class Yukawa2004Params(Params):
     step_block_s: float = 4 / 30
     speed_range: str = "step"
     analysis_fps: float = 30.0
-    body_frame: str = "waist"
+    body_frame: str = "waist_origin"
 
     DOC: ClassVar[dict[str, str]] = {
         "thr_v": "speed-jump threshold, a share of (max - min) of the step speed (paper: 2 %)",
@@ -46,8 +46,8 @@ class Yukawa2004Params(Params):
         "step_block_s": "Haar step block length in seconds (2**level frames; 4 frames at 30 fps)",
         "speed_range": "'step' or 'raw': which speed curve's range thr_v is a share of",
         "body_frame": "how head, torso and arm points are taken relative to the waist:"
-        " waist_heading (origin + heading), waist (origin + full orientation), waist_origin,"
-        " world",
+        " waist_origin (the paper's waist origin), waist (origin + orientation),"
+        " waist_heading (origin + heading), world",
         "analysis_fps": "rate the procedures run at (the paper's 30 fps); 0 runs at the file's rate",
     }
 
@@ -131,11 +131,15 @@ def rotation_extrema(r: np.ndarray, thr_r_abs: float) -> np.ndarray:
     kept: list[int] = []
     trend = 0  # +1 rising towards a max, -1 falling towards a min, 0 unknown
     hi_i = lo_i = 0
+    # A new high or low must beat the current one by a noise-level margin, so on a
+    # plateau (a held pose) the extremum stays at the plateau's first frame, where the
+    # movement ended, instead of wandering with rounding noise.
+    eps = 0.01 * thr_r_abs
     for k in range(1, len(points)):
         v = vals[k]
-        if trend >= 0 and v > vals[hi_i]:
+        if trend >= 0 and v > vals[hi_i] + eps:
             hi_i = k
-        if trend <= 0 and v < vals[lo_i]:
+        if trend <= 0 and v < vals[lo_i] - eps:
             lo_i = k
         if trend == 0:
             if vals[hi_i] - v >= thr_r_abs and hi_i != 0:
