@@ -17,6 +17,7 @@ from buyofu.features import PartUnavailable, prepare_part, resample_feed
 from buyofu.motion import Motion
 from buyofu.segment.base import Method, PartOutput
 from buyofu.segment.result import PartResult, SegmentationResult, check_boundaries, primitives_from
+from buyofu.segment.speedvalley2026 import SpeedValley2026
 from buyofu.segment.yukawa2004 import Yukawa2004
 
 METHODS: dict[str, Method] = {}
@@ -27,6 +28,7 @@ def register(method: Method) -> None:
 
 
 register(Yukawa2004())
+register(SpeedValley2026())
 
 DEFAULT_METHOD = "yukawa2004"
 
