@@ -201,7 +201,7 @@ def cmd_methods(_: argparse.Namespace) -> int:
 
     for name, m in METHODS.items():
         star = " (default)" if name == DEFAULT_METHOD else ""
-        print(f"{name:14} {m.summary}{star}")
+        print(f"{name:16} {m.summary}{star}")
     return 0
 
 

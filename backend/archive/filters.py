@@ -1,0 +1,66 @@
+from __future__ import annotations
+
+from typing import Any
+
+import django_filters
+from django.db.models import Q
+
+from archive.models import Capture, Primitive
+
+
+class CaptureFilter(django_filters.FilterSet):
+    genre = django_filters.CharFilter(method="filter_genre", help_text="a genre code and everything under it")
+    performer = django_filters.CharFilter(method="filter_performer")
+    tag = django_filters.CharFilter(field_name="tags__name")
+    owner = django_filters.CharFilter(field_name="owner__username")
+    visibility = django_filters.ChoiceFilter(choices=[("private", "private"), ("internal", "internal"), ("public", "public")])
+    min_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="gte")
+    max_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="lte")
+    format = django_filters.CharFilter()
+
+    class Meta:
+        model = Capture
+        fields = ["genre", "performer", "tag", "owner", "visibility", "format"]
+
+    def filter_genre(self, qs: Any, name: str, value: str) -> Any:
+        return qs.filter(Q(genre=value) | Q(genre__startswith=value + "."))
+
+    def filter_performer(self, qs: Any, name: str, value: str) -> Any:
+        return qs.filter(Q(performer_name__icontains=value) | Q(performer_romanized__icontains=value))
+
+
+class PrimitiveFilter(django_filters.FilterSet):
+    capture = django_filters.UUIDFilter(field_name="capture_id")
+    run = django_filters.UUIDFilter(field_name="run_id")
+    part = django_filters.CharFilter()
+    min_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="gte")
+    max_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="lte")
+    window_start = django_filters.NumberFilter(method="noop", help_text="time window start (s), with window_end and window")
+    window_end = django_filters.NumberFilter(method="noop")
+    window = django_filters.ChoiceFilter(
+        method="noop",
+        choices=[("starts_in", "starts in"), ("intersects", "intersects"), ("contains", "contains")],
+        help_text="how a primitive relates to [window_start, window_end]: starts_in, intersects (default) or contains (the window contains the primitive)",
+    )
+
+    class Meta:
+        model = Primitive
+        fields = ["capture", "run", "part"]
+
+    def noop(self, qs: Any, name: str, value: Any) -> Any:
+        return qs
+
+    def filter_queryset(self, queryset: Any) -> Any:
+        qs = super().filter_queryset(queryset)
+        data = self.form.cleaned_data
+        a, b = data.get("window_start"), data.get("window_end")
+        mode = data.get("window") or "intersects"
+        if a is None and b is None:
+            return qs
+        a = float("-inf") if a is None else float(a)
+        b = float("inf") if b is None else float(b)
+        if mode == "starts_in":
+            return qs.filter(start_s__gte=a, start_s__lt=b)
+        if mode == "contains":
+            return qs.filter(start_s__gte=a, end_s__lte=b)
+        return qs.filter(start_s__lt=b, end_s__gt=a)

@@ -1,0 +1,14 @@
+from django.urls import include, path
+from rest_framework.routers import DefaultRouter
+
+from archive import views
+
+router = DefaultRouter()
+router.register("captures", views.CaptureViewSet, basename="capture")
+router.register("runs", views.RunViewSet, basename="run")
+router.register("primitives", views.PrimitiveViewSet, basename="primitive")
+
+urlpatterns = [
+    path("auth/token/", views.TokenView.as_view(), name="api-token"),
+    path("", include(router.urls)),
+]

@@ -1,0 +1,257 @@
+"""Thin views: parse the request, call services, serialize."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from django.conf import settings
+from django.db.models import Prefetch
+from django.http import FileResponse, HttpResponse
+from django.shortcuts import get_object_or_404
+from drf_spectacular.types import OpenApiTypes
+from drf_spectacular.utils import OpenApiParameter, OpenApiResponse, extend_schema, inline_serializer
+from rest_framework import mixins, permissions, serializers, status, viewsets
+from rest_framework.authtoken.views import ObtainAuthToken
+from rest_framework.decorators import action
+from rest_framework.parsers import FormParser, JSONParser, MultiPartParser
+from rest_framework.request import Request
+from rest_framework.response import Response
+
+from archive import services
+from archive.filters import CaptureFilter, PrimitiveFilter
+from archive.models import Capture, CaptureFile, Primitive, RunKind, SegmentationRun
+from archive.permissions import OwnerOrStaffWrites
+from archive.serializers import (
+    CaptureDetailSerializer,
+    CaptureSerializer,
+    NewRunSerializer,
+    PrimitiveSerializer,
+    RunDetailSerializer,
+    RunSerializer,
+    UploadSerializer,
+)
+from archive.services import ServiceError
+
+ERROR = inline_serializer("Error", {"detail": serializers.CharField()})
+
+
+class TokenView(ObtainAuthToken):
+    """Exchange a username and password for an API token (send it as `Authorization: Token <token>`)."""
+
+    @extend_schema(
+        request=inline_serializer("TokenRequest", {"username": serializers.CharField(), "password": serializers.CharField()}),
+        responses={200: inline_serializer("Token", {"token": serializers.CharField()}), 400: ERROR},
+    )
+    def post(self, request: Request, *args: Any, **kwargs: Any) -> Response:
+        return super().post(request, *args, **kwargs)
+
+
+def _latest_runs() -> Prefetch:
+    return Prefetch(
+        "runs",
+        queryset=SegmentationRun.objects.only("id", "status", "kind", "method", "capture_id", "created_at").order_by("-created_at"),
+        to_attr="prefetched_latest",
+    )
+
+
+class CaptureViewSet(
+    mixins.ListModelMixin,
+    mixins.RetrieveModelMixin,
+    mixins.UpdateModelMixin,
+    mixins.DestroyModelMixin,
+    viewsets.GenericViewSet,
+):
+    """Captures (takes). Private ones answer 404 to everyone but their owner and staff."""
+
+    permission_classes = [permissions.IsAuthenticatedOrReadOnly, OwnerOrStaffWrites]
+    filterset_class = CaptureFilter
+    search_fields = ["title", "performer_name", "performer_romanized", "piece", "place", "notes", "original_name"]
+    ordering_fields = ["created_at", "title", "duration_s", "capture_date", "performer_romanized"]
+    parser_classes = [JSONParser, MultiPartParser, FormParser]
+    http_method_names = ["get", "post", "patch", "delete", "head", "options"]
+
+    def get_queryset(self) -> Any:
+        return (
+            services.visible_captures(self.request.user)
+            .select_related("owner")
+            .prefetch_related("tags", _latest_runs())
+            .defer("ingest", "part_map", "skeleton")
+            if self.action == "list"
+            else services.visible_captures(self.request.user).select_related("owner").prefetch_related("tags", _latest_runs())
+        )
+
+    def get_serializer_class(self) -> Any:
+        if self.action == "create":
+            return UploadSerializer
+        return CaptureSerializer if self.action == "list" else CaptureDetailSerializer
+
+    @extend_schema(
+        request={"multipart/form-data": UploadSerializer},
+        responses={
+            201: inline_serializer(
+                "UploadResult",
+                {
+                    "capture": CaptureDetailSerializer(),
+                    "ingest": serializers.DictField(),
+                    "first_run": inline_serializer("FirstRun", {"id": serializers.UUIDField(), "status": serializers.CharField()}),
+                },
+            ),
+            400: OpenApiResponse(ERROR, description="the reader's message: file, place, what was expected"),
+            409: OpenApiResponse(ERROR, description="the same bytes were uploaded before (`existing` names the capture)"),
+            413: OpenApiResponse(ERROR, description="over the upload size limit (BUYOFU_MAX_UPLOAD_BYTES)"),
+        },
+    )
+    def create(self, request: Request, *args: Any, **kwargs: Any) -> Response:
+        """Upload a take: it is read at once; segmentation (paper defaults) runs in a worker."""
+        limit = settings.BUYOFU_MAX_UPLOAD_BYTES
+        upload = request.FILES.get("file")
+        if upload is not None and upload.size > limit:
+            return Response({"detail": f"{upload.name}: {upload.size} bytes is over the limit of {limit} bytes"}, status=413)
+        ser = UploadSerializer(data=request.data)
+        ser.is_valid(raise_exception=True)
+        data = dict(ser.validated_data)
+        main = data.pop("file")
+        asf = data.pop("asf", None)
+        markers = data.pop("markers", None)
+        tags = [t for t in (data.pop("tags", "") or "").split(",") if t.strip()]
+        capture, run = services.create_capture(
+            request.user, main, main.name,
+            asf=asf, asf_name=asf.name if asf else "",
+            markers=markers, markers_name=markers.name if markers else "",
+            metadata=data, tags=tags,
+        )
+        capture = self.get_queryset().get(pk=capture.pk)
+        body = CaptureDetailSerializer(capture, context={"request": request}).data
+        return Response(
+            {"capture": body, "ingest": capture.ingest, "first_run": {"id": str(run.id), "status": run.status}},
+            status=status.HTTP_201_CREATED,
+        )
+
+    def perform_destroy(self, instance: Capture) -> None:
+        services.delete_capture(instance)
+
+    @extend_schema(responses={(200, "application/octet-stream"): OpenApiTypes.BINARY, 404: ERROR})
+    @action(detail=True, methods=["get"])
+    def file(self, request: Request, pk: str | None = None) -> FileResponse:
+        """The original file, byte for byte (`?role=asf` or `markers` for the others)."""
+        capture = self.get_object()
+        role = request.query_params.get("role", CaptureFile.Role.MAIN)
+        cf = get_object_or_404(CaptureFile, capture=capture, role=role)
+        resp = FileResponse(cf.file.open("rb"), as_attachment=True, filename=cf.original_name, content_type="application/octet-stream")
+        resp["X-Content-SHA256"] = cf.sha256
+        return resp
+
+    @extend_schema(
+        responses={(200, "application/octet-stream"): OpenApiTypes.BINARY, 404: ERROR},
+        description=(
+            "Positions for the viewer: little-endian float32, frame-major, `n_frames x n_points x 3`,"
+            " metres, Y up, NaN for a missing sample (4 bytes per channel per frame). Headers"
+            " `X-Buyofu-Frames`, `X-Buyofu-Points`, `X-Buyofu-Fps`; joint names, parents and"
+            " End Sites are in the capture's `skeleton`."
+        ),
+    )
+    @action(detail=True, methods=["get"])
+    def motion(self, request: Request, pk: str | None = None) -> HttpResponse:
+        capture = self.get_object()
+        resp = FileResponse(capture.motion_file.open("rb"), content_type="application/octet-stream")
+        resp["X-Buyofu-Frames"] = str(capture.n_frames)
+        resp["X-Buyofu-Points"] = str(capture.n_points)
+        resp["X-Buyofu-Fps"] = repr(capture.fps)
+        resp["Cache-Control"] = "private, max-age=3600"
+        return resp
+
+    @extend_schema(
+        methods=["post"],
+        request=NewRunSerializer,
+        responses={202: RunSerializer, 201: RunDetailSerializer, 400: ERROR, 404: ERROR},
+        description="`{method, params}` starts an automatic run (202); `{kind: 'manual', parts: {PART: {boundaries: [...]}}}` stores a manual run (201).",
+    )
+    @extend_schema(methods=["get"], responses={200: RunSerializer(many=True)})
+    @action(detail=True, methods=["get", "post"])
+    def runs(self, request: Request, pk: str | None = None) -> Response:
+        capture = self.get_object()
+        if request.method == "GET":
+            qs = capture.runs.all().order_by("-created_at")
+            page = self.paginate_queryset(qs)
+            return self.get_paginated_response(RunSerializer(page, many=True).data)
+        self.check_object_permissions(request, capture)
+        ser = NewRunSerializer(data=request.data)
+        ser.is_valid(raise_exception=True)
+        d = ser.validated_data
+        if d["kind"] == RunKind.MANUAL:
+            run = services.create_manual_run(capture, request.user, d.get("parts") or {}, source=d.get("source", "hand"))
+            return Response(RunDetailSerializer(run).data, status=status.HTTP_201_CREATED)
+        parts = d.get("parts")
+        if parts is not None and not (isinstance(parts, list) and all(isinstance(p, str) for p in parts)):
+            raise ServiceError("parts: expected a list of part codes such as [\"RAM\", \"LG\"]")
+        run = services.start_run(capture, request.user, d.get("method") or "yukawa2004", d.get("params") or {}, parts, d.get("part_map"))
+        return Response(RunSerializer(run).data, status=status.HTTP_202_ACCEPTED)
+
+
+class RunViewSet(mixins.RetrieveModelMixin, viewsets.GenericViewSet):
+    """Segmentation runs. Immutable: other parameters make a new run."""
+
+    serializer_class = RunDetailSerializer
+    permission_classes = [permissions.IsAuthenticatedOrReadOnly, OwnerOrStaffWrites]
+
+    def get_queryset(self) -> Any:
+        return SegmentationRun.objects.filter(capture__in=services.visible_captures(self.request.user)).select_related("capture").defer("curves")
+
+    @extend_schema(request=None, responses={200: RunSerializer, 409: ERROR})
+    @action(detail=True, methods=["post"])
+    def cancel(self, request: Request, pk: str | None = None) -> Response:
+        run = self.get_object()
+        self.check_object_permissions(request, run)
+        return Response(RunSerializer(services.cancel_run(run)).data)
+
+    @extend_schema(
+        responses={200: OpenApiTypes.OBJECT, 409: ERROR},
+        description="Feature curves per part: `{PART: {curves_fps, curves: [{point, speed, speed_step, rotation}, ...]}}`.",
+    )
+    @action(detail=True, methods=["get"])
+    def curves(self, request: Request, pk: str | None = None) -> Response:
+        run = get_object_or_404(SegmentationRun.objects.filter(capture__in=services.visible_captures(request.user)), pk=pk)
+        if run.kind == RunKind.MANUAL:
+            raise ServiceError("a manual run has no feature curves", status=409)
+        if run.curves is None:
+            raise ServiceError(f"run {run.id} is {run.status}; curves come when it succeeds", status=409)
+        return Response({"run": str(run.id), "parts": run.curves})
+
+    @extend_schema(
+        parameters=[
+            OpenApiParameter("against", OpenApiTypes.UUID, required=True, description="a manual run of the same capture"),
+            OpenApiParameter("tolerance", OpenApiTypes.FLOAT, description="matching tolerance in seconds (default 1/3 s = 10 frames at 30 fps)"),
+        ],
+        responses={200: OpenApiTypes.OBJECT, 400: ERROR, 404: ERROR, 409: ERROR},
+        description="C_n, E_n, N_d/N_c and one-to-one precision, recall, F1, mean offset per part (scored in 30 fps frames as the paper does).",
+    )
+    @action(detail=True, methods=["get"])
+    def score(self, request: Request, pk: str | None = None) -> Response:
+        run = self.get_object()
+        against_id = request.query_params.get("against")
+        if not against_id:
+            raise ServiceError("the 'against' query parameter (a manual run id) is required")
+        try:
+            against = self.get_queryset().get(pk=against_id)
+        except (SegmentationRun.DoesNotExist, ValueError, Exception):
+            raise ServiceError(f"against={against_id}: no such run", status=404) from None
+        raw = request.query_params.get("tolerance", "")
+        try:
+            tol = float(raw) if raw else settings.BUYOFU_SCORE_DEFAULT_TOLERANCE_S
+        except ValueError:
+            raise ServiceError(f"tolerance={raw!r}: expected seconds, a number") from None
+        if not 0 <= tol <= 10:
+            raise ServiceError("tolerance: expected 0 to 10 seconds")
+        return Response(services.score_run(run, against, tol))
+
+
+class PrimitiveViewSet(mixins.ListModelMixin, viewsets.GenericViewSet):
+    """Primitives, filterable by capture, run, part, duration and a time window."""
+
+    serializer_class = PrimitiveSerializer
+    filterset_class = PrimitiveFilter
+    ordering_fields = ["start_s", "duration_s", "part"]
+    search_fields: list[str] = []
+
+    def get_queryset(self) -> Any:
+        return Primitive.objects.filter(capture__in=services.visible_captures(self.request.user)).order_by("capture_id", "run_id", "part", "index")

@@ -1,0 +1,97 @@
+"""Service tests: the real database (PostgreSQL under `make test`), the real broker (Redis)
+and a real Celery worker process. Personas: owner, another user, anonymous."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from django.conf import settings
+from rest_framework.test import APIClient
+
+REPO = Path(__file__).resolve().parents[2]
+SHARED_DATA = REPO.parent / "shared" / "data"
+
+
+@pytest.fixture(autouse=True)
+def _media(settings, tmp_path_factory):
+    media = Path(os.environ.get("BUYOFU_MEDIA_ROOT", "")) if os.environ.get("BUYOFU_MEDIA_ROOT") else None
+    settings.MEDIA_ROOT = str(media or tmp_path_factory.mktemp("media"))
+
+
+@pytest.fixture
+def owner(django_user_model):
+    return django_user_model.objects.create_user("owner", password="owner-pass")
+
+
+@pytest.fixture
+def other(django_user_model):
+    return django_user_model.objects.create_user("other", password="other-pass")
+
+
+def client_for(user=None) -> APIClient:
+    c = APIClient()
+    if user is not None:
+        c.force_authenticate(user)
+    return c
+
+
+@pytest.fixture
+def shared_data() -> Path:
+    if not SHARED_DATA.is_dir():
+        pytest.skip(f"shared development data not found at {SHARED_DATA}")
+    return SHARED_DATA
+
+
+def uses_real_services() -> bool:
+    return settings.DATABASES["default"]["ENGINE"].endswith("postgresql") and settings.CELERY_BROKER_URL.startswith("redis://")
+
+
+@pytest.fixture(scope="session")
+def worker_process(django_db_setup, django_db_blocker, tmp_path_factory):
+    """A real `celery worker` process on the test database and the configured broker."""
+    from django.db import connection
+
+    if not uses_real_services():
+        pytest.skip("worker tests need PostgreSQL and Redis (DATABASE_URL, CELERY_BROKER_URL); run `make test`")
+    db = connection.settings_dict
+    url = f"postgres://{db['USER']}:{db['PASSWORD'] or ''}@{db['HOST'] or '127.0.0.1'}:{db['PORT'] or 5432}/{db['NAME']}"
+    env = dict(os.environ)
+    env.update({"DATABASE_URL": url, "BUYOFU_MEDIA_ROOT": os.environ["BUYOFU_MEDIA_ROOT"]})
+    log = tmp_path_factory.mktemp("worker") / "worker.log"
+    with open(log, "wb") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "celery", "-A", "workers", "worker", "--pool=solo", "--concurrency=1",
+             "--without-gossip", "--without-mingle", "--loglevel=INFO"],
+            cwd=REPO, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True,
+        )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        if b"ready." in log.read_bytes():
+            break
+        if proc.poll() is not None:
+            raise RuntimeError(f"worker exited: {log.read_text()[-2000:]}")
+        time.sleep(0.2)
+    else:
+        raise RuntimeError(f"worker did not start: {log.read_text()[-2000:]}")
+    yield proc, log
+    os.killpg(proc.pid, signal.SIGTERM)
+    try:
+        proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+
+
+def wait_for_run(client: APIClient, run_id: str, timeout: float = 120.0) -> dict:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        body = client.get(f"/api/runs/{run_id}/").json()
+        if body["status"] in ("succeeded", "failed", "canceled"):
+            return body
+        time.sleep(0.1)
+    raise AssertionError(f"run {run_id} did not finish: {body}")

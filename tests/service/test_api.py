@@ -1,0 +1,350 @@
+"""The REST API through DRF's client, with personas on every endpoint."""
+
+from __future__ import annotations
+
+import hashlib
+import io
+
+import numpy as np
+import pytest
+from conftest import client_for
+from django.db import connection
+from django.test.utils import CaptureQueriesContext
+
+from archive import services
+from archive.models import Capture, Primitive, SegmentationRun
+from buyofu.synthetic import bvh_text, generate
+
+pytestmark = pytest.mark.django_db
+
+
+def demo_bytes(seed: int = 1, seconds: float = 8) -> bytes:
+    return bvh_text(generate(seconds=seconds, fps=30, seed=seed))
+
+
+def upload(client, data: bytes | None = None, name: str = "take.bvh", **fields):
+    f = io.BytesIO(demo_bytes() if data is None else data)
+    f.name = name
+    return client.post("/api/captures/", {"file": f, **fields}, format="multipart")
+
+
+def make_capture(user, visibility="private", seed=1, **meta):
+    f = io.BytesIO(demo_bytes(seed))
+    capture, run = services.create_capture(user, f, f"take{seed}.bvh", metadata={"visibility": visibility, **meta})
+    return capture, run
+
+
+def run_now(run: SegmentationRun) -> SegmentationRun:
+    """Execute a queued run in this process with the real service code (no worker)."""
+    assert services.claim_run(str(run.id), "test-worker")
+    services.execute_run(str(run.id), "test-worker")
+    run.refresh_from_db()
+    return run
+
+
+# --- auth ------------------------------------------------------------------------
+
+
+def test_a_token_is_issued_for_a_username_and_password(owner):
+    c = client_for()
+    r = c.post("/api/auth/token/", {"username": "owner", "password": "owner-pass"}, format="json")
+    assert r.status_code == 200 and len(r.json()["token"]) >= 20
+    token = r.json()["token"]
+    r = c.post("/api/auth/token/", {"username": "owner", "password": "wrong"}, format="json")
+    assert r.status_code == 400
+    c.credentials(HTTP_AUTHORIZATION=f"Token {token}")
+    assert upload(c).status_code == 201
+
+
+def test_anonymous_users_cannot_upload():
+    assert upload(client_for()).status_code == 401
+
+
+# --- upload ----------------------------------------------------------------------
+
+
+def test_an_upload_is_read_at_once_and_queues_the_first_run(owner):
+    r = upload(client_for(owner), title="Sanchin", genre="1.6.40", tags="kata, karate", performer_name="山田")
+    assert r.status_code == 201, r.json()
+    body = r.json()
+    cap = body["capture"]
+    assert cap["title"] == "Sanchin" and cap["genre"] == "1.6.40" and sorted(cap["tags"]) == ["karate", "kata"]
+    assert cap["fps"] == 30.0 and cap["n_frames"] == 240 and cap["format"] == "bvh"
+    assert cap["units"] == "cm" and cap["visibility"] == "private"
+    assert body["ingest"]["rotation_orders"]["root"] == "ZYX"
+    assert body["first_run"]["status"] == "queued"
+    run = SegmentationRun.objects.get(pk=body["first_run"]["id"])
+    assert run.method == "yukawa2004" and run.params["thr_d_s"] == pytest.approx(1 / 3)
+    assert cap["sha256"] == hashlib.sha256(demo_bytes()).hexdigest()
+
+
+def test_the_same_bytes_twice_are_recognised(owner):
+    c = client_for(owner)
+    first = upload(c).json()["capture"]["id"]
+    r = upload(c, name="again.bvh")
+    assert r.status_code == 409 and r.json()["existing"] == first
+    assert Capture.objects.count() == 1
+
+
+def _bad_inputs() -> list[tuple[str, bytes, str]]:
+    good = demo_bytes().decode()
+    last = good.rstrip("\n").split("\n")[-1]
+    return [
+        ("empty.bvh", b"", "empty"),
+        ("take.txt", b"hello", "unsupported file type"),
+        ("truncated.bvh", good[: len(good) // 2].rsplit("\n", 1)[0].encode(), "declared"),
+        ("garbage.bvh", bytes(range(256)) * 8, "binary"),
+        ("zero.bvh", good.replace("Frames: 240", "Frames: 0").encode(), "0 frames"),
+        ("nan.bvh", good.replace(last, "nan " + " ".join(last.split()[1:])).encode(), "finite"),
+        ("huge.bvh", good.replace("Frames: 240", "Frames: 2000000000").encode(), "declared"),
+        ("garbage.c3d", b"\x00" * 1000, "c3d"),
+    ]
+
+
+@pytest.mark.parametrize(("name", "data", "words"), _bad_inputs())
+def test_bad_input_is_refused_with_the_readers_message_and_nothing_is_kept(owner, name, data, words):
+    r = upload(client_for(owner), data, name=name)
+    assert r.status_code == 400, r.json()
+    assert name in r.json()["detail"] and words.lower() in r.json()["detail"].lower()
+    assert Capture.objects.count() == 0 and SegmentationRun.objects.count() == 0
+
+
+def test_an_upload_over_the_limit_is_413(owner, settings):
+    settings.BUYOFU_MAX_UPLOAD_BYTES = 1000
+    r = upload(client_for(owner))
+    assert r.status_code == 413 and "limit" in r.json()["detail"]
+    assert Capture.objects.count() == 0
+
+
+def test_metadata_is_validated(owner):
+    r = upload(client_for(owner), genre="karate")
+    assert r.status_code == 400 and "genre" in r.json()
+
+
+# --- reading and permissions -----------------------------------------------------
+
+
+def test_who_sees_which_capture(owner, other):
+    private, _ = make_capture(owner, "private", seed=1)
+    internal, _ = make_capture(owner, "internal", seed=2)
+    public, _ = make_capture(owner, "public", seed=3)
+
+    def ids(client):
+        return {c["id"] for c in client.get("/api/captures/").json()["results"]}
+
+    assert ids(client_for(owner)) == {str(private.id), str(internal.id), str(public.id)}
+    assert ids(client_for(other)) == {str(internal.id), str(public.id)}
+    assert ids(client_for()) == {str(public.id)}
+    for client, code in ((client_for(other), 404), (client_for(), 404), (client_for(owner), 200)):
+        assert client.get(f"/api/captures/{private.id}/").status_code == code
+        assert client.get(f"/api/captures/{private.id}/file/").status_code == code
+        assert client.get(f"/api/captures/{private.id}/motion/").status_code == code
+        assert client.get(f"/api/captures/{private.id}/runs/").status_code == code
+    assert client_for().get(f"/api/captures/{internal.id}/").status_code == 404
+    assert client_for().get(f"/api/captures/{public.id}/").status_code == 200
+
+
+def test_only_the_owner_changes_or_deletes(owner, other, django_user_model):
+    internal, _ = make_capture(owner, "internal")
+    url = f"/api/captures/{internal.id}/"
+    assert client_for(other).patch(url, {"title": "mine now"}, format="json").status_code == 403
+    assert client_for().patch(url, {"title": "x"}, format="json").status_code == 401
+    assert client_for(other).delete(url).status_code == 403
+    r = client_for(owner).patch(url, {"title": "Tensho", "tags": ["kata"]}, format="json")
+    assert r.status_code == 200 and r.json()["title"] == "Tensho" and r.json()["tags"] == ["kata"]
+    assert client_for(owner).patch(url, {"fps": 1}, format="json").json()["fps"] == 30.0  # read-only
+    staff = django_user_model.objects.create_user("curator", password="x", is_staff=True)
+    assert client_for(staff).patch(url, {"notes": "checked"}, format="json").status_code == 200
+    assert client_for(owner).delete(url).status_code == 204
+    assert not Capture.objects.filter(pk=internal.pk).exists()
+
+
+def test_the_original_file_comes_back_byte_for_byte(owner):
+    capture, _ = make_capture(owner)
+    r = client_for(owner).get(f"/api/captures/{capture.id}/file/")
+    assert r.status_code == 200
+    data = b"".join(r.streaming_content)
+    assert data == demo_bytes(1) and r["X-Content-SHA256"] == hashlib.sha256(data).hexdigest()
+
+
+def test_the_motion_is_float32_frames_by_points_by_3(owner):
+    capture, _ = make_capture(owner)
+    r = client_for(owner).get(f"/api/captures/{capture.id}/motion/")
+    data = b"".join(r.streaming_content)
+    n, p = int(r["X-Buyofu-Frames"]), int(r["X-Buyofu-Points"])
+    assert len(data) == n * p * 3 * 4
+    pos = np.frombuffer(data, dtype="<f4").reshape(n, p, 3)
+    root = capture.skeleton["names"].index("root")
+    assert pos[0, root, 1] == pytest.approx(0.92, abs=1e-5)  # 92 cm above the floor, in metres
+
+
+def test_filters_search_and_ordering(owner, other):
+    make_capture(owner, "public", seed=1, genre="1.6.40", performer_romanized="Yamada", title="Sanchin")
+    make_capture(owner, "public", seed=2, genre="1.6.41", title="Tensho")
+    make_capture(other, "public", seed=3, genre="2.1", title="Hanagasa Ondo")
+    c = client_for()
+
+    def titles(q):
+        return sorted(x["title"] for x in c.get(f"/api/captures/?{q}").json()["results"])
+
+    assert titles("genre=1.6") == ["Sanchin", "Tensho"]
+    assert titles("genre=1.6.40") == ["Sanchin"]
+    assert titles("performer=yamada") == ["Sanchin"]
+    assert titles("owner=other") == ["Hanagasa Ondo"]
+    assert titles("search=ondo") == ["Hanagasa Ondo"]
+    got = [x["title"] for x in c.get("/api/captures/?ordering=title").json()["results"]]
+    assert got == sorted(got)
+    page = c.get("/api/captures/?page_size=2").json()
+    assert page["count"] == 3 and len(page["results"]) == 2 and page["next"]
+
+
+def test_the_list_makes_the_same_number_of_queries_for_any_page_size(owner):
+    for seed in range(12):
+        make_capture(owner, "public", seed=100 + seed, title=f"t{seed}")
+    c = client_for(owner)
+    counts = []
+    for size in (2, 12):
+        with CaptureQueriesContext(connection) as ctx:
+            assert len(c.get(f"/api/captures/?page_size={size}").json()["results"]) == size
+        counts.append(len(ctx.captured_queries))
+    assert counts[0] == counts[1]
+
+
+# --- runs --------------------------------------------------------------------------
+
+
+def test_runs_are_never_overwritten(owner):
+    capture, first = make_capture(owner)
+    c = client_for(owner)
+    r = c.post(f"/api/captures/{capture.id}/runs/", {"method": "yukawa2004", "params": {"thr_d_s": 0.5}}, format="json")
+    assert r.status_code == 202 and r.json()["status"] == "queued"
+    assert r.json()["params"]["thr_d_s"] == 0.5 and r.json()["params"]["thr_v"] == 0.02
+    listed = c.get(f"/api/captures/{capture.id}/runs/").json()["results"]
+    assert {x["id"] for x in listed} == {str(first.id), r.json()["id"]}
+
+
+def test_bad_run_requests_say_what_is_wrong(owner):
+    capture, _ = make_capture(owner)
+    c = client_for(owner)
+    url = f"/api/captures/{capture.id}/runs/"
+    for body, words in [
+        ({"method": "magic"}, "unknown method"),
+        ({"params": {"thr_v": "high"}}, "must be a number"),
+        ({"params": {"nonsense": 1}}, "unknown parameter"),
+        ({"parts": ["ARM"]}, "unknown body part"),
+        ({"kind": "manual", "parts": {"RAM": {"boundaries": [0, 10]}}}, "must lie in"),
+        ({"kind": "manual", "parts": {"XX": {"boundaries": [10]}}}, "unknown body part"),
+    ]:
+        r = c.post(url, body, format="json")
+        assert r.status_code == 400 and words in str(r.json()), (body, r.json())
+
+
+def test_only_the_owner_starts_runs(owner, other):
+    capture, _ = make_capture(owner, "public")
+    url = f"/api/captures/{capture.id}/runs/"
+    assert client_for(other).post(url, {"method": "yukawa2004"}, format="json").status_code == 403
+    assert client_for().post(url, {"method": "yukawa2004"}, format="json").status_code == 401
+
+
+def test_a_run_succeeds_with_the_cores_shape_and_its_primitives(owner):
+    capture, run = make_capture(owner, "public")
+    run = run_now(run)
+    assert run.status == "succeeded" and run.progress == 1.0
+    body = client_for().get(f"/api/runs/{run.id}/").json()
+    ram = body["result"]["parts"]["RAM"]
+    assert ram["available"] and ram["boundaries"] == sorted(ram["boundaries"]) and len(ram["cases"]) == len(ram["boundaries"])
+    prims = client_for().get(f"/api/primitives/?run={run.id}&part=RAM&page_size=200").json()
+    assert prims["count"] == len(ram["primitives"])
+    assert [p["start_frame"] for p in prims["results"]] == [a for a, _ in ram["primitives"]]
+    curves = client_for().get(f"/api/runs/{run.id}/curves/").json()
+    assert set(curves["parts"]) == {"HD", "BD", "RAM", "LAM", "LG"}
+    assert len(curves["parts"]["LG"]["curves"]) == 2  # both feet
+    assert Capture.objects.get(pk=capture.pk).n_parts_available == 5
+
+
+def test_primitives_filter_by_time_window_and_duration(owner):
+    capture, run = make_capture(owner, "public")
+    run_now(run)
+    c = client_for()
+    every = c.get(f"/api/primitives/?run={run.id}&part=RAM&page_size=200").json()["results"]
+    a, b = 2.0, 4.0
+    for mode, keep in [
+        ("starts_in", lambda p: a <= p["start_s"] < b),
+        ("intersects", lambda p: p["start_s"] < b and p["end_s"] > a),
+        ("contains", lambda p: p["start_s"] >= a and p["end_s"] <= b),
+    ]:
+        got = c.get(f"/api/primitives/?run={run.id}&part=RAM&window_start={a}&window_end={b}&window={mode}&page_size=200").json()
+        assert {p["id"] for p in got["results"]} == {p["id"] for p in every if keep(p)}, mode
+    long = c.get(f"/api/primitives/?run={run.id}&min_duration=1.0&page_size=200").json()["results"]
+    assert long and all(p["duration_s"] >= 1.0 for p in long)
+
+
+def test_private_runs_and_primitives_are_hidden(owner, other):
+    capture, run = make_capture(owner, "private")
+    run_now(run)
+    assert client_for(other).get(f"/api/runs/{run.id}/").status_code == 404
+    assert client_for(other).get(f"/api/runs/{run.id}/curves/").status_code == 404
+    assert client_for(other).get(f"/api/primitives/?run={run.id}").json()["count"] == 0
+    assert client_for(owner).get(f"/api/primitives/?run={run.id}").json()["count"] > 0
+
+
+def test_a_queued_run_can_be_canceled_and_a_finished_one_cannot(owner, other):
+    capture, run = make_capture(owner, "internal")
+    assert client_for(other).post(f"/api/runs/{run.id}/cancel/").status_code == 403
+    r = client_for(owner).post(f"/api/runs/{run.id}/cancel/")
+    assert r.status_code == 200 and r.json()["status"] == "canceled"
+    assert not services.claim_run(str(run.id), "late-worker")  # a late delivery does nothing
+    assert client_for(owner).post(f"/api/runs/{run.id}/cancel/").status_code == 409
+
+
+def test_a_duplicate_delivery_does_nothing_while_the_lease_holds(owner):
+    _, run = make_capture(owner)
+    assert services.claim_run(str(run.id), "worker-a")
+    assert not services.claim_run(str(run.id), "worker-b")
+    # the lease expires (the worker died): a redelivery takes over
+    SegmentationRun.objects.filter(pk=run.pk).update(lease_until="2000-01-01T00:00:00Z")
+    assert services.claim_run(str(run.id), "worker-b")
+    assert SegmentationRun.objects.get(pk=run.pk).attempts == 2
+    assert services.execute_run(str(run.id), "worker-a") == "canceled"  # the old one lost it
+    assert services.execute_run(str(run.id), "worker-b") == "succeeded"
+
+
+def test_manual_runs_and_scores(owner):
+    capture, run = make_capture(owner, "public")
+    run_now(run)
+    auto = run.result["parts"]["RAM"]["boundaries"]
+    c = client_for(owner)
+    manual = c.post(
+        f"/api/captures/{capture.id}/runs/",
+        {"kind": "manual", "parts": {"RAM": {"boundaries": auto[:3] + [auto[3] + 40]}}},
+        format="json",
+    )
+    assert manual.status_code == 201 and manual.json()["kind"] == "manual" and manual.json()["status"] == "succeeded"
+    mid = manual.json()["id"]
+    s = c.get(f"/api/runs/{run.id}/score/?against={mid}&tolerance=0.3333").json()
+    ram = s["parts"]["RAM"]
+    assert ram["n_c"] == 4 and ram["matched"] == 3 and ram["recall"] == pytest.approx(0.75)
+    assert 0 <= ram["c_n"] <= 100 and ram["f1"] > 0
+    assert c.get(f"/api/runs/{run.id}/score/?against={run.id}").status_code == 400  # not manual
+    assert c.get(f"/api/runs/{run.id}/score/").status_code == 400
+    assert c.get(f"/api/runs/{run.id}/score/?against={mid}&tolerance=abc").status_code == 400
+    assert Primitive.objects.filter(run_id=mid, part="RAM").count() == 5
+
+
+def test_a_run_on_a_part_map_naming_a_missing_joint_fails_with_the_reason(owner):
+    capture, _ = make_capture(owner)
+    r = client_for(owner).post(
+        f"/api/captures/{capture.id}/runs/",
+        {"part_map": {"roles": {"right_hand": "no_such_joint", "root": "root"}}},
+        format="json",
+    )
+    assert r.status_code == 202
+    run = run_now(SegmentationRun.objects.get(pk=r.json()["id"]))
+    assert run.status == "failed" and "no_such_joint" in run.error
+
+
+def test_the_openapi_schema_and_docs_are_served():
+    c = client_for()
+    r = c.get("/api/schema/")
+    assert r.status_code == 200 and b"/api/captures/{id}/motion/" in r.content
+    assert c.get("/api/docs/").status_code == 200
