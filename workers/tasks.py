@@ -40,7 +40,9 @@ def segment_run(self, run_id: str) -> str:  # type: ignore[no-untyped-def]
     try:
         return services.execute_run(run_id, worker)
     except SoftTimeLimitExceeded:
-        services.fail_run(run_id, worker, f"time limit of {settings.BUYOFU_TASK_SOFT_TIME_LIMIT} s exceeded")
+        services.fail_run(
+            run_id, worker, f"time limit of {settings.BUYOFU_TASK_SOFT_TIME_LIMIT} s exceeded"
+        )
         return "failed"
     except (OperationalError, InterfaceError):
         raise  # transient: Celery retries; the lease lets the retry take the run over

@@ -9,11 +9,15 @@ from archive.models import Capture, Primitive
 
 
 class CaptureFilter(django_filters.FilterSet):
-    genre = django_filters.CharFilter(method="filter_genre", help_text="a genre code and everything under it")
+    genre = django_filters.CharFilter(
+        method="filter_genre", help_text="a genre code and everything under it"
+    )
     performer = django_filters.CharFilter(method="filter_performer")
     tag = django_filters.CharFilter(field_name="tags__name")
     owner = django_filters.CharFilter(field_name="owner__username")
-    visibility = django_filters.ChoiceFilter(choices=[("private", "private"), ("internal", "internal"), ("public", "public")])
+    visibility = django_filters.ChoiceFilter(
+        choices=[("private", "private"), ("internal", "internal"), ("public", "public")]
+    )
     min_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="gte")
     max_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="lte")
     format = django_filters.CharFilter()
@@ -26,7 +30,9 @@ class CaptureFilter(django_filters.FilterSet):
         return qs.filter(Q(genre=value) | Q(genre__startswith=value + "."))
 
     def filter_performer(self, qs: Any, name: str, value: str) -> Any:
-        return qs.filter(Q(performer_name__icontains=value) | Q(performer_romanized__icontains=value))
+        return qs.filter(
+            Q(performer_name__icontains=value) | Q(performer_romanized__icontains=value)
+        )
 
 
 class PrimitiveFilter(django_filters.FilterSet):
@@ -35,11 +41,17 @@ class PrimitiveFilter(django_filters.FilterSet):
     part = django_filters.CharFilter()
     min_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="gte")
     max_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="lte")
-    window_start = django_filters.NumberFilter(method="noop", help_text="time window start (s), with window_end and window")
+    window_start = django_filters.NumberFilter(
+        method="noop", help_text="time window start (s), with window_end and window"
+    )
     window_end = django_filters.NumberFilter(method="noop")
     window = django_filters.ChoiceFilter(
         method="noop",
-        choices=[("starts_in", "starts in"), ("intersects", "intersects"), ("contains", "contains")],
+        choices=[
+            ("starts_in", "starts in"),
+            ("intersects", "intersects"),
+            ("contains", "contains"),
+        ],
         help_text="how a primitive relates to [window_start, window_end]: starts_in, intersects (default) or contains (the window contains the primitive)",
     )
 

@@ -31,8 +31,12 @@ class Tag(models.Model):
 
 class Capture(models.Model):
     id = models.UUIDField(primary_key=True, default=uuid.uuid4, editable=False)
-    owner = models.ForeignKey(settings.AUTH_USER_MODEL, on_delete=models.CASCADE, related_name="captures")
-    visibility = models.CharField(max_length=16, choices=Visibility.choices, default=Visibility.PRIVATE)
+    owner = models.ForeignKey(
+        settings.AUTH_USER_MODEL, on_delete=models.CASCADE, related_name="captures"
+    )
+    visibility = models.CharField(
+        max_length=16, choices=Visibility.choices, default=Visibility.PRIVATE
+    )
 
     # what the file is
     format = models.CharField(max_length=16)
@@ -44,7 +48,9 @@ class Capture(models.Model):
     duration_s = models.FloatField()
     units = models.CharField(max_length=16)
     n_points = models.IntegerField()
-    skeleton = models.JSONField(default=dict)  # {"names": [...], "parents": [...], "end_sites": [...]}
+    skeleton = models.JSONField(
+        default=dict
+    )  # {"names": [...], "parents": [...], "end_sites": [...]}
     ingest = models.JSONField(default=dict)
     part_map = models.JSONField(default=dict)
     n_parts_available = models.IntegerField(default=0)
@@ -53,7 +59,9 @@ class Capture(models.Model):
 
     # what a curator says about it
     title = models.CharField(max_length=255, blank=True)
-    performer_name = models.CharField(max_length=255, blank=True, help_text="in the original script")
+    performer_name = models.CharField(
+        max_length=255, blank=True, help_text="in the original script"
+    )
     performer_romanized = models.CharField(max_length=255, blank=True)
     piece = models.CharField(max_length=255, blank=True)
     genre = models.CharField(max_length=64, blank=True, validators=[genre_code], db_index=True)
@@ -111,7 +119,12 @@ class RunStatus(models.TextChoices):
 # conditional UPDATEs, so two workers can never both move a run.
 RUN_TRANSITIONS: dict[str, set[str]] = {
     RunStatus.QUEUED: {RunStatus.RUNNING, RunStatus.CANCELED, RunStatus.FAILED},
-    RunStatus.RUNNING: {RunStatus.SUCCEEDED, RunStatus.FAILED, RunStatus.CANCELED, RunStatus.RUNNING},
+    RunStatus.RUNNING: {
+        RunStatus.SUCCEEDED,
+        RunStatus.FAILED,
+        RunStatus.CANCELED,
+        RunStatus.RUNNING,
+    },
     RunStatus.SUCCEEDED: set(),
     RunStatus.FAILED: set(),
     RunStatus.CANCELED: set(),
@@ -136,7 +149,9 @@ class SegmentationRun(models.Model):
     source = models.CharField(max_length=255, blank=True)  # manual: "hand", "truth file ..."
     created_by = models.ForeignKey(settings.AUTH_USER_MODEL, null=True, on_delete=models.SET_NULL)
 
-    status = models.CharField(max_length=16, choices=RunStatus.choices, default=RunStatus.QUEUED, db_index=True)
+    status = models.CharField(
+        max_length=16, choices=RunStatus.choices, default=RunStatus.QUEUED, db_index=True
+    )
     progress = models.FloatField(default=0.0)
     error = models.TextField(blank=True)
     attempts = models.IntegerField(default=0)

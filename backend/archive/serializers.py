@@ -22,14 +22,50 @@ class CaptureSerializer(serializers.ModelSerializer):
     class Meta:
         model = Capture
         fields = [
-            "id", "owner", "visibility", "title", "performer_name", "performer_romanized", "piece",
-            "genre", "place", "capture_date", "capture_system", "licence", "citation", "notes", "tags",
-            "format", "original_name", "sha256", "size_bytes", "fps", "n_frames", "duration_s",
-            "units", "n_points", "n_parts_available", "created_at", "updated_at", "latest_run",
+            "id",
+            "owner",
+            "visibility",
+            "title",
+            "performer_name",
+            "performer_romanized",
+            "piece",
+            "genre",
+            "place",
+            "capture_date",
+            "capture_system",
+            "licence",
+            "citation",
+            "notes",
+            "tags",
+            "format",
+            "original_name",
+            "sha256",
+            "size_bytes",
+            "fps",
+            "n_frames",
+            "duration_s",
+            "units",
+            "n_points",
+            "n_parts_available",
+            "created_at",
+            "updated_at",
+            "latest_run",
         ]
         read_only_fields = [
-            "id", "owner", "format", "original_name", "sha256", "size_bytes", "fps", "n_frames",
-            "duration_s", "units", "n_points", "n_parts_available", "created_at", "updated_at",
+            "id",
+            "owner",
+            "format",
+            "original_name",
+            "sha256",
+            "size_bytes",
+            "fps",
+            "n_frames",
+            "duration_s",
+            "units",
+            "n_points",
+            "n_parts_available",
+            "created_at",
+            "updated_at",
         ]
 
     def get_latest_run(self, obj: Capture) -> dict[str, Any] | None:
@@ -43,7 +79,9 @@ class CaptureSerializer(serializers.ModelSerializer):
         tags = validated.pop("tags", None)
         instance = super().update(instance, validated)
         if tags is not None:
-            instance.tags.set([Tag.objects.get_or_create(name=t.strip())[0] for t in tags if t.strip()])
+            instance.tags.set(
+                [Tag.objects.get_or_create(name=t.strip())[0] for t in tags if t.strip()]
+            )
         return instance
 
 
@@ -53,7 +91,10 @@ class CaptureDetailSerializer(CaptureSerializer):
 
 
 class UploadSerializer(serializers.Serializer):
-    file = serializers.FileField(allow_empty_file=True, help_text="the take: .bvh, .amc (with asf), .c3d, or six-DOF sensor .csv")
+    file = serializers.FileField(
+        allow_empty_file=True,
+        help_text="the take: .bvh, .amc (with asf), .c3d, or six-DOF sensor .csv",
+    )
     asf = serializers.FileField(required=False, help_text="ASF skeleton for an AMC motion file")
     markers = serializers.FileField(required=False, help_text="marker map JSON for a C3D file")
     title = serializers.CharField(required=False, allow_blank=True)
@@ -77,8 +118,21 @@ class RunSerializer(serializers.ModelSerializer):
     class Meta:
         model = SegmentationRun
         fields = [
-            "id", "capture", "kind", "method", "params", "parts", "algorithm_version", "source",
-            "status", "progress", "error", "attempts", "created_at", "started_at", "finished_at",
+            "id",
+            "capture",
+            "kind",
+            "method",
+            "params",
+            "parts",
+            "algorithm_version",
+            "source",
+            "status",
+            "progress",
+            "error",
+            "attempts",
+            "created_at",
+            "started_at",
+            "finished_at",
             "timings",
         ]
         read_only_fields = fields
@@ -98,9 +152,16 @@ class RunDetailSerializer(RunSerializer):
 class NewRunSerializer(serializers.Serializer):
     kind = serializers.ChoiceField(choices=["auto", "manual"], default="auto")
     method = serializers.CharField(required=False, default="yukawa2004")
-    params = serializers.DictField(required=False, default=dict, help_text="method parameters; times in seconds")
-    parts = serializers.JSONField(required=False, help_text="auto: a list of part codes; manual: {PART: {'boundaries': [...]}}")
-    part_map = serializers.DictField(required=False, help_text="auto: a part map overriding the capture's")
+    params = serializers.DictField(
+        required=False, default=dict, help_text="method parameters; times in seconds"
+    )
+    parts = serializers.JSONField(
+        required=False,
+        help_text="auto: a list of part codes; manual: {PART: {'boundaries': [...]}}",
+    )
+    part_map = serializers.DictField(
+        required=False, help_text="auto: a part map overriding the capture's"
+    )
     source = serializers.CharField(required=False, default="hand", max_length=255)
 
 
@@ -110,5 +171,16 @@ class PrimitiveSerializer(serializers.ModelSerializer):
 
     class Meta:
         model = Primitive
-        fields = ["id", "run", "capture", "part", "index", "start_frame", "end_frame", "start_s", "end_s", "duration_s"]
+        fields = [
+            "id",
+            "run",
+            "capture",
+            "part",
+            "index",
+            "start_frame",
+            "end_frame",
+            "start_s",
+            "end_s",
+            "duration_s",
+        ]
         read_only_fields = fields

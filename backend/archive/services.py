@@ -73,7 +73,14 @@ def _to_temp(fileobj: Any, suffix: str, folder: str) -> Path:
     return Path(tmp.name)
 
 
-def read_upload(main: Any, main_name: str, asf: Any = None, asf_name: str = "", markers: Any = None, markers_name: str = "") -> Motion:
+def read_upload(
+    main: Any,
+    main_name: str,
+    asf: Any = None,
+    asf_name: str = "",
+    markers: Any = None,
+    markers_name: str = "",
+) -> Motion:
     """Read uploaded file objects with the core; raises ServiceError with the reader's words."""
     try:
         fmt = detect_format(main_name)
@@ -88,7 +95,13 @@ def read_upload(main: Any, main_name: str, asf: Any = None, asf_name: str = "", 
         try:
             if markers is not None:
                 markers.seek(0)
-                marker_map = parse_marker_map(markers.read(), markers_name or "markers.json")
+                raw = markers.read()
+                mname = markers_name or "markers.json"
+                try:
+                    text = raw.decode("utf-8") if isinstance(raw, bytes) else raw
+                except UnicodeDecodeError:
+                    raise ServiceError(f"{mname}: a marker map is UTF-8 JSON text") from None
+                marker_map = parse_marker_map(text, name=mname, stem=Path(mname).stem)
                 markers.seek(0)
             return read_motion(path, asf=asf_path, markers=marker_map, name=main_name)
         except MotionFormatError as exc:
@@ -107,7 +120,14 @@ def motion_of(capture: Capture) -> Motion:
         a = asf.file.open("rb") if asf else None
         k = mk.file.open("rb") if mk else None
         try:
-            return read_upload(m, main.original_name, a, asf.original_name if asf else "", k, mk.original_name if mk else "")
+            return read_upload(
+                m,
+                main.original_name,
+                a,
+                asf.original_name if asf else "",
+                k,
+                mk.original_name if mk else "",
+            )
         finally:
             if a:
                 a.close()
@@ -116,8 +136,18 @@ def motion_of(capture: Capture) -> Motion:
 
 
 METADATA_FIELDS = (
-    "title", "performer_name", "performer_romanized", "piece", "genre", "place", "capture_date",
-    "capture_system", "licence", "citation", "notes", "visibility",
+    "title",
+    "performer_name",
+    "performer_romanized",
+    "piece",
+    "genre",
+    "place",
+    "capture_date",
+    "capture_system",
+    "licence",
+    "citation",
+    "notes",
+    "visibility",
 )
 
 
@@ -130,7 +160,18 @@ def visible_captures(user: Any) -> Any:
     return qs.filter(visibility="public")
 
 
-def create_capture(user: Any, main: Any, main_name: str, *, asf: Any = None, asf_name: str = "", markers: Any = None, markers_name: str = "", metadata: dict[str, Any] | None = None, tags: list[str] | None = None) -> tuple[Capture, SegmentationRun]:
+def create_capture(
+    user: Any,
+    main: Any,
+    main_name: str,
+    *,
+    asf: Any = None,
+    asf_name: str = "",
+    markers: Any = None,
+    markers_name: str = "",
+    metadata: dict[str, Any] | None = None,
+    tags: list[str] | None = None,
+) -> tuple[Capture, SegmentationRun]:
     """Read the file at once, keep it byte for byte, and queue the first run (paper defaults).
 
     Nothing is stored unless the file reads: the database rows and the files are written
@@ -165,7 +206,9 @@ def create_capture(user: Any, main: Any, main_name: str, *, asf: Any = None, asf
                 skeleton={
                     "names": list(motion.names),
                     "parents": list(motion.parents),
-                    "end_sites": [bool(x) for x in motion.is_end_site] if motion.is_end_site is not None else [],
+                    "end_sites": [bool(x) for x in motion.is_end_site]
+                    if motion.is_end_site is not None
+                    else [],
                 },
                 ingest=report,
                 part_map=part_map.to_dict(),
@@ -176,7 +219,9 @@ def create_capture(user: Any, main: Any, main_name: str, *, asf: Any = None, asf
             capture.full_clean(exclude=["owner"])
             capture.save()
             if tags:
-                capture.tags.set([Tag.objects.get_or_create(name=t.strip()[:64])[0] for t in tags if t.strip()])
+                capture.tags.set(
+                    [Tag.objects.get_or_create(name=t.strip()[:64])[0] for t in tags if t.strip()]
+                )
             for role, fobj, name in (
                 (CaptureFile.Role.MAIN, main, main_name),
                 (CaptureFile.Role.ASF, asf, asf_name),
@@ -185,7 +230,13 @@ def create_capture(user: Any, main: Any, main_name: str, *, asf: Any = None, asf
                 if fobj is None:
                     continue
                 fsha, fsize = _sha256(fobj)
-                cf = CaptureFile(capture=capture, role=role, original_name=name[:255] or role, sha256=fsha, size_bytes=fsize)
+                cf = CaptureFile(
+                    capture=capture,
+                    role=role,
+                    original_name=name[:255] or role,
+                    sha256=fsha,
+                    size_bytes=fsize,
+                )
                 cf.file.save(Path(name).name or role, File(fobj), save=False)
                 saved.append(cf)
                 cf.save()
@@ -205,7 +256,14 @@ def create_capture(user: Any, main: Any, main_name: str, *, asf: Any = None, asf
     return capture, run
 
 
-def _new_auto_run(capture: Capture, user: Any, method: str, params: dict[str, Any], part_map: dict[str, Any], parts: list[str]) -> SegmentationRun:
+def _new_auto_run(
+    capture: Capture,
+    user: Any,
+    method: str,
+    params: dict[str, Any],
+    part_map: dict[str, Any],
+    parts: list[str],
+) -> SegmentationRun:
     m = get_method(method)
     p = m.params_type.from_dict(params)  # validates; stored with every default filled in
     run = SegmentationRun.objects.create(
@@ -222,7 +280,14 @@ def _new_auto_run(capture: Capture, user: Any, method: str, params: dict[str, An
     return run
 
 
-def start_run(capture: Capture, user: Any, method: str, params: dict[str, Any], parts: list[str] | None = None, part_map: dict[str, Any] | None = None) -> SegmentationRun:
+def start_run(
+    capture: Capture,
+    user: Any,
+    method: str,
+    params: dict[str, Any],
+    parts: list[str] | None = None,
+    part_map: dict[str, Any] | None = None,
+) -> SegmentationRun:
     """A new run with other parameters (or another part map): nothing is overwritten."""
     try:
         from buyofu.body import resolve_parts
@@ -238,22 +303,30 @@ def start_run(capture: Capture, user: Any, method: str, params: dict[str, Any], 
         raise ServiceError(str(exc)) from None
 
 
-def create_manual_run(capture: Capture, user: Any, parts: dict[str, Any], source: str = "hand") -> SegmentationRun:
+def create_manual_run(
+    capture: Capture, user: Any, parts: dict[str, Any], source: str = "hand"
+) -> SegmentationRun:
     """Boundaries a person set (or imported from a truth file): a run of kind manual."""
     if not isinstance(parts, dict) or not parts:
         raise ServiceError("'parts' must map part codes to {'boundaries': [frame, ...]}")
     result_parts: dict[str, Any] = {}
     for code, body in parts.items():
         if code not in PARTS:
-            raise ServiceError(f"parts.{code}: unknown body part; expected one of {', '.join(PARTS)}")
+            raise ServiceError(
+                f"parts.{code}: unknown body part; expected one of {', '.join(PARTS)}"
+            )
         bounds = body.get("boundaries") if isinstance(body, dict) else body
-        if not isinstance(bounds, list) or not all(isinstance(b, int) and not isinstance(b, bool) for b in bounds):
+        if not isinstance(bounds, list) or not all(
+            isinstance(b, int) and not isinstance(b, bool) for b in bounds
+        ):
             raise ServiceError(f"parts.{code}.boundaries: expected a list of integer frame indices")
         bounds = sorted(set(bounds))
         try:
             check_boundaries(bounds, capture.n_frames)
         except AssertionError:
-            raise ServiceError(f"parts.{code}.boundaries: frames must lie in 1 .. {capture.n_frames - 1}") from None
+            raise ServiceError(
+                f"parts.{code}.boundaries: frames must lie in 1 .. {capture.n_frames - 1}"
+            ) from None
         result_parts[code] = {
             "available": True,
             "boundaries": bounds,
@@ -276,7 +349,12 @@ def create_manual_run(capture: Capture, user: Any, parts: dict[str, Any], source
             progress=1.0,
             started_at=now,
             finished_at=now,
-            result={"method": "manual", "fps": capture.fps, "n_frames": capture.n_frames, "parts": result_parts},
+            result={
+                "method": "manual",
+                "fps": capture.fps,
+                "n_frames": capture.n_frames,
+                "parts": result_parts,
+            },
         )
         _store_primitives(run, result_parts)
     return run
@@ -290,8 +368,17 @@ def _store_primitives(run: SegmentationRun, parts: dict[str, Any]) -> None:
             continue
         for i, (a, b) in enumerate(pr["primitives"]):
             rows.append(
-                Primitive(run=run, capture_id=run.capture_id, part=code, index=i, start_frame=a, end_frame=b,
-                          start_s=a / fps, end_s=b / fps, duration_s=(b - a) / fps)
+                Primitive(
+                    run=run,
+                    capture_id=run.capture_id,
+                    part=code,
+                    index=i,
+                    start_frame=a,
+                    end_frame=b,
+                    start_s=a / fps,
+                    end_s=b / fps,
+                    duration_s=(b - a) / fps,
+                )
             )
     Primitive.objects.bulk_create(rows, batch_size=2000)
 
@@ -310,15 +397,28 @@ def claim_run(run_id: str, worker: str) -> bool:
     takes over once the lease has expired."""
     now = timezone.now()
     lease = now + timedelta(seconds=settings.BUYOFU_RUN_LEASE_SECONDS)
-    fresh = SegmentationRun.objects.filter(pk=run_id, status=RunStatus.QUEUED, cancel_requested=False)
-    if fresh.update(status=RunStatus.RUNNING, worker=worker, lease_until=lease, started_at=now, progress=0.0) == 1:
+    fresh = SegmentationRun.objects.filter(
+        pk=run_id, status=RunStatus.QUEUED, cancel_requested=False
+    )
+    if (
+        fresh.update(
+            status=RunStatus.RUNNING, worker=worker, lease_until=lease, started_at=now, progress=0.0
+        )
+        == 1
+    ):
         SegmentationRun.objects.filter(pk=run_id).update(attempts=1)
         return True
-    mine = SegmentationRun.objects.filter(pk=run_id, status=RunStatus.RUNNING, worker=worker, cancel_requested=False)
-    if mine.update(lease_until=lease, progress=0.0) == 1:  # this delivery, retried after a transient error
+    mine = SegmentationRun.objects.filter(
+        pk=run_id, status=RunStatus.RUNNING, worker=worker, cancel_requested=False
+    )
+    if (
+        mine.update(lease_until=lease, progress=0.0) == 1
+    ):  # this delivery, retried after a transient error
         Primitive.objects.filter(run_id=run_id).delete()
         return True
-    stale = SegmentationRun.objects.filter(pk=run_id, status=RunStatus.RUNNING, lease_until__lt=now, cancel_requested=False)
+    stale = SegmentationRun.objects.filter(
+        pk=run_id, status=RunStatus.RUNNING, lease_until__lt=now, cancel_requested=False
+    )
     if stale.update(worker=worker, lease_until=lease, started_at=now, progress=0.0) == 1:
         run = SegmentationRun.objects.get(pk=run_id)
         SegmentationRun.objects.filter(pk=run_id).update(attempts=run.attempts + 1)
@@ -342,8 +442,11 @@ def execute_run(run_id: str, worker: str, progress: Callable[[float], None] | No
     t0 = time.perf_counter()
 
     def step(share: float) -> None:
-        updated = SegmentationRun.objects.filter(pk=run_id, worker=worker, status=RunStatus.RUNNING).update(
-            progress=share, lease_until=timezone.now() + timedelta(seconds=settings.BUYOFU_RUN_LEASE_SECONDS)
+        updated = SegmentationRun.objects.filter(
+            pk=run_id, worker=worker, status=RunStatus.RUNNING
+        ).update(
+            progress=share,
+            lease_until=timezone.now() + timedelta(seconds=settings.BUYOFU_RUN_LEASE_SECONDS),
         )
         if not updated or SegmentationRun.objects.filter(pk=run_id, cancel_requested=True).exists():
             raise Canceled()
@@ -354,7 +457,11 @@ def execute_run(run_id: str, worker: str, progress: Callable[[float], None] | No
         motion = motion_of(run.capture)
         t_read = time.perf_counter()
         step(0.2)
-        pm = PartMap.from_dict(run.part_map, motion) if run.part_map.get("source") == "explicit" else auto_part_map(motion)
+        pm = (
+            PartMap.from_dict(run.part_map, motion)
+            if run.part_map.get("source") == "explicit"
+            else auto_part_map(motion)
+        )
         parts_out: dict[str, Any] = {}
         curves: dict[str, Any] = {}
         meta: dict[str, Any] = {}
@@ -373,8 +480,19 @@ def execute_run(run_id: str, worker: str, progress: Callable[[float], None] | No
         result.pop("ingest", None)
         with transaction.atomic():
             Primitive.objects.filter(run_id=run_id).delete()
-            if not _finish(run_id, worker, RunStatus.SUCCEEDED, result=result, curves=curves, progress=1.0,
-                           timings={"read_s": t_read - t0, "segment_s": t_seg - t_read, "total_s": time.perf_counter() - t0}):
+            if not _finish(
+                run_id,
+                worker,
+                RunStatus.SUCCEEDED,
+                result=result,
+                curves=curves,
+                progress=1.0,
+                timings={
+                    "read_s": t_read - t0,
+                    "segment_s": t_seg - t_read,
+                    "total_s": time.perf_counter() - t0,
+                },
+            ):
                 raise Canceled()
             _store_primitives(run, parts_out)
             Capture.objects.filter(pk=run.capture_id).update(
@@ -400,12 +518,17 @@ def fail_run(run_id: str, worker: str, message: str) -> None:
 
 def cancel_run(run: SegmentationRun) -> SegmentationRun:
     if run.status in FINISHED:
-        raise ServiceError(f"run {run.id} is {run.status}; only a queued or running run can be canceled", status=409)
+        raise ServiceError(
+            f"run {run.id} is {run.status}; only a queued or running run can be canceled",
+            status=409,
+        )
     now = timezone.now()
     SegmentationRun.objects.filter(pk=run.pk, status=RunStatus.QUEUED).update(
         status=RunStatus.CANCELED, cancel_requested=True, finished_at=now
     )
-    SegmentationRun.objects.filter(pk=run.pk, status=RunStatus.RUNNING).update(cancel_requested=True)
+    SegmentationRun.objects.filter(pk=run.pk, status=RunStatus.RUNNING).update(
+        cancel_requested=True
+    )
     run.refresh_from_db()
     return run
 
@@ -417,11 +540,15 @@ def cancel_run(run: SegmentationRun) -> SegmentationRun:
 def score_run(run: SegmentationRun, against: SegmentationRun, tolerance_s: float) -> dict[str, Any]:
     """The paper's metrics and P/R/F1 of a run against a manual run, per part."""
     if against.kind != RunKind.MANUAL:
-        raise ServiceError("'against' must be a manual run (boundaries a person set or a truth file)")
+        raise ServiceError(
+            "'against' must be a manual run (boundaries a person set or a truth file)"
+        )
     if against.capture_id != run.capture_id:
         raise ServiceError("'against' belongs to another capture")
     if run.status != RunStatus.SUCCEEDED:
-        raise ServiceError(f"run {run.id} is {run.status}; it has no boundaries to score", status=409)
+        raise ServiceError(
+            f"run {run.id} is {run.status}; it has no boundaries to score", status=409
+        )
     fps = run.capture.fps
     tol30 = tolerance_s * 30.0
     out: dict[str, Any] = {}
@@ -432,12 +559,29 @@ def score_run(run: SegmentationRun, against: SegmentationRun, tolerance_s: float
         if not pr or not pr.get("available"):
             out[part] = {"available": False, "reason": "the run has no boundaries for this part"}
             continue
-        s = score_boundaries(pr["boundaries"], truth["boundaries"], fps=fps, n_frames=run.capture.n_frames, tolerance=tol30)
+        s = score_boundaries(
+            pr["boundaries"],
+            truth["boundaries"],
+            fps=fps,
+            n_frames=run.capture.n_frames,
+            tolerance=tol30,
+        )
         d = s.to_dict()
-        d["mean_offset_s"] = d["mean_offset"] / 30.0 if d["mean_offset"] == d["mean_offset"] else None
+        d["mean_offset_s"] = (
+            d["mean_offset"] / 30.0 if d["mean_offset"] == d["mean_offset"] else None
+        )
         d["e_n_s"] = d["e_n"] / 30.0 if d["e_n"] == d["e_n"] else None
-        out[part] = {"available": True, **{k: (None if isinstance(v, float) and v != v else v) for k, v in d.items()}}
-    return {"run": str(run.id), "against": str(against.id), "tolerance_s": tolerance_s, "tolerance_frames_30fps": tol30, "parts": out}
+        out[part] = {
+            "available": True,
+            **{k: (None if isinstance(v, float) and v != v else v) for k, v in d.items()},
+        }
+    return {
+        "run": str(run.id),
+        "against": str(against.id),
+        "tolerance_s": tolerance_s,
+        "tolerance_frames_30fps": tol30,
+        "parts": out,
+    }
 
 
 def delete_capture(capture: Capture) -> None:

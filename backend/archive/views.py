@@ -9,7 +9,12 @@ from django.db.models import Prefetch
 from django.http import FileResponse, HttpResponse
 from django.shortcuts import get_object_or_404
 from drf_spectacular.types import OpenApiTypes
-from drf_spectacular.utils import OpenApiParameter, OpenApiResponse, extend_schema, inline_serializer
+from drf_spectacular.utils import (
+    OpenApiParameter,
+    OpenApiResponse,
+    extend_schema,
+    inline_serializer,
+)
 from rest_framework import mixins, permissions, serializers, status, viewsets
 from rest_framework.authtoken.views import ObtainAuthToken
 from rest_framework.decorators import action
@@ -39,7 +44,10 @@ class TokenView(ObtainAuthToken):
     """Exchange a username and password for an API token (send it as `Authorization: Token <token>`)."""
 
     @extend_schema(
-        request=inline_serializer("TokenRequest", {"username": serializers.CharField(), "password": serializers.CharField()}),
+        request=inline_serializer(
+            "TokenRequest",
+            {"username": serializers.CharField(), "password": serializers.CharField()},
+        ),
         responses={200: inline_serializer("Token", {"token": serializers.CharField()}), 400: ERROR},
     )
     def post(self, request: Request, *args: Any, **kwargs: Any) -> Response:
@@ -49,7 +57,9 @@ class TokenView(ObtainAuthToken):
 def _latest_runs() -> Prefetch:
     return Prefetch(
         "runs",
-        queryset=SegmentationRun.objects.only("id", "status", "kind", "method", "capture_id", "created_at").order_by("-created_at"),
+        queryset=SegmentationRun.objects.only(
+            "id", "status", "kind", "method", "capture_id", "created_at"
+        ).order_by("-created_at"),
         to_attr="prefetched_latest",
     )
 
@@ -65,7 +75,15 @@ class CaptureViewSet(
 
     permission_classes = [permissions.IsAuthenticatedOrReadOnly, OwnerOrStaffWrites]
     filterset_class = CaptureFilter
-    search_fields = ["title", "performer_name", "performer_romanized", "piece", "place", "notes", "original_name"]
+    search_fields = [
+        "title",
+        "performer_name",
+        "performer_romanized",
+        "piece",
+        "place",
+        "notes",
+        "original_name",
+    ]
     ordering_fields = ["created_at", "title", "duration_s", "capture_date", "performer_romanized"]
     parser_classes = [JSONParser, MultiPartParser, FormParser]
     http_method_names = ["get", "post", "patch", "delete", "head", "options"]
@@ -77,7 +95,9 @@ class CaptureViewSet(
             .prefetch_related("tags", _latest_runs())
             .defer("ingest", "part_map", "skeleton")
             if self.action == "list"
-            else services.visible_captures(self.request.user).select_related("owner").prefetch_related("tags", _latest_runs())
+            else services.visible_captures(self.request.user)
+            .select_related("owner")
+            .prefetch_related("tags", _latest_runs())
         )
 
     def get_serializer_class(self) -> Any:
@@ -93,12 +113,22 @@ class CaptureViewSet(
                 {
                     "capture": CaptureDetailSerializer(),
                     "ingest": serializers.DictField(),
-                    "first_run": inline_serializer("FirstRun", {"id": serializers.UUIDField(), "status": serializers.CharField()}),
+                    "first_run": inline_serializer(
+                        "FirstRun",
+                        {"id": serializers.UUIDField(), "status": serializers.CharField()},
+                    ),
                 },
             ),
-            400: OpenApiResponse(ERROR, description="the reader's message: file, place, what was expected"),
-            409: OpenApiResponse(ERROR, description="the same bytes were uploaded before (`existing` names the capture)"),
-            413: OpenApiResponse(ERROR, description="over the upload size limit (BUYOFU_MAX_UPLOAD_BYTES)"),
+            400: OpenApiResponse(
+                ERROR, description="the reader's message: file, place, what was expected"
+            ),
+            409: OpenApiResponse(
+                ERROR,
+                description="the same bytes were uploaded before (`existing` names the capture)",
+            ),
+            413: OpenApiResponse(
+                ERROR, description="over the upload size limit (BUYOFU_MAX_UPLOAD_BYTES)"
+            ),
         },
     )
     def create(self, request: Request, *args: Any, **kwargs: Any) -> Response:
@@ -106,7 +136,12 @@ class CaptureViewSet(
         limit = settings.BUYOFU_MAX_UPLOAD_BYTES
         upload = request.FILES.get("file")
         if upload is not None and upload.size > limit:
-            return Response({"detail": f"{upload.name}: {upload.size} bytes is over the limit of {limit} bytes"}, status=413)
+            return Response(
+                {
+                    "detail": f"{upload.name}: {upload.size} bytes is over the limit of {limit} bytes"
+                },
+                status=413,
+            )
         ser = UploadSerializer(data=request.data)
         ser.is_valid(raise_exception=True)
         data = dict(ser.validated_data)
@@ -115,15 +150,24 @@ class CaptureViewSet(
         markers = data.pop("markers", None)
         tags = [t for t in (data.pop("tags", "") or "").split(",") if t.strip()]
         capture, run = services.create_capture(
-            request.user, main, main.name,
-            asf=asf, asf_name=asf.name if asf else "",
-            markers=markers, markers_name=markers.name if markers else "",
-            metadata=data, tags=tags,
+            request.user,
+            main,
+            main.name,
+            asf=asf,
+            asf_name=asf.name if asf else "",
+            markers=markers,
+            markers_name=markers.name if markers else "",
+            metadata=data,
+            tags=tags,
         )
         capture = self.get_queryset().get(pk=capture.pk)
         body = CaptureDetailSerializer(capture, context={"request": request}).data
         return Response(
-            {"capture": body, "ingest": capture.ingest, "first_run": {"id": str(run.id), "status": run.status}},
+            {
+                "capture": body,
+                "ingest": capture.ingest,
+                "first_run": {"id": str(run.id), "status": run.status},
+            },
             status=status.HTTP_201_CREATED,
         )
 
@@ -137,7 +181,12 @@ class CaptureViewSet(
         capture = self.get_object()
         role = request.query_params.get("role", CaptureFile.Role.MAIN)
         cf = get_object_or_404(CaptureFile, capture=capture, role=role)
-        resp = FileResponse(cf.file.open("rb"), as_attachment=True, filename=cf.original_name, content_type="application/octet-stream")
+        resp = FileResponse(
+            cf.file.open("rb"),
+            as_attachment=True,
+            filename=cf.original_name,
+            content_type="application/octet-stream",
+        )
         resp["X-Content-SHA256"] = cf.sha256
         return resp
 
@@ -179,12 +228,23 @@ class CaptureViewSet(
         ser.is_valid(raise_exception=True)
         d = ser.validated_data
         if d["kind"] == RunKind.MANUAL:
-            run = services.create_manual_run(capture, request.user, d.get("parts") or {}, source=d.get("source", "hand"))
+            run = services.create_manual_run(
+                capture, request.user, d.get("parts") or {}, source=d.get("source", "hand")
+            )
             return Response(RunDetailSerializer(run).data, status=status.HTTP_201_CREATED)
         parts = d.get("parts")
-        if parts is not None and not (isinstance(parts, list) and all(isinstance(p, str) for p in parts)):
-            raise ServiceError("parts: expected a list of part codes such as [\"RAM\", \"LG\"]")
-        run = services.start_run(capture, request.user, d.get("method") or "yukawa2004", d.get("params") or {}, parts, d.get("part_map"))
+        if parts is not None and not (
+            isinstance(parts, list) and all(isinstance(p, str) for p in parts)
+        ):
+            raise ServiceError('parts: expected a list of part codes such as ["RAM", "LG"]')
+        run = services.start_run(
+            capture,
+            request.user,
+            d.get("method") or "yukawa2004",
+            d.get("params") or {},
+            parts,
+            d.get("part_map"),
+        )
         return Response(RunSerializer(run).data, status=status.HTTP_202_ACCEPTED)
 
 
@@ -195,7 +255,11 @@ class RunViewSet(mixins.RetrieveModelMixin, viewsets.GenericViewSet):
     permission_classes = [permissions.IsAuthenticatedOrReadOnly, OwnerOrStaffWrites]
 
     def get_queryset(self) -> Any:
-        return SegmentationRun.objects.filter(capture__in=services.visible_captures(self.request.user)).select_related("capture").defer("curves")
+        return (
+            SegmentationRun.objects.filter(capture__in=services.visible_captures(self.request.user))
+            .select_related("capture")
+            .defer("curves")
+        )
 
     @extend_schema(request=None, responses={200: RunSerializer, 409: ERROR})
     @action(detail=True, methods=["post"])
@@ -210,17 +274,31 @@ class RunViewSet(mixins.RetrieveModelMixin, viewsets.GenericViewSet):
     )
     @action(detail=True, methods=["get"])
     def curves(self, request: Request, pk: str | None = None) -> Response:
-        run = get_object_or_404(SegmentationRun.objects.filter(capture__in=services.visible_captures(request.user)), pk=pk)
+        run = get_object_or_404(
+            SegmentationRun.objects.filter(capture__in=services.visible_captures(request.user)),
+            pk=pk,
+        )
         if run.kind == RunKind.MANUAL:
             raise ServiceError("a manual run has no feature curves", status=409)
         if run.curves is None:
-            raise ServiceError(f"run {run.id} is {run.status}; curves come when it succeeds", status=409)
+            raise ServiceError(
+                f"run {run.id} is {run.status}; curves come when it succeeds", status=409
+            )
         return Response({"run": str(run.id), "parts": run.curves})
 
     @extend_schema(
         parameters=[
-            OpenApiParameter("against", OpenApiTypes.UUID, required=True, description="a manual run of the same capture"),
-            OpenApiParameter("tolerance", OpenApiTypes.FLOAT, description="matching tolerance in seconds (default 1/3 s = 10 frames at 30 fps)"),
+            OpenApiParameter(
+                "against",
+                OpenApiTypes.UUID,
+                required=True,
+                description="a manual run of the same capture",
+            ),
+            OpenApiParameter(
+                "tolerance",
+                OpenApiTypes.FLOAT,
+                description="matching tolerance in seconds (default 1/3 s = 10 frames at 30 fps)",
+            ),
         ],
         responses={200: OpenApiTypes.OBJECT, 400: ERROR, 404: ERROR, 409: ERROR},
         description="C_n, E_n, N_d/N_c and one-to-one precision, recall, F1, mean offset per part (scored in 30 fps frames as the paper does).",
@@ -254,4 +332,6 @@ class PrimitiveViewSet(mixins.ListModelMixin, viewsets.GenericViewSet):
     search_fields: list[str] = []
 
     def get_queryset(self) -> Any:
-        return Primitive.objects.filter(capture__in=services.visible_captures(self.request.user)).order_by("capture_id", "run_id", "part", "index")
+        return Primitive.objects.filter(
+            capture__in=services.visible_captures(self.request.user)
+        ).order_by("capture_id", "run_id", "part", "index")

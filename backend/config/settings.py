@@ -115,7 +115,9 @@ else:
 
 # Uploads: the size limit is ours (413); Django's own limits stay out of the way of files.
 BUYOFU_MAX_UPLOAD_BYTES = env_int("BUYOFU_MAX_UPLOAD_BYTES", 1024**3, minimum=1)
-DATA_UPLOAD_MAX_MEMORY_SIZE = env_int("DJANGO_DATA_UPLOAD_MAX_MEMORY_SIZE", 10 * 1024**2, minimum=1024)
+DATA_UPLOAD_MAX_MEMORY_SIZE = env_int(
+    "DJANGO_DATA_UPLOAD_MAX_MEMORY_SIZE", 10 * 1024**2, minimum=1024
+)
 FILE_UPLOAD_MAX_MEMORY_SIZE = 2 * 1024**2
 FILE_UPLOAD_TEMP_DIR = None
 
@@ -164,7 +166,12 @@ SPECTACULAR_SETTINGS = {
 CACHES = {"default": {"BACKEND": "django.core.cache.backends.locmem.LocMemCache"}}
 _CACHE_URL = env_str("BUYOFU_CACHE_URL", "")
 if _CACHE_URL:
-    CACHES = {"default": {"BACKEND": "django.core.cache.backends.redis.RedisCache", "LOCATION": _CACHE_URL}}
+    CACHES = {
+        "default": {
+            "BACKEND": "django.core.cache.backends.redis.RedisCache",
+            "LOCATION": _CACHE_URL,
+        }
+    }
 
 # Celery: Redis in production; kombu's filesystem transport on one machine.
 _BROKER_DIR = VAR_DIR / "broker"
@@ -189,7 +196,9 @@ BUYOFU_TASK_SOFT_TIME_LIMIT = env_int("BUYOFU_TASK_SOFT_TIME_LIMIT", 600, minimu
 BUYOFU_TASK_TIME_LIMIT = env_int("BUYOFU_TASK_TIME_LIMIT", 660, minimum=1)
 BUYOFU_RUN_LEASE_SECONDS = env_int("BUYOFU_RUN_LEASE_SECONDS", 900, minimum=1)
 BUYOFU_DEMO_LOGIN = env_bool("BUYOFU_DEMO_LOGIN", False)
-BUYOFU_SCORE_DEFAULT_TOLERANCE_S = env_float("BUYOFU_SCORE_DEFAULT_TOLERANCE_S", 10 / 30, minimum=0.0)
+BUYOFU_SCORE_DEFAULT_TOLERANCE_S = env_float(
+    "BUYOFU_SCORE_DEFAULT_TOLERANCE_S", 10 / 30, minimum=0.0
+)
 
 SESSION_COOKIE_SECURE = env_bool("DJANGO_SECURE_COOKIES", False)
 CSRF_COOKIE_SECURE = SESSION_COOKIE_SECURE

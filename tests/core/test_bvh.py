@@ -7,7 +7,7 @@ import pytest
 
 from buyofu.errors import MotionFormatError
 from buyofu.readers.bvh import parse_bvh, read_bvh
-from conftest import needs_shared
+from tests.core.conftest import needs_shared
 
 SIMPLE = """HIERARCHY
 ROOT Hips

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from buyofu.synthetic import bvh_text, generate
-from conftest import needs_shared
+from tests.core.conftest import needs_shared
 
 BUYOFU = [sys.executable, "-m", "buyofu.cli"]
 

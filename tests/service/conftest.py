@@ -20,7 +20,11 @@ SHARED_DATA = REPO.parent / "shared" / "data"
 
 @pytest.fixture(autouse=True)
 def _media(settings, tmp_path_factory):
-    media = Path(os.environ.get("BUYOFU_MEDIA_ROOT", "")) if os.environ.get("BUYOFU_MEDIA_ROOT") else None
+    media = (
+        Path(os.environ.get("BUYOFU_MEDIA_ROOT", ""))
+        if os.environ.get("BUYOFU_MEDIA_ROOT")
+        else None
+    )
     settings.MEDIA_ROOT = str(media or tmp_path_factory.mktemp("media"))
 
 
@@ -49,7 +53,9 @@ def shared_data() -> Path:
 
 
 def uses_real_services() -> bool:
-    return settings.DATABASES["default"]["ENGINE"].endswith("postgresql") and settings.CELERY_BROKER_URL.startswith("redis://")
+    return settings.DATABASES["default"]["ENGINE"].endswith(
+        "postgresql"
+    ) and settings.CELERY_BROKER_URL.startswith("redis://")
 
 
 @pytest.fixture(scope="session")
@@ -58,7 +64,9 @@ def worker_process(django_db_setup, django_db_blocker, tmp_path_factory):
     from django.db import connection
 
     if not uses_real_services():
-        pytest.skip("worker tests need PostgreSQL and Redis (DATABASE_URL, CELERY_BROKER_URL); run `make test`")
+        pytest.skip(
+            "worker tests need PostgreSQL and Redis (DATABASE_URL, CELERY_BROKER_URL); run `make test`"
+        )
     db = connection.settings_dict
     url = f"postgres://{db['USER']}:{db['PASSWORD'] or ''}@{db['HOST'] or '127.0.0.1'}:{db['PORT'] or 5432}/{db['NAME']}"
     env = dict(os.environ)
@@ -66,9 +74,24 @@ def worker_process(django_db_setup, django_db_blocker, tmp_path_factory):
     log = tmp_path_factory.mktemp("worker") / "worker.log"
     with open(log, "wb") as out:
         proc = subprocess.Popen(
-            [sys.executable, "-m", "celery", "-A", "workers", "worker", "--pool=solo", "--concurrency=1",
-             "--without-gossip", "--without-mingle", "--loglevel=INFO"],
-            cwd=REPO, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True,
+            [
+                sys.executable,
+                "-m",
+                "celery",
+                "-A",
+                "workers",
+                "worker",
+                "--pool=solo",
+                "--concurrency=1",
+                "--without-gossip",
+                "--without-mingle",
+                "--loglevel=INFO",
+            ],
+            cwd=REPO,
+            env=env,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
         )
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:

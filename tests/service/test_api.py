@@ -7,13 +7,13 @@ import io
 
 import numpy as np
 import pytest
-from conftest import client_for
 from django.db import connection
 from django.test.utils import CaptureQueriesContext
 
 from archive import services
 from archive.models import Capture, Primitive, SegmentationRun
 from buyofu.synthetic import bvh_text, generate
+from tests.service.conftest import client_for
 
 pytestmark = pytest.mark.django_db
 
@@ -30,7 +30,9 @@ def upload(client, data: bytes | None = None, name: str = "take.bvh", **fields):
 
 def make_capture(user, visibility="private", seed=1, **meta):
     f = io.BytesIO(demo_bytes(seed))
-    capture, run = services.create_capture(user, f, f"take{seed}.bvh", metadata={"visibility": visibility, **meta})
+    capture, run = services.create_capture(
+        user, f, f"take{seed}.bvh", metadata={"visibility": visibility, **meta}
+    )
     return capture, run
 
 
@@ -64,11 +66,21 @@ def test_anonymous_users_cannot_upload():
 
 
 def test_an_upload_is_read_at_once_and_queues_the_first_run(owner):
-    r = upload(client_for(owner), title="Sanchin", genre="1.6.40", tags="kata, karate", performer_name="山田")
+    r = upload(
+        client_for(owner),
+        title="Sanchin",
+        genre="1.6.40",
+        tags="kata, karate",
+        performer_name="山田",
+    )
     assert r.status_code == 201, r.json()
     body = r.json()
     cap = body["capture"]
-    assert cap["title"] == "Sanchin" and cap["genre"] == "1.6.40" and sorted(cap["tags"]) == ["karate", "kata"]
+    assert (
+        cap["title"] == "Sanchin"
+        and cap["genre"] == "1.6.40"
+        and sorted(cap["tags"]) == ["karate", "kata"]
+    )
     assert cap["fps"] == 30.0 and cap["n_frames"] == 240 and cap["format"] == "bvh"
     assert cap["units"] == "cm" and cap["visibility"] == "private"
     assert body["ingest"]["rotation_orders"]["root"] == "ZYX"
@@ -102,7 +114,9 @@ def _bad_inputs() -> list[tuple[str, bytes, str]]:
 
 
 @pytest.mark.parametrize(("name", "data", "words"), _bad_inputs())
-def test_bad_input_is_refused_with_the_readers_message_and_nothing_is_kept(owner, name, data, words):
+def test_bad_input_is_refused_with_the_readers_message_and_nothing_is_kept(
+    owner, name, data, words
+):
     r = upload(client_for(owner), data, name=name)
     assert r.status_code == 400, r.json()
     assert name in r.json()["detail"] and words.lower() in r.json()["detail"].lower()
@@ -136,10 +150,11 @@ def test_who_sees_which_capture(owner, other):
     assert ids(client_for(other)) == {str(internal.id), str(public.id)}
     assert ids(client_for()) == {str(public.id)}
     for client, code in ((client_for(other), 404), (client_for(), 404), (client_for(owner), 200)):
-        assert client.get(f"/api/captures/{private.id}/").status_code == code
-        assert client.get(f"/api/captures/{private.id}/file/").status_code == code
-        assert client.get(f"/api/captures/{private.id}/motion/").status_code == code
-        assert client.get(f"/api/captures/{private.id}/runs/").status_code == code
+        for sub in ("", "file/", "motion/", "runs/"):
+            r = client.get(f"/api/captures/{private.id}/{sub}")
+            assert r.status_code == code, sub
+            if r.streaming:  # read to the end: the test client then closes the file
+                b"".join(r.streaming_content)
     assert client_for().get(f"/api/captures/{internal.id}/").status_code == 404
     assert client_for().get(f"/api/captures/{public.id}/").status_code == 200
 
@@ -152,7 +167,9 @@ def test_only_the_owner_changes_or_deletes(owner, other, django_user_model):
     assert client_for(other).delete(url).status_code == 403
     r = client_for(owner).patch(url, {"title": "Tensho", "tags": ["kata"]}, format="json")
     assert r.status_code == 200 and r.json()["title"] == "Tensho" and r.json()["tags"] == ["kata"]
-    assert client_for(owner).patch(url, {"fps": 1}, format="json").json()["fps"] == 30.0  # read-only
+    assert (
+        client_for(owner).patch(url, {"fps": 1}, format="json").json()["fps"] == 30.0
+    )  # read-only
     staff = django_user_model.objects.create_user("curator", password="x", is_staff=True)
     assert client_for(staff).patch(url, {"notes": "checked"}, format="json").status_code == 200
     assert client_for(owner).delete(url).status_code == 204
@@ -179,7 +196,9 @@ def test_the_motion_is_float32_frames_by_points_by_3(owner):
 
 
 def test_filters_search_and_ordering(owner, other):
-    make_capture(owner, "public", seed=1, genre="1.6.40", performer_romanized="Yamada", title="Sanchin")
+    make_capture(
+        owner, "public", seed=1, genre="1.6.40", performer_romanized="Yamada", title="Sanchin"
+    )
     make_capture(owner, "public", seed=2, genre="1.6.41", title="Tensho")
     make_capture(other, "public", seed=3, genre="2.1", title="Hanagasa Ondo")
     c = client_for()
@@ -216,7 +235,11 @@ def test_the_list_makes_the_same_number_of_queries_for_any_page_size(owner):
 def test_runs_are_never_overwritten(owner):
     capture, first = make_capture(owner)
     c = client_for(owner)
-    r = c.post(f"/api/captures/{capture.id}/runs/", {"method": "yukawa2004", "params": {"thr_d_s": 0.5}}, format="json")
+    r = c.post(
+        f"/api/captures/{capture.id}/runs/",
+        {"method": "yukawa2004", "params": {"thr_d_s": 0.5}},
+        format="json",
+    )
     assert r.status_code == 202 and r.json()["status"] == "queued"
     assert r.json()["params"]["thr_d_s"] == 0.5 and r.json()["params"]["thr_v"] == 0.02
     listed = c.get(f"/api/captures/{capture.id}/runs/").json()["results"]
@@ -252,7 +275,11 @@ def test_a_run_succeeds_with_the_cores_shape_and_its_primitives(owner):
     assert run.status == "succeeded" and run.progress == 1.0
     body = client_for().get(f"/api/runs/{run.id}/").json()
     ram = body["result"]["parts"]["RAM"]
-    assert ram["available"] and ram["boundaries"] == sorted(ram["boundaries"]) and len(ram["cases"]) == len(ram["boundaries"])
+    assert (
+        ram["available"]
+        and ram["boundaries"] == sorted(ram["boundaries"])
+        and len(ram["cases"]) == len(ram["boundaries"])
+    )
     prims = client_for().get(f"/api/primitives/?run={run.id}&part=RAM&page_size=200").json()
     assert prims["count"] == len(ram["primitives"])
     assert [p["start_frame"] for p in prims["results"]] == [a for a, _ in ram["primitives"]]
@@ -273,7 +300,9 @@ def test_primitives_filter_by_time_window_and_duration(owner):
         ("intersects", lambda p: p["start_s"] < b and p["end_s"] > a),
         ("contains", lambda p: p["start_s"] >= a and p["end_s"] <= b),
     ]:
-        got = c.get(f"/api/primitives/?run={run.id}&part=RAM&window_start={a}&window_end={b}&window={mode}&page_size=200").json()
+        got = c.get(
+            f"/api/primitives/?run={run.id}&part=RAM&window_start={a}&window_end={b}&window={mode}&page_size=200"
+        ).json()
         assert {p["id"] for p in got["results"]} == {p["id"] for p in every if keep(p)}, mode
     long = c.get(f"/api/primitives/?run={run.id}&min_duration=1.0&page_size=200").json()["results"]
     assert long and all(p["duration_s"] >= 1.0 for p in long)
@@ -319,7 +348,11 @@ def test_manual_runs_and_scores(owner):
         {"kind": "manual", "parts": {"RAM": {"boundaries": auto[:3] + [auto[3] + 40]}}},
         format="json",
     )
-    assert manual.status_code == 201 and manual.json()["kind"] == "manual" and manual.json()["status"] == "succeeded"
+    assert (
+        manual.status_code == 201
+        and manual.json()["kind"] == "manual"
+        and manual.json()["status"] == "succeeded"
+    )
     mid = manual.json()["id"]
     s = c.get(f"/api/runs/{run.id}/score/?against={mid}&tolerance=0.3333").json()
     ram = s["parts"]["RAM"]
