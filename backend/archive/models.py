@@ -79,6 +79,8 @@ class Capture(models.Model):
     class Meta:
         ordering = ["-created_at"]
         indexes = [
+            # the library's default order; the visibility OR-filter walks it and stops early
+            models.Index(fields=["-created_at"], name="capture_newest_first"),
             models.Index(fields=["visibility", "-created_at"]),
             models.Index(fields=["owner", "-created_at"]),
         ]

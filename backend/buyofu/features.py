@@ -25,7 +25,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from buyofu.body import PART_ROLES, WAIST_ROLE, PartMap
 from buyofu.motion import Motion
@@ -114,13 +113,49 @@ def _orientation(motion: Motion, index: int) -> tuple[np.ndarray | None, float]:
     return filled, share
 
 
+def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of ``(..., 4)`` quaternions ``(x, y, z, w)``: rotation ``a`` after ``b``."""
+    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    return np.stack(
+        [
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ],
+        axis=-1,
+    )
+
+
+def quat_inv(q: np.ndarray) -> np.ndarray:
+    """Inverse of unit quaternions (the conjugate)."""
+    out = np.array(q, dtype=np.float64)
+    out[..., :3] *= -1.0
+    return out
+
+
+def quat_apply_inverse(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rotate ``(n, 3)`` vectors by the inverse of ``(n, 4)`` unit quaternions."""
+    u = -q[:, :3]
+    w = q[:, 3:4]
+    t = 2.0 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
+
+
 def _relative_feature(q_ref_frame: np.ndarray, q_point: np.ndarray) -> np.ndarray:
     """Qw of ``q_ref_frame^-1 q_point`` relative to its value at frame 0, sign-continuous."""
-    rel = Rotation.from_quat(q_ref_frame).inv() * Rotation.from_quat(q_point)
-    rel = rel[0].inv() * rel
-    quat = continuous_quaternions(rel.as_quat())
+    rel = quat_mul(quat_inv(q_ref_frame), q_point)
+    rel = quat_mul(quat_inv(rel[0])[None, :], rel)
+    quat = continuous_quaternions(rel)
     w = quat[:, 3]
     return w if w[0] >= 0 else -w
+
+
+def heading_change(q_waist: np.ndarray) -> np.ndarray:
+    """The waist's rotation about the vertical since frame 0, ``(n, 4)``."""
+    head_q = heading_quaternions(q_waist)
+    return quat_mul(quat_inv(head_q[0])[None, :], head_q)
 
 
 BODY_FRAMES = ("waist_origin", "waist", "waist_heading", "world")
@@ -171,13 +206,10 @@ def prepare_part(
             raise PartUnavailable(f"{name} ({role}) has no valid sample") from None
         q_point, _ = _orientation(motion, pi)
         if part == "LG":
-            heading = None
             if waist_pos is not None and waist_q is not None:
-                head_q = heading_quaternions(waist_q)
-                heading = Rotation.from_quat(head_q[0]).inv() * Rotation.from_quat(head_q)
                 hub = waist_pos.copy()
                 hub[:, 1] = 0.0
-                prepared = hub + heading.inv().apply(pos - hub)
+                prepared = hub + quat_apply_inverse(heading_change(waist_q), pos - hub)
             else:
                 prepared = pos
             if q_point is not None:
@@ -193,11 +225,9 @@ def prepare_part(
             if waist_pos is not None and body_frame != "world":
                 rel = pos - waist_pos
                 if waist_q is not None and body_frame == "waist":
-                    rel = Rotation.from_quat(waist_q).inv().apply(rel)
+                    rel = quat_apply_inverse(waist_q, rel)
                 elif waist_q is not None and body_frame == "waist_heading":
-                    head_q = heading_quaternions(waist_q)
-                    turn = Rotation.from_quat(head_q[0]).inv() * Rotation.from_quat(head_q)
-                    rel = turn.inv().apply(rel)
+                    rel = quat_apply_inverse(heading_change(waist_q), rel)
                 prepared = rel
             else:
                 prepared = pos

@@ -15,16 +15,54 @@ from scipy.spatial.transform import Rotation
 AXES = "XYZ"
 
 
+def _times_elementary(r: np.ndarray | None, axis: str, angle_rad: np.ndarray) -> np.ndarray:
+    """``r @ R_axis(angle)`` for stacks ``(F, 3, 3)`` (``r`` None means identity).
+
+    Right-multiplying by an elementary rotation only mixes two columns, so this is a few
+    vectorised multiply-adds instead of a stack of 3x3 matrix products.
+    """
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    i, j = {"X": (1, 2), "Y": (2, 0), "Z": (0, 1)}[axis]
+    if r is None:
+        r = np.zeros((angle_rad.shape[0], 3, 3))
+        r[:, 0, 0] = r[:, 1, 1] = r[:, 2, 2] = 1.0
+    out = r.copy()
+    ci, cj = r[:, :, i], r[:, :, j]
+    out[:, :, i] = ci * c[:, None] + cj * s[:, None]
+    out[:, :, j] = cj * c[:, None] - ci * s[:, None]
+    return out
+
+
 def euler_matrices(angles_deg: np.ndarray, order: str) -> np.ndarray:
     """``(F, 3)`` angles in degrees, listed in ``order`` (e.g. ``"ZYX"``) → ``(F, 3, 3)``.
 
     Intrinsic rotations in the listed order, ``R = R_order[0] @ R_order[1] @ R_order[2]``:
-    the BVH and Acclaim convention.
+    the BVH and Acclaim convention (equal to scipy's ``from_euler(order.upper())``).
     """
-    angles = np.asarray(angles_deg, dtype=np.float64)
+    angles = np.radians(np.asarray(angles_deg, dtype=np.float64))
     if angles.shape[0] == 0:
         return np.zeros((0, 3, 3))
-    return Rotation.from_euler(order.upper(), angles, degrees=True).as_matrix()
+    r = None
+    for k, axis in enumerate(order.upper()):
+        r = _times_elementary(r, axis, angles[:, k])
+    assert r is not None
+    return r
+
+
+def matmul33(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``(F, 3, 3) @ (F, 3, 3)`` as 27 vectorised multiply-adds (faster than np.matmul
+    on stacks of small matrices)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    for i in range(3):
+        a0, a1, a2 = a[:, i, 0:1], a[:, i, 1:2], a[:, i, 2:3]
+        out[:, i, :] = a0 * b[:, 0, :] + a1 * b[:, 1, :] + a2 * b[:, 2, :]
+    return out
+
+
+def apply33(a: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``(F, 3, 3) @ (F, 3)`` (or ``(3,)``) → ``(F, 3)``."""
+    v = np.broadcast_to(v, (a.shape[0], 3))
+    return a[:, :, 0] * v[:, 0:1] + a[:, :, 1] * v[:, 1:2] + a[:, :, 2] * v[:, 2:3]
 
 
 def forward_kinematics(
@@ -52,18 +90,45 @@ def forward_kinematics(
             positions[:, j] = local_t
             rotations[:, j] = local_rotations[:, j]
         else:
-            positions[:, j] = positions[:, p] + np.einsum("fij,fj->fi", rotations[:, p], local_t)
-            rotations[:, j] = np.matmul(rotations[:, p], local_rotations[:, j])
+            positions[:, j] = positions[:, p] + apply33(rotations[:, p], local_t)
+            rotations[:, j] = matmul33(rotations[:, p], local_rotations[:, j])
     return positions, rotations
 
 
 def matrices_to_quaternions(matrices: np.ndarray) -> np.ndarray:
-    """``(..., 3, 3)`` rotation matrices → ``(..., 4)`` quaternions ``(x, y, z, w)``."""
+    """``(..., 3, 3)`` rotation matrices → ``(..., 4)`` unit quaternions ``(x, y, z, w)``.
+
+    Shepperd's method, vectorised (the algorithm scipy uses), with ``w >= 0``.
+    """
     shape = matrices.shape[:-2]
-    flat = matrices.reshape(-1, 3, 3)
-    if flat.shape[0] == 0:
-        return np.zeros((*shape, 4))
-    return Rotation.from_matrix(flat).as_quat().reshape(*shape, 4)
+    m = matrices.reshape(-1, 3, 3)
+    n = m.shape[0]
+    q = np.empty((n, 4))
+    if n == 0:
+        return q.reshape(*shape, 4)
+    diag = np.stack([m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]], axis=1)
+    tr = diag.sum(axis=1)
+    choice = np.argmax(np.concatenate([diag, tr[:, None]], axis=1), axis=1)
+    w_case = choice == 3
+    if w_case.any():
+        mm = m[w_case]
+        q[w_case, 0] = mm[:, 2, 1] - mm[:, 1, 2]
+        q[w_case, 1] = mm[:, 0, 2] - mm[:, 2, 0]
+        q[w_case, 2] = mm[:, 1, 0] - mm[:, 0, 1]
+        q[w_case, 3] = 1.0 + tr[w_case]
+    for i in range(3):
+        sel = choice == i
+        if not sel.any():
+            continue
+        j, k = (i + 1) % 3, (i + 2) % 3
+        mm = m[sel]
+        q[sel, i] = 1.0 - tr[sel] + 2.0 * mm[:, i, i]
+        q[sel, j] = mm[:, j, i] + mm[:, i, j]
+        q[sel, k] = mm[:, k, i] + mm[:, i, k]
+        q[sel, 3] = mm[:, k, j] - mm[:, j, k]
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    q[q[:, 3] < 0] *= -1.0
+    return q.reshape(*shape, 4)
 
 
 # Rotating Z-up data into the Y-up world: (x, y, z) -> (x, z, -y), a proper rotation.
@@ -90,3 +155,69 @@ def quaternions_to_y_up(quats: np.ndarray, up_axis: str) -> np.ndarray:
         world = Rotation.from_matrix(Z_UP_TO_Y_UP)
         out[ok] = (world * Rotation.from_quat(flat[ok])).as_quat()
     return out.reshape(quats.shape)
+
+
+# ---------------------------------------------------------------------------
+# Joint-major kernels: each joint's rotations as one contiguous (3, 3, F) array and its
+# positions as (3, F), so every operation runs over long contiguous vectors. This is the
+# fast path the BVH reader uses (see bench/).
+
+
+def euler_rotations_jm(angles_deg: np.ndarray, order: str) -> np.ndarray:
+    """``(F, 3)`` degrees in ``order`` → ``(3, 3, F)`` intrinsic rotation matrices."""
+    rad = np.radians(np.asarray(angles_deg, dtype=np.float64).T)
+    n = rad.shape[1]
+    r = np.zeros((3, 3, n))
+    r[0, 0] = r[1, 1] = r[2, 2] = 1.0
+    for k, axis in enumerate(order.upper()):
+        c, s = np.cos(rad[k]), np.sin(rad[k])
+        i, j = {"X": (1, 2), "Y": (2, 0), "Z": (0, 1)}[axis]
+        ci, cj = r[:, i].copy(), r[:, j].copy()
+        r[:, i] = ci * c + cj * s
+        r[:, j] = cj * c - ci * s
+    return r
+
+
+def matmul_jm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``(3, 3, F) @ (3, 3, F)``."""
+    out = np.empty((3, 3, a.shape[2]))
+    for i in range(3):
+        for k in range(3):
+            out[i, k] = a[i, 0] * b[0, k] + a[i, 1] * b[1, k] + a[i, 2] * b[2, k]
+    return out
+
+
+def apply_jm(a: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``(3, 3, F) @ (3, F)`` (or a constant ``(3,)``) → ``(3, F)``."""
+    if v.ndim == 1:
+        return a[:, 0] * v[0] + a[:, 1] * v[1] + a[:, 2] * v[2]
+    return a[:, 0] * v[0] + a[:, 1] * v[1] + a[:, 2] * v[2]
+
+
+def quaternions_jm(r: np.ndarray) -> np.ndarray:
+    """``(3, 3, F)`` rotation matrices → ``(F, 4)`` unit quaternions ``(x, y, z, w)``, w >= 0.
+
+    Shepperd's method: each frame uses the best-conditioned of the four formulas.
+    """
+    m00, m11, m22 = r[0, 0], r[1, 1], r[2, 2]
+    tr = m00 + m11 + m22
+    cands = np.stack([m00, m11, m22, tr])
+    choice = np.argmax(cands, axis=0)
+    q = np.empty((4, r.shape[2]))
+    # w largest
+    q[0] = r[2, 1] - r[1, 2]
+    q[1] = r[0, 2] - r[2, 0]
+    q[2] = r[1, 0] - r[0, 1]
+    q[3] = 1.0 + tr
+    for i in range(3):
+        sel = choice == i
+        if not sel.any():
+            continue
+        j, k = (i + 1) % 3, (i + 2) % 3
+        q[i, sel] = 1.0 - tr[sel] + 2.0 * r[i, i, sel]
+        q[j, sel] = r[j, i, sel] + r[i, j, sel]
+        q[k, sel] = r[k, i, sel] + r[i, k, sel]
+        q[3, sel] = r[k, j, sel] - r[j, k, sel]
+    q /= np.sqrt((q * q).sum(axis=0))
+    q *= np.where(q[3] < 0, -1.0, 1.0)
+    return q.T

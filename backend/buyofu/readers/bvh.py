@@ -20,7 +20,13 @@ from pathlib import Path
 import numpy as np
 
 from buyofu.errors import MotionFormatError
-from buyofu.kinematics import euler_matrices, forward_kinematics, matrices_to_quaternions
+from buyofu.kinematics import (
+    apply_jm,
+    euler_rotations_jm,
+    forward_kinematics,
+    matmul_jm,
+    quaternions_jm,
+)
 from buyofu.motion import IngestReport, Motion
 from buyofu.readers.units import guess_units_from_height, scale_for
 
@@ -34,7 +40,7 @@ VALID_CHANNELS = {
 }
 
 # Frames are converted in chunks so memory stays near the size of the parsed numbers.
-CHUNK_FRAMES = 16384
+CHUNK_FRAMES = 65536
 
 
 @dataclass
@@ -343,26 +349,41 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
 
     positions = np.empty((n_frames, n_joints, 3), dtype=np.float32)
     orientations = np.empty((n_frames, n_joints, 4), dtype=np.float32)
-    has_translation = any(any(c is not None for c in pc) for pc in pos_cols)
     for start in range(0, n_frames, CHUNK_FRAMES):
         v = values[start : start + CHUNK_FRAMES]
         f = v.shape[0]
-        local = np.empty((f, n_joints, 3, 3))
-        local[:] = np.eye(3)
-        trans = np.zeros((f, n_joints, 3)) if has_translation else None
+        glob_r: list[np.ndarray] = []
+        glob_p: list[np.ndarray] = []
         for k, j in enumerate(joints):
-            if rot_cols[k]:
-                order = j.rotation_order
-                local[:, k] = euler_matrices(v[:, rot_cols[k]], order)
-            if trans is not None:
+            local_t = np.broadcast_to(offsets[k][:, None], (3, f))
+            if any(c is not None for c in pos_cols[k]):
+                local_t = np.array(local_t)
                 for axis, pcol in enumerate(pos_cols[k]):
                     if pcol is not None:
                         # A position channel replaces the offset on that axis (the
                         # common reading: root offsets are 0 and CMU/Mixamo agree).
-                        trans[:, k, axis] = v[:, pcol] - offsets[k, axis]
-        pos, rot = forward_kinematics(parents, offsets, local, trans)
-        positions[start : start + f] = pos * scale
-        orientations[start : start + f] = matrices_to_quaternions(rot)
+                        local_t[axis] = v[:, pcol]
+            local_r = (
+                euler_rotations_jm(v[:, rot_cols[k]], j.rotation_order) if rot_cols[k] else None
+            )
+            p = parents[k]
+            if p < 0:
+                pos = np.array(local_t)
+                rot = (
+                    local_r
+                    if local_r is not None
+                    else np.broadcast_to(np.eye(3)[:, :, None], (3, 3, f))
+                )
+            else:
+                pos = glob_p[p] + apply_jm(glob_r[p], local_t if local_t.ndim == 2 else local_t)
+                rot = matmul_jm(glob_r[p], local_r) if local_r is not None else glob_r[p]
+            glob_p.append(pos)
+            glob_r.append(rot)
+            positions[start : start + f, k] = (pos * scale).T
+            if k > 0 and rot is glob_r[p] and p >= 0:
+                orientations[start : start + f, k] = orientations[start : start + f, p]
+            else:
+                orientations[start : start + f, k] = quaternions_jm(np.ascontiguousarray(rot))
 
     orders = {j.name: j.rotation_order for j in joints if j.rotation_order}
     distinct = sorted(set(orders.values()))

@@ -107,6 +107,12 @@ def _check_header(data: bytes, file: str) -> dict[str, Any]:
             f"byte {p0 + 4}",
             f"not a C3D file (unknown processor type {processor}; expected 84, 85 or 86)",
         )
+    if processor == 86:
+        raise MotionFormatError(
+            file,
+            f"byte {p0 + 4}",
+            "big-endian (MIPS) C3D files are not supported; convert the file to Intel format",
+        )
     if n_param_blocks == 0:
         raise MotionFormatError(file, f"byte {p0 + 3}", "C3D parameter section has no blocks")
     if size < p0 + 512 * n_param_blocks:
@@ -125,6 +131,10 @@ def _check_header(data: bytes, file: str) -> dict[str, Any]:
     # MIPS big-endian) or VAX (DEC: sign in the high bit of the second byte).
     sign_byte = {84: scale_bytes[3], 85: scale_bytes[1], 86: scale_bytes[0]}[processor]
     is_float = bool(sign_byte & 0x80)
+    if last + 1 == first or (last == 0 and first <= 1):
+        raise MotionFormatError(
+            file, "header", f"the file has zero frames (the header's frames run {first}..{last})"
+        )
     n_frames = last - first + 1 if last >= first else 0
     # The 16-bit last-frame word overflows on long takes; their frame count lives in
     # parameters, which ezc3d reads, so only shorter takes are checked against it.
@@ -133,6 +143,13 @@ def _check_header(data: bytes, file: str) -> dict[str, Any]:
         word = 4 if is_float else 2
         frame_bytes = (4 * n_points + n_analog) * word
         expected = (data_start - 1) * 512 + n_frames * frame_bytes
+        if size <= (data_start - 1) * 512:
+            raise MotionFormatError(
+                file,
+                f"byte {size}",
+                f"the file has zero frames: no data after the parameter section (the header"
+                f" declares {n_frames})",
+            )
         if size < expected:
             have = max(0, (size - (data_start - 1) * 512) // frame_bytes) if frame_bytes else 0
             raise MotionFormatError(
@@ -183,10 +200,18 @@ def _check_parameters(data: bytes, p0: int, endian: str, file: str) -> None:
             dims = data[j + 2 : j + 2 + n_dims]
             count = int(np.prod(list(dims))) if n_dims else 1
             j = j + 2 + n_dims + abs(ptype) * count
-        # the description
-        if j + 1 > size or j + 1 + data[j] > size:
+        # The description: its length is a signed byte for ezc3d, which tries to read
+        # about 4 GB for a negative one; the C3D format allows 0-127.
+        if j + 1 > size:
             raise MotionFormatError(file, where, f"C3D parameter record {name!r} is truncated")
-        end = j + 1 + data[j]
+        desc_len = struct.unpack("b", data[j : j + 1])[0]
+        if desc_len < 0:
+            raise MotionFormatError(
+                file, where, f"C3D parameter record {name!r} has an invalid description length"
+            )
+        end = j + 1 + desc_len
+        if end > size:
+            raise MotionFormatError(file, where, f"C3D parameter record {name!r} is truncated")
         if offset == 0:
             return
         nxt = link + offset
@@ -264,6 +289,11 @@ def read_c3d_markers(path: str | Path, *, name: str | None = None) -> C3dMarkers
         except Exception as exc:  # ezc3d raises OSError/RuntimeError/ValueError...
             msg = str(exc).replace("\n", " ").strip() or type(exc).__name__
             msg = msg.removesuffix(": iostream error")
+            msg = msg.replace(
+                "The format is not standard. If you want to ignore this error, set"
+                " ignoreBadFormatting to true",
+                "its parameter section is malformed",
+            )
             raise MotionFormatError(file, "", f"not a readable C3D file ({msg[:160]})") from None
     warns.extend(f"ezc3d: {w.message}" for w in caught)
     if points.ndim != 3 or points.shape[0] < 3:
@@ -391,7 +421,9 @@ def _resolve(
     if markers is None:
         return match_default_map(raw.labels, file=file), "default"
     m = markers if isinstance(markers, MarkerMap) else load_marker_map(markers)
-    return resolve_map(m, raw.labels, file=file, strict=True), "given"
+    # A shipped map asked for by name is applied as leniently as when chosen by default.
+    strict = m.source != "default"
+    return resolve_map(m, raw.labels, file=file, strict=strict), "given"
 
 
 def read_c3d(

@@ -63,9 +63,18 @@ def segment(
     pm = part_map or auto_part_map(motion)
     out: dict[str, PartResult] = {}
     fps = motion.fps
+    # Methods run at their analysis rate (the paper's 30 fps by default) and give
+    # boundaries in analysis frames, mapped back to the file's frames. When the file's
+    # rate is a whole multiple, the motion is decimated before any feature is computed
+    # (exactly the capture resampled to that rate); otherwise feeds are interpolated.
+    afps = float(getattr(p, "analysis_fps", 0.0)) or fps
+    step = fps / afps
+    source = motion
+    if step > 1 + 1e-9 and abs(step - round(step)) < 1e-9:
+        source = _decimated(motion, int(round(step)))
     for part in wanted:
         try:
-            feeds = prepare_part(motion, pm, part, getattr(p, "body_frame", "waist_origin"))
+            feeds = prepare_part(source, pm, part, getattr(p, "body_frame", "waist_origin"))
         except PartUnavailable as exc:
             if strict_parts:
                 raise ParameterError(
@@ -76,10 +85,8 @@ def segment(
         if motion.n_frames < 2:
             out[part] = PartResult(part, False, reason="fewer than 2 frames")
             continue
-        # Methods run at their analysis rate (the paper's 30 fps by default) and give
-        # boundaries in analysis frames; they are mapped back to the file's frames.
-        afps = float(getattr(p, "analysis_fps", 0.0)) or fps
-        feeds = [resample_feed(f, fps, afps) for f in feeds]
+        if source is motion:
+            feeds = [resample_feed(f, fps, afps) for f in feeds]
         res = m.run_part(part, feeds, afps, p)
         boundaries, cases, sources, at = _to_native(res, fps, afps, motion.n_frames)
         check_boundaries(boundaries, motion.n_frames)
@@ -115,6 +122,20 @@ def segment(
         parts=out,
         part_map=pm.to_dict(),
         ingest=motion.report.to_dict() if motion.report else {},
+    )
+
+
+def _decimated(motion: Motion, step: int) -> Motion:
+    """Every ``step``-th frame of ``motion`` (views, no copy)."""
+    return Motion(
+        positions=motion.positions[::step],
+        orientations=None if motion.orientations is None else motion.orientations[::step],
+        fps=motion.fps / step,
+        names=motion.names,
+        parents=motion.parents,
+        is_end_site=motion.is_end_site,
+        metadata=motion.metadata,
+        report=motion.report,
     )
 
 

@@ -1,0 +1,98 @@
+"""The message catalogue of the scripts: one dict per language, embedded in every page.
+
+The keys are what frontend/src/i18n.js looks up; the values go through Django's gettext,
+so the Japanese lives in one place (locale/ja/LC_MESSAGES/django.po) for templates and
+scripts alike. `{name}` placeholders are filled in by the script.
+"""
+
+from __future__ import annotations
+
+from django.utils.translation import gettext_lazy as _
+
+MESSAGES = {
+    # Buyo-fu terms
+    "term.symbol": _("Buyo-fu symbol"),
+    "term.primitive": _("motion primitive"),
+    "term.boundary": _("boundary"),
+    "part.HD": _("head"),
+    "part.BD": _("torso"),
+    "part.RAM": _("right arm"),
+    "part.LAM": _("left arm"),
+    "part.LG": _("legs"),
+    "case.1": _("case 1: deceleration → constant speed"),
+    "case.2": _("case 2: constant speed → acceleration"),
+    "case.3": _("case 3: deceleration → acceleration"),
+    "case.4": _("case 4: rotation extremum"),
+    "case.5": _("case 5: speed minimum"),
+    "case.6": _("case 6: rest onset"),
+    "case.7": _("case 7: rest offset"),
+    "case.0": _("manual"),
+    # library
+    "library.empty": _("No captures match these filters."),
+    "library.count": _("{n} captures"),
+    "library.page": _("page {page} of {pages}"),
+    "library.untitled": _("(untitled)"),
+    "library.noPerformer": _("performer unknown"),
+    "library.noGenre": _("no genre"),
+    "card.performer": _("Performer"),
+    "card.genre": _("Genre"),
+    "card.duration": _("Duration"),
+    # upload
+    "upload.chosen": _("Chosen: {name} ({size})"),
+    "upload.noFile": _("Choose a motion file first."),
+    "upload.sending": _("Uploading… {pct} %"),
+    "upload.reading": _("Upload done; the server is reading the file…"),
+    "upload.queued": _("Segmentation queued…"),
+    "upload.running": _("Segmenting… {pct} %"),
+    "upload.succeeded": _("Done."),
+    "upload.failed": _("The run failed: {error}"),
+    "upload.open": _("Open the capture"),
+    # player
+    "player.play": _("Play"),
+    "player.pause": _("Pause"),
+    "player.frame": _("frame {frame} / {last}"),
+    "player.loading": _("Loading motion…"),
+    "player.noWebgl": _("This browser cannot draw WebGL; the 3-D player is unavailable."),
+    # capture
+    "capture.notFound": _("This capture does not exist or is private: sign in to see your own."),
+    "capture.signIn": _("Sign in"),
+    "capture.loadError": _("Could not load the capture: {error}"),
+    "lane.unavailable": _("not available: {reason}"),
+    "lane.block": _("{part} primitive {index}: {start} – {end} s ({duration} s)"),
+    "lane.tick": _("boundary at {time} s (frame {frame}); {cases}"),
+    # runs
+    "runs.none": _("No runs yet."),
+    "runs.manual": _("manual"),
+    "runs.started": _("Run started."),
+    "runs.progress": _("{status} {pct} %"),
+    "runs.current": _("shown"),
+    "runs.show": _("Show"),
+    "runs.noCurves": _("This run has no feature curves (manual run or not finished)."),
+    "runs.waiting": _("Waiting for the run to finish…"),
+    "compare.pick": _("Choose two runs to compare."),
+    "compare.summary": _(
+        "{part}: {added} added, {removed} removed, {shifted} shifted, {same} same"
+    ),
+    "compare.added": _("added"),
+    "compare.removed": _("removed"),
+    "compare.shifted": _("shifted"),
+    # edit
+    "edit.saved": _("Saved as manual run {id}."),
+    "edit.nothing": _("Nothing to save: start editing from a run."),
+    "edit.help": _(
+        "Drag a boundary tick to move it; double-click a lane to add one at that time; "
+        "select a tick and press Delete to remove it."
+    ),
+    "edit.selected": _("Selected boundary: {part} frame {frame}"),
+    # score
+    "score.none": _("Save a manual run to score runs against it."),
+    "score.unavailable": _("not scored: {reason}"),
+    # generic
+    "error.network": _("The server did not answer (network error)."),
+    "error.status": _("The server answered {status}."),
+}
+
+
+def catalogue() -> dict[str, str]:
+    """The catalogue in the active language."""
+    return {key: str(value) for key, value in MESSAGES.items()}

@@ -1,0 +1,45 @@
+"""Thin page views: the pages are shells; the scripts fetch everything from the API.
+
+Permissions stay with the API: a private capture's page is served to anyone, and the
+script shows the API's 404 as "does not exist or is private" with a sign-in link.
+"""
+
+from __future__ import annotations
+
+import uuid
+
+from django.conf import settings
+from django.contrib.auth.decorators import login_required
+from django.http import HttpRequest, HttpResponse
+from django.shortcuts import render
+
+from web.messages import catalogue
+
+PARTS = [("HD", "head"), ("BD", "torso"), ("RAM", "right arm"), ("LAM", "left arm"), ("LG", "legs")]
+METHODS = ["yukawa2004", "speedvalley2026"]
+
+
+def _context(request: HttpRequest, page: str, **extra: object) -> dict[str, object]:
+    return {
+        "page": page,
+        "messages_js": catalogue(),
+        "max_upload_bytes": settings.BUYOFU_MAX_UPLOAD_BYTES,
+        **extra,
+    }
+
+
+def library(request: HttpRequest) -> HttpResponse:
+    return render(request, "web/library.html", _context(request, "library"))
+
+
+@login_required
+def upload(request: HttpRequest) -> HttpResponse:
+    return render(request, "web/upload.html", _context(request, "upload"))
+
+
+def capture(request: HttpRequest, capture_id: uuid.UUID) -> HttpResponse:
+    return render(
+        request,
+        "web/capture.html",
+        _context(request, "capture", capture_id=str(capture_id), methods=METHODS),
+    )

@@ -1,0 +1,763 @@
+"""Speed benchmarks of the motion core (a benchmark, never a timed test).
+
+``make bench`` runs ``.venv/bin/python bench/bench_core.py``; ``--quick`` is a short smoke
+run on small generated files. Every measurement runs in a child process on one core
+(``OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1``); peak memory is the
+child's peak RSS (``os.wait4``). Figures are medians of repeated runs, and each ratio is
+taken between measurements of the same run.
+
+Measured (targets from the issue):
+
+- parse rate of the BVH motion block (bytes after the ``Frame Time`` line / time of the
+  numeric parse) >= 100 MB/s, and the whole-file read rate (``read_bvh``: parse, forward
+  kinematics, orientations), on ``../shared/data/cmu/86_01.bvh`` and on a generated
+  1-hour 120 fps take (432,000 frames, 31 joints);
+- ``read_bvh`` >= 30x faster than ``bvhio.readAsBvh`` (on the 1-hour take bvhio reads a
+  prefix and is extrapolated per frame);
+- features and boundaries of the five parts of the 1-hour take (``segment``) <= 3 s;
+  file to boundaries <= 10 s; peak RSS <= 2 GB;
+- file to boundaries >= 30x faster than the naive peer (``bench/naive_yukawa.py``) on a
+  generated 10-minute 120 fps take, with the boundaries compared.
+
+Generated takes are cached in ``bench/out/`` (gitignored), keyed by a hash of
+``buyofu/synthetic.py``. Results go to ``bench/out/results.json`` and a Markdown
+fragment for ``docs/benchmarks.md`` to ``bench/out/benchmarks_fragment.md``
+(``bench/out/quick/`` with ``--quick``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import hashlib
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+BENCH = Path(__file__).resolve().parent
+ROOT = BENCH.parent
+OUT = BENCH / "out"
+CMU_FILE = ROOT.parent / "shared" / "data" / "cmu" / "86_01.bvh"
+SYNTHETIC_SRC = ROOT / "backend" / "buyofu" / "synthetic.py"
+ONE_CORE = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+FPS = 120
+
+# Targets: (comparison, value).
+TARGETS = {
+    "parse_mb_s": (">=", 100.0),
+    "vs_bvhio": (">=", 30.0),
+    "segment_s": ("<=", 3.0),
+    "end_to_end_s": ("<=", 10.0),
+    "peak_rss_gb": ("<=", 2.0),
+    "vs_naive": (">=", 30.0),
+}
+
+
+# ---------------------------------------------------------------------------------------
+# Workers: run in a child process, print one JSON line.
+# ---------------------------------------------------------------------------------------
+
+
+def _motion_body(data: bytes) -> tuple[Any, bytes]:
+    from buyofu.readers.bvh import parse_hierarchy
+
+    h = parse_hierarchy(data, "bench")
+    return h, data[h.motion_offset :]
+
+
+def work_generate(a: dict[str, Any]) -> dict[str, Any]:
+    from buyofu.synthetic import bvh_text, generate
+
+    t0 = time.perf_counter()
+    take = generate(seconds=a["seconds"], fps=a["fps"], seed=a["seed"])
+    data = bvh_text(take)
+    out = Path(a["path"])
+    tmp = out.with_suffix(".tmp")
+    tmp.write_bytes(data)
+    tmp.replace(out)
+    return {"seconds": time.perf_counter() - t0, "bytes": len(data), "frames": take.n_frames}
+
+
+def work_read(a: dict[str, Any]) -> dict[str, Any]:
+    """Numeric parse of the motion block, and the whole read_bvh, ``reps`` times each."""
+    from buyofu.readers.bvh import _parse_motion_block, read_bvh
+
+    path = a["path"]
+    data = Path(path).read_bytes()
+    h, body = _motion_body(data)
+    parse_s = []
+    for _ in range(a["reps"]):
+        t0 = time.perf_counter()
+        values = _parse_motion_block(data, h, "bench")
+        parse_s.append(time.perf_counter() - t0)
+        del values
+    del data
+    read_s = []
+    for _ in range(a["reps"]):
+        t0 = time.perf_counter()
+        motion = read_bvh(path)
+        read_s.append(time.perf_counter() - t0)
+        n_frames = motion.n_frames
+        del motion
+    return {
+        "file_bytes": Path(path).stat().st_size,
+        "body_bytes": len(body),
+        "n_frames": n_frames,
+        "parse_s": parse_s,
+        "read_s": read_s,
+    }
+
+
+def work_pipeline(a: dict[str, Any]) -> dict[str, Any]:
+    """File to boundaries, once: read_bvh then segment (all five parts)."""
+    from buyofu.readers.bvh import read_bvh
+    from buyofu.segment import segment
+
+    t0 = time.perf_counter()
+    motion = read_bvh(a["path"])
+    t1 = time.perf_counter()
+    result = segment(motion)
+    t2 = time.perf_counter()
+    return {
+        "n_frames": motion.n_frames,
+        "read_s": t1 - t0,
+        "segment_s": t2 - t1,
+        "total_s": t2 - t0,
+        "boundaries": {p: r.boundaries for p, r in result.parts.items()},
+    }
+
+
+def work_bvhio(a: dict[str, Any]) -> dict[str, Any]:
+    import bvhio
+
+    fn = getattr(bvhio, a.get("api", "readAsBvh"))
+    times = []
+    for _ in range(a["reps"]):
+        t0 = time.perf_counter()
+        obj = fn(a["path"])
+        times.append(time.perf_counter() - t0)
+        del obj
+    return {"times": times}
+
+
+def work_naive(a: dict[str, Any]) -> dict[str, Any]:
+    sys.path.insert(0, str(BENCH))
+    import naive_yukawa
+
+    return naive_yukawa.segment(a["path"], a.get("frames"), a.get("decimate_early", False))
+
+
+def work_profile(a: dict[str, Any]) -> dict[str, Any]:
+    """cProfile of read_bvh and of segment on one file; top functions to a text file."""
+    import cProfile
+    import io
+    import pstats
+
+    from buyofu.readers.bvh import read_bvh
+    from buyofu.segment import segment
+
+    texts = {}
+    results: dict[str, Any] = {}
+    prof = cProfile.Profile()
+    t0 = time.perf_counter()
+    motion = prof.runcall(read_bvh, a["path"])
+    results["read_s_profiled"] = time.perf_counter() - t0
+    buf = io.StringIO()
+    pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(a.get("top", 18))
+    texts["read_bvh"] = buf.getvalue()
+    prof = cProfile.Profile()
+    t0 = time.perf_counter()
+    prof.runcall(segment, motion)
+    results["segment_s_profiled"] = time.perf_counter() - t0
+    buf = io.StringIO()
+    pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(a.get("top", 18))
+    texts["segment"] = buf.getvalue()
+    with open(a["out"], "w") as f:
+        for name, text in texts.items():
+            f.write(f"==== cProfile of {name} on {Path(a['path']).name} (by tottime) ====\n")
+            f.write(text + "\n")
+    results["top"] = {name: _top_lines(text, 8) for name, text in texts.items()}
+    return results
+
+
+def _top_lines(pstats_text: str, n: int) -> list[str]:
+    lines = pstats_text.splitlines()
+    for i, line in enumerate(lines):
+        if line.strip().startswith("ncalls"):
+            return [ln.rstrip() for ln in lines[i : i + 1 + n]]
+    return []
+
+
+WORKERS = {
+    "generate": work_generate,
+    "read": work_read,
+    "pipeline": work_pipeline,
+    "bvhio": work_bvhio,
+    "naive": work_naive,
+    "profile": work_profile,
+}
+
+
+# ---------------------------------------------------------------------------------------
+# Parent side
+# ---------------------------------------------------------------------------------------
+
+
+class ChildFailed(RuntimeError):
+    pass
+
+
+def run_child(task: str, args: dict[str, Any], timeout: float | None = None) -> dict[str, Any]:
+    """Run one worker in a fresh one-core child; adds ``wall_s`` and ``peak_rss_mb``."""
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", task, json.dumps(args)]
+    env = {**os.environ, **ONE_CORE}
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, stdout=out, stderr=err, env=env, cwd=ROOT)
+        timed_out = False
+        while True:
+            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+            if pid:
+                break
+            if timeout is not None and time.perf_counter() - t0 > timeout:
+                proc.kill()
+                timed_out = True
+                pid, status, usage = os.wait4(proc.pid, 0)
+                break
+            time.sleep(0.005)
+        wall = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        err.seek(0)
+        stdout = out.read().decode()
+        stderr = err.read().decode()
+    if timed_out:
+        raise ChildFailed(f"{task} timed out after {timeout:.0f} s")
+    if proc.returncode != 0:
+        raise ChildFailed(f"{task} failed ({proc.returncode}):\n{stderr[-3000:]}")
+    result = json.loads(stdout.strip().splitlines()[-1])
+    result["wall_s"] = wall
+    result["peak_rss_mb"] = usage.ru_maxrss / 1024  # KiB on Linux
+    return result
+
+
+def log(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def synthetic_path(seconds: int) -> Path:
+    digest = hashlib.sha256(SYNTHETIC_SRC.read_bytes()).hexdigest()[:8]
+    return OUT / f"synth_{seconds}s_{FPS}fps_seed0_{digest}.bvh"
+
+
+def ensure_synthetic(seconds: int) -> tuple[Path, dict[str, Any]]:
+    path = synthetic_path(seconds)
+    info: dict[str, Any] = {"path": str(path.relative_to(ROOT)), "seconds": seconds, "fps": FPS}
+    if path.exists():
+        info["cached"] = True
+        return path, info
+    log(f"generating {path.name} ({seconds} s at {FPS} fps; cached for later runs) ...")
+    res = run_child("generate", {"seconds": seconds, "fps": FPS, "seed": 0, "path": str(path)})
+    info.update(cached=False, generate_s=res["seconds"])
+    return path, info
+
+
+def prefix_file(path: Path, n_frames: int) -> Path:
+    """The first ``n_frames`` frames of a BVH as their own file (cached beside it)."""
+    out = path.with_name(f"{path.stem}.first{n_frames}.bvh")
+    if out.exists() and out.stat().st_mtime >= path.stat().st_mtime:
+        return out
+    data = path.read_bytes()
+    import re
+
+    m = re.search(rb"^Frames:[ \t]*(\d+)[ \t]*\r?\n(Frame Time:[^\n]*\n)", data, flags=re.M)
+    if m is None:
+        raise RuntimeError(f"{path}: no Frames/Frame Time header")
+    start = m.end()
+    end = start
+    for _ in range(n_frames):
+        end = data.index(b"\n", end) + 1
+    head = data[: m.start()] + b"Frames: %d\n" % n_frames + m.group(2)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_bytes(head + data[start:end])
+    tmp.replace(out)
+    return out
+
+
+def med(xs: list[float]) -> float:
+    return float(statistics.median(xs))
+
+
+def verdict(key: str, value: float | None) -> str:
+    if value is None:
+        return "n/a"
+    op, target = TARGETS[key]
+    ok = value >= target if op == ">=" else value <= target
+    return "PASS" if ok else "MISS"
+
+
+def match_boundaries(a: list[int], b: list[int], tol: int) -> int:
+    """Greedy one-to-one matches between two sorted boundary lists within ``tol`` frames."""
+    i = j = hits = 0
+    while i < len(a) and j < len(b):
+        if abs(a[i] - b[j]) <= tol:
+            hits += 1
+            i += 1
+            j += 1
+        elif a[i] < b[j]:
+            i += 1
+        else:
+            j += 1
+    return hits
+
+
+def agreement(ours: dict[str, list[int]], theirs: dict[str, list[int]]) -> dict[str, Any]:
+    out = {}
+    for part, a in ours.items():
+        b = theirs[part]
+        out[part] = {
+            "buyofu": len(a),
+            "naive": len(b),
+            "exact": len(set(a) & set(b)),
+            "within_4_frames": match_boundaries(a, b, 4),
+        }
+    return out
+
+
+def machine_info() -> dict[str, Any]:
+    import numpy
+    import pywt
+    import scipy
+
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    try:
+        import importlib.metadata as md
+
+        bvhio_version = md.version("bvhio")
+    except Exception:  # noqa: BLE001 - informational only
+        bvhio_version = "not installed"
+    commit = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True
+    ).stdout.strip()
+    dirty = subprocess.run(
+        ["git", "status", "--porcelain", "--untracked-files=no"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
+    return {
+        "nproc": len(os.sched_getaffinity(0)),
+        "cpu": cpu,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "pywavelets": pywt.__version__,
+        "bvhio": bvhio_version,
+        "platform": platform.platform(),
+        "commit": commit + ("+local changes" if dirty else ""),
+        "loadavg_start": list(os.getloadavg()),
+        "date": dt.datetime.now().astimezone().isoformat(timespec="seconds"),
+    }
+
+
+# ---------------------------------------------------------------------------------------
+# The benchmark
+# ---------------------------------------------------------------------------------------
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    quick = args.quick
+    out_dir = OUT / "quick" if quick else OUT
+    out_dir.mkdir(parents=True, exist_ok=True)
+    long_s, ten_s = (60, 30) if quick else (3600, 600)
+    reps_fast = 2 if quick else 5
+    reps_slow = 1 if quick else 3
+    res: dict[str, Any] = {"quick": quick, "machine": machine_info(), "targets": TARGETS}
+    log(f"machine: {res['machine']}")
+
+    long_path, long_info = ensure_synthetic(long_s)
+    ten_path, ten_info = ensure_synthetic(ten_s)
+    files: dict[str, dict[str, Any]] = {"long": long_info, "ten": ten_info}
+    paths = {"long": long_path, "ten": ten_path}
+    if CMU_FILE.exists():
+        paths["cmu"] = CMU_FILE
+        files["cmu"] = {"path": str(CMU_FILE), "fps": FPS}
+    else:
+        log(f"{CMU_FILE} not found: the CMU rows are skipped")
+    for key, p in paths.items():
+        files[key]["bytes"] = p.stat().st_size
+        p.read_bytes()  # into the page cache
+    res["files"] = files
+
+    # 1. Reading: numeric parse and read_bvh.
+    reading: dict[str, Any] = {}
+    for key in [k for k in ("cmu", "long") if k in paths]:
+        slow = paths[key].stat().st_size > 50e6
+        log(f"read {paths[key].name} ...")
+        r = run_child("read", {"path": str(paths[key]), "reps": reps_slow if slow else reps_fast})
+        r["parse_s_median"] = med(r["parse_s"])
+        r["read_s_median"] = med(r["read_s"])
+        r["motion_mb_s"] = r["body_bytes"] / 1e6 / r["parse_s_median"]
+        r["file_mb_s"] = r["file_bytes"] / 1e6 / r["read_s_median"]
+        files[key]["n_frames"] = r["n_frames"]
+        reading[key] = r
+    res["reading"] = reading
+
+    # 2. bvhio.readAsBvh (and readAsHierarchy on the CMU file, for context).
+    peer: dict[str, Any] = {}
+    if "cmu" in paths:
+        log("bvhio on 86_01 ...")
+        b = run_child("bvhio", {"path": str(paths["cmu"]), "reps": reps_fast}, timeout=900)
+        b["median_s"] = med(b["times"])
+        b["ratio"] = b["median_s"] / reading["cmu"]["read_s_median"]
+        peer["cmu"] = b
+        if not args.skip_hierarchy and not quick:
+            h = run_child(
+                "bvhio",
+                {"path": str(paths["cmu"]), "reps": reps_slow, "api": "readAsHierarchy"},
+                timeout=900,
+            )
+            h["median_s"] = med(h["times"])
+            h["ratio"] = h["median_s"] / reading["cmu"]["read_s_median"]
+            peer["cmu_hierarchy"] = h
+    n_long = reading["long"]["n_frames"]
+    n_pre = min(args.bvhio_frames if not quick else 1200, n_long)
+    pre = prefix_file(long_path, n_pre) if n_pre < n_long else long_path
+    log(f"bvhio on the first {n_pre} frames of {long_path.name} ...")
+    b = run_child("bvhio", {"path": str(pre), "reps": reps_slow}, timeout=args.bvhio_cap_s)
+    b["median_s"] = med(b["times"])
+    b["frames"] = n_pre
+    b["extrapolated_s"] = b["median_s"] * n_long / n_pre
+    b["ratio"] = b["extrapolated_s"] / reading["long"]["read_s_median"]
+    peer["long"] = b
+    res["bvhio"] = peer
+
+    # 3. File to boundaries, and peak memory.
+    pipe: dict[str, Any] = {}
+    for key, reps in (("long", reps_slow), ("ten", reps_fast), ("cmu", reps_fast)):
+        if key not in paths:
+            continue
+        log(f"pipeline on {paths[key].name} x{reps} ...")
+        runs = [run_child("pipeline", {"path": str(paths[key])}) for _ in range(reps)]
+        pipe[key] = {
+            "runs": [{k: v for k, v in r.items() if k != "boundaries"} for r in runs],
+            "read_s": med([r["read_s"] for r in runs]),
+            "segment_s": med([r["segment_s"] for r in runs]),
+            "total_s": med([r["total_s"] for r in runs]),
+            "wall_s": med([r["wall_s"] for r in runs]),
+            "peak_rss_mb": max(r["peak_rss_mb"] for r in runs),
+            "n_boundaries": {p: len(v) for p, v in runs[0]["boundaries"].items()},
+            "boundaries": runs[0]["boundaries"],
+        }
+        files[key]["n_frames"] = runs[0]["n_frames"]
+    res["pipeline"] = pipe
+
+    # 4. The naive peer on the 10-minute take.
+    naive: dict[str, Any] = {}
+    n_ten = files["ten"]["n_frames"]
+    variants = [("naive", False, args.naive_reps)]
+    if not args.skip_early:
+        variants.append(("naive_early", True, reps_slow))
+    for name, early, reps in variants:
+        frames = args.naive_frames if args.naive_frames and args.naive_frames < n_ten else None
+        log(f"{name} peer on {ten_path.name}" + (f" (first {frames} frames)" if frames else ""))
+        runs = [
+            run_child("naive", {"path": str(ten_path), "frames": frames, "decimate_early": early})
+            for _ in range(reps)
+        ]
+        total = med([r["times"]["total_s"] for r in runs])
+        n_done = runs[0]["n_frames"]
+        v: dict[str, Any] = {
+            "decimate_early": early,
+            "frames": n_done,
+            "times": [r["times"] for r in runs],
+            "total_s": total,
+            "total_s_full": total * n_ten / n_done,
+            "extrapolated": n_done < n_ten,
+        }
+        v["ratio"] = v["total_s_full"] / pipe["ten"]["total_s"]
+        if n_done == n_ten:
+            v["agreement"] = agreement(pipe["ten"]["boundaries"], runs[0]["boundaries"])
+        naive[name] = v
+    if "cmu" in paths:
+        log(f"naive peer on {CMU_FILE.name} (boundary check on a real capture) ...")
+        r = run_child("naive", {"path": str(paths["cmu"])})
+        naive["naive_cmu"] = {
+            "decimate_early": False,
+            "frames": r["n_frames"],
+            "times": [r["times"]],
+            "total_s": r["times"]["total_s"],
+            "ratio": r["times"]["total_s"] / pipe["cmu"]["total_s"],
+            "agreement": agreement(pipe["cmu"]["boundaries"], r["boundaries"]),
+        }
+    res["naive"] = naive
+
+    # 5. Verdicts.
+    verdicts: dict[str, Any] = {}
+    for key in reading:
+        verdicts[f"parse_{key}"] = verdict("parse_mb_s", reading[key]["motion_mb_s"])
+    for key in ("cmu", "long"):
+        if key in peer:
+            verdicts[f"bvhio_{key}"] = verdict("vs_bvhio", peer[key]["ratio"])
+    verdicts["segment_long"] = verdict("segment_s", pipe["long"]["segment_s"])
+    verdicts["end_to_end_long"] = verdict("end_to_end_s", pipe["long"]["wall_s"])
+    verdicts["peak_rss_long"] = verdict("peak_rss_gb", pipe["long"]["peak_rss_mb"] * 2**20 / 1e9)
+    verdicts["naive_ten"] = verdict("vs_naive", naive["naive"]["ratio"])
+    if "naive_early" in naive:
+        verdicts["naive_early_ten"] = verdict("vs_naive", naive["naive_early"]["ratio"])
+    res["verdicts"] = verdicts
+
+    # 6. Profiles of misses.
+    if not args.no_profile and any(v == "MISS" for v in verdicts.values()):
+        prof_out = out_dir / "profile_long.txt"
+        log(f"profiling read_bvh and segment on {long_path.name} -> {prof_out.name} ...")
+        p = run_child("profile", {"path": str(long_path), "out": str(prof_out)})
+        p["file"] = str(prof_out.relative_to(ROOT))
+        res["profile"] = p
+    res["machine"]["loadavg_end"] = list(os.getloadavg())
+    return res
+
+
+# ---------------------------------------------------------------------------------------
+# Report
+# ---------------------------------------------------------------------------------------
+
+
+def fmt(x: float, digits: int = 2) -> str:
+    """Truncate (never round up) to ``digits`` decimals."""
+    scale = 10**digits
+    return f"{int(x * scale) / scale:.{digits}f}"
+
+
+def fmt_up(x: float, digits: int = 2) -> str:
+    """For figures where smaller is better: round up, so a time is never understated."""
+    scale = 10**digits
+    v = -int(-x * scale) / scale
+    return f"{v:.{digits}f}"
+
+
+def table(res: dict[str, Any]) -> str:
+    f = res["files"]
+    rd = res["reading"]
+    bv = res["bvhio"]
+    pp = res["pipeline"]
+    nv = res["naive"]
+    vd = res["verdicts"]
+    long_name = "1-hour synthetic" if not res["quick"] else f"{f['long']['seconds']} s synthetic"
+    ten_name = "10-min synthetic" if not res["quick"] else f"{f['ten']['seconds']} s synthetic"
+    names = {"cmu": "86_01.bvh", "long": long_name, "ten": ten_name}
+
+    def frames(key: str) -> str:
+        return f"{f[key]['n_frames']:,} fr, {f[key]['bytes'] / 1e6:.1f} MB"
+
+    rows = [
+        "| Measure | File | buyofu | Peer | Ratio | Target | Result |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for key in ("cmu", "long"):
+        if key not in rd:
+            continue
+        r = rd[key]
+        rows.append(
+            f"| Motion-block parse rate (numeric parse) | {names[key]} ({frames(key)}) "
+            f"| {fmt(r['motion_mb_s'], 1)} MB/s ({fmt_up(r['parse_s_median'], 3)} s) | | "
+            f"| >= 100 MB/s | {vd[f'parse_{key}']} |"
+        )
+        rows.append(
+            f"| Whole-file read rate (`read_bvh`) | {names[key]} "
+            f"| {fmt(r['file_mb_s'], 1)} MB/s ({fmt_up(r['read_s_median'], 3)} s) | | | - | - |"
+        )
+    for key in ("cmu", "long"):
+        if key not in bv:
+            continue
+        b = bv[key]
+        if key == "long":
+            peer = (
+                f"`bvhio.readAsBvh` {fmt(b['extrapolated_s'], 1)} s (extrapolated from "
+                f"{b['frames']:,} frames: {fmt(b['median_s'], 2)} s)"
+            )
+        else:
+            peer = f"`bvhio.readAsBvh` {fmt(b['median_s'], 3)} s"
+        rows.append(
+            f"| Read, `read_bvh` vs bvhio | {names[key]} "
+            f"| {fmt_up(rd[key]['read_s_median'], 3)} s | {peer} | {fmt(b['ratio'], 1)}x "
+            f"| >= 30x | {vd[f'bvhio_{key}']} |"
+        )
+    if "cmu_hierarchy" in bv:
+        h = bv["cmu_hierarchy"]
+        rows.append(
+            f"| Read, `read_bvh` vs bvhio (context) | {names['cmu']} "
+            f"| {fmt_up(rd['cmu']['read_s_median'], 3)} s "
+            f"| `bvhio.readAsHierarchy` {fmt(h['median_s'], 2)} s | {fmt(h['ratio'], 1)}x | - | - |"
+        )
+    L = pp["long"]
+    rows.append(
+        f"| Features + boundaries, 5 parts (`segment`) | {names['long']} "
+        f"| {fmt_up(L['segment_s'], 2)} s | | | <= 3 s | {vd['segment_long']} |"
+    )
+    rows.append(
+        f"| File to boundaries (child process wall, incl. imports) | {names['long']} "
+        f"| {fmt_up(L['wall_s'], 2)} s (in-process {fmt_up(L['total_s'], 2)} s: read "
+        f"{fmt_up(L['read_s'], 2)} + segment {fmt_up(L['segment_s'], 2)}) | | | <= 10 s "
+        f"| {vd['end_to_end_long']} |"
+    )
+    rows.append(
+        f"| Peak RSS, file to boundaries | {names['long']} "
+        f"| {fmt_up(L['peak_rss_mb'] * 2**20 / 1e9, 2)} GB ({L['peak_rss_mb']:.0f} MiB) | | "
+        f"| <= 2 GB | {vd['peak_rss_long']} |"
+    )
+    T = pp["ten"]
+    for name, label in (("naive", "naive peer"), ("naive_early", "naive peer, decimated early")):
+        if name not in nv:
+            continue
+        n = nv[name]
+        extra = (
+            f" (extrapolated from {n['frames']:,} frames: {fmt(n['total_s'], 1)} s)"
+            if n["extrapolated"]
+            else ""
+        )
+        key = "naive_ten" if name == "naive" else "naive_early_ten"
+        rows.append(
+            f"| File to boundaries vs {label} | {names['ten']} ({frames('ten')}) "
+            f"| {fmt_up(T['total_s'], 2)} s | {fmt(n['total_s_full'], 1)} s{extra} "
+            f"| {fmt(n['ratio'], 1)}x | >= 30x | {vd[key]} |"
+        )
+    if "naive_cmu" in nv:
+        n = nv["naive_cmu"]
+        rows.append(
+            f"| File to boundaries vs naive peer (context) | {names['cmu']} "
+            f"| {fmt_up(pp['cmu']['total_s'], 3)} s | {fmt(n['total_s'], 2)} s "
+            f"| {fmt(n['ratio'], 1)}x | - | - |"
+        )
+    return "\n".join(rows)
+
+
+def agreement_text(res: dict[str, Any]) -> str:
+    out = []
+    take = f"{res['files']['ten']['seconds']} s take" if res["quick"] else "10-minute take"
+    for key, label in (("naive", f"the {take}"), ("naive_cmu", "86_01.bvh")):
+        n = res["naive"].get(key)
+        if n is None:
+            continue
+        if "agreement" not in n:
+            out.append(f"Boundaries on {label} were not compared (the peer ran on a prefix).")
+            continue
+        parts = []
+        for part, a in n["agreement"].items():
+            parts.append(
+                f"{part} {a['exact']} of {a['buyofu']} identical ({a['naive']} from the peer, "
+                f"{a['within_4_frames']} matched within 4 frames)"
+            )
+        out.append(f"Boundaries, buyofu vs the naive peer on {label}: " + "; ".join(parts) + ".")
+    return " ".join(out)
+
+
+def fragment(res: dict[str, Any], tab: str) -> str:
+    m = res["machine"]
+    f = res["files"]
+    bv = res["bvhio"]["long"]
+    lines = [
+        f"## Motion core speed ({m['date'][:10]}{', quick smoke run' if res['quick'] else ''})",
+        "",
+        "Reproduce: `make bench` (runs `.venv/bin/python bench/bench_core.py`; "
+        "`--quick` for a short smoke run).",
+        "",
+        f"Machine: {m['nproc']} CPUs available (`nproc`), {m['cpu']}; Python {m['python']}, "
+        f"NumPy {m['numpy']}, SciPy {m['scipy']}, PyWavelets {m['pywavelets']}, "
+        f"bvhio {m['bvhio']}; {m['platform']}; commit {m['commit']}. Load average "
+        f"{m['loadavg_start'][0]:.2f} at the start, {m['loadavg_end'][0]:.2f} at the end "
+        "(a shared, noisy machine).",
+        "",
+        "Every measurement runs in a child process on one core (`OMP_NUM_THREADS=1 "
+        "OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1`); figures are medians "
+        f"(fast measurements x{2 if res['quick'] else 5}, slow ones x{1 if res['quick'] else 3}, "
+        "the naive peer as listed in results.json), ratios are between measurements of the same "
+        "run. Rates are truncated, times rounded up.",
+        "",
+        tab,
+        "",
+        "Notes:",
+        "",
+        f"- Synthetic takes: `buyofu.synthetic.generate(seconds, fps=120, seed=0)` written by "
+        f"`bvh_text` (31 joints, 96 channels, 4 decimals): {f['long']['path']} "
+        f"({f['long']['n_frames']:,} frames) and {f['ten']['path']} ({f['ten']['n_frames']:,}).",
+        "- Motion-block rate: bytes after the `Frame Time` line / time of the numeric parse "
+        "(`_parse_motion_block`: `np.loadtxt` and the finiteness check). Whole-file rate: "
+        "file bytes / `read_bvh` (read, parse, forward kinematics, orientations).",
+        f"- bvhio: `bvhio.readAsBvh(path)` (parse, Euler to quaternion per joint; no forward "
+        f"kinematics), timed in its own process. On the long take it read the first "
+        f"{bv['frames']:,} frames and the time is extrapolated linearly per frame "
+        f"(x{f['long']['n_frames'] / bv['frames']:.1f}); it was not run on the whole file.",
+        "- End to end: wall time of a child process that imports buyofu, reads the file and "
+        "segments all five parts (`read_bvh` + `segment`); the in-process time excludes "
+        "interpreter start and imports. Peak RSS: `ru_maxrss` of that child (`os.wait4`); "
+        "2 GB = 2e9 bytes.",
+        "- Naive peer: `bench/naive_yukawa.py`, the paper loop by loop (line-by-line `str.split`/"
+        "`float`, forward kinematics per frame per joint with nested lists, features, speed, "
+        "Haar blocks and procedures 1-3 in Python loops, the same parameters and 30 fps analysis "
+        "rate). The default peer runs forward kinematics on every 120 fps frame, as buyofu does; "
+        "the 'decimated early' variant keeps every 4th frame before the kinematics (the same "
+        "boundaries, a stronger peer). " + agreement_text(res),
+    ]
+    if "profile" in res:
+        lines.append(
+            f"- Profiles of the misses: `{res['profile']['file']}` (cProfile of `read_bvh` and "
+            "`segment` on the long take)."
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description="Speed benchmarks of the motion core.")
+    ap.add_argument("--quick", action="store_true", help="short smoke run on small files")
+    ap.add_argument(
+        "--bvhio-frames", type=int, default=36000, help="prefix bvhio reads of the long take"
+    )
+    ap.add_argument("--bvhio-cap-s", type=float, default=900.0, help="time cap of a bvhio run")
+    ap.add_argument(
+        "--naive-frames", type=int, default=0, help="run the naive peer on a prefix (0: all)"
+    )
+    ap.add_argument("--naive-reps", type=int, default=1, help="runs of the (slow) naive peer")
+    ap.add_argument("--skip-early", action="store_true", help="skip the decimated-early peer")
+    ap.add_argument(
+        "--skip-hierarchy", action="store_true", help="skip bvhio.readAsHierarchy (context)"
+    )
+    ap.add_argument("--no-profile", action="store_true", help="do not profile misses")
+    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument("worker_args", nargs="?", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.worker:
+        print(json.dumps(WORKERS[args.worker](json.loads(args.worker_args))))
+        return
+    res = run(args)
+    tab = table(res)
+    frag = fragment(res, tab)
+    out_dir = OUT / "quick" if args.quick else OUT
+    (out_dir / "results.json").write_text(json.dumps(res, indent=2, default=str) + "\n")
+    (out_dir / "benchmarks_fragment.md").write_text(frag)
+    print(tab)
+    print()
+    print(agreement_text(res))
+    if "profile" in res:
+        for name, top in res["profile"]["top"].items():
+            print(f"\nTop of the {name} profile ({res['profile']['file']}):")
+            print("\n".join(top))
+    print(f"\nwrote {out_dir / 'results.json'} and {out_dir / 'benchmarks_fragment.md'}")
+
+
+if __name__ == "__main__":
+    main()
