@@ -100,7 +100,7 @@ def _float(tok: str, file: str, line: int, what: str) -> float:
 def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
     """Parse everything up to the first frame. ``data`` is the whole file."""
     m = re.search(rb"^[ \t]*MOTION[ \t]*\r?$", data, flags=re.MULTILINE)
-    if not data.strip():
+    if not data[:4096].strip() and not data.strip():  # the whole file only if its head is blank
         raise MotionFormatError(file, "", "empty file; expected a BVH starting with HIERARCHY")
     nul = data.find(b"\x00", 0, 4096)
     if nul >= 0:
