@@ -381,3 +381,20 @@ def test_the_openapi_schema_and_docs_are_served():
     r = c.get("/api/schema/")
     assert r.status_code == 200 and b"/api/captures/{id}/motion/" in r.content
     assert c.get("/api/docs/").status_code == 200
+
+
+def test_requests_are_throttled_per_user_and_per_anonymous_address(owner, monkeypatch):
+    from django.core.cache import cache
+    from rest_framework.throttling import SimpleRateThrottle
+
+    monkeypatch.setattr(
+        SimpleRateThrottle, "THROTTLE_RATES", {"anon": "3/minute", "user": "5/minute"}
+    )
+    cache.clear()
+    anon = [client_for().get("/api/captures/").status_code for _ in range(4)]
+    assert anon == [200, 200, 200, 429]
+    user = [client_for(owner).get("/api/captures/").status_code for _ in range(6)]
+    assert user == [200] * 5 + [429]
+    r = client_for(owner).get("/api/captures/")
+    assert r.status_code == 429 and "Retry-After" in r
+    cache.clear()
