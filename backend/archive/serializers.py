@@ -163,6 +163,15 @@ class NewRunSerializer(serializers.Serializer):
         required=False, help_text="auto: a part map overriding the capture's"
     )
     source = serializers.CharField(required=False, default="hand", max_length=255)
+    truth = serializers.DictField(
+        required=False,
+        help_text="manual: a truth file (shared/data/README.md format) instead of parts",
+    )
+    truth_part = serializers.CharField(
+        required=False,
+        default="RAM",
+        help_text="manual: the part a truth file's boundaries belong to",
+    )
 
 
 class PrimitiveSerializer(serializers.ModelSerializer):

@@ -360,6 +360,47 @@ def create_manual_run(
     return run
 
 
+def manual_parts_from_truth(capture: Capture, truth: Any, part: str) -> dict[str, Any]:
+    """A truth file (``shared/data/README.md`` format) as the ``parts`` of a manual run.
+
+    Boundaries are mapped to the capture's rate (``round(b * fps / truth_fps)``); a
+    truth file for a take of another length is refused.
+    """
+    from buyofu.metrics import truth_from_dict
+
+    if part not in PARTS:
+        raise ServiceError(
+            f"truth_part: unknown body part {part!r}; expected one of {', '.join(PARTS)}"
+        )
+    try:
+        t = truth_from_dict(truth, "truth")
+    except MotionFormatError as exc:
+        raise ServiceError(str(exc)) from None
+    seconds = t.n_frames / t.fps
+    if abs(seconds - capture.duration_s) > 2.0 / min(t.fps, capture.fps):
+        raise ServiceError(
+            f"truth: n_frames {t.n_frames} at {t.fps:g} fps is {seconds:.3f} s; the capture is"
+            f" {capture.duration_s:.3f} s ({capture.n_frames} frames at {capture.fps:g} fps)"
+        )
+    scale = capture.fps / t.fps
+    bounds = sorted(
+        {min(max(int(round(b * scale)), 1), capture.n_frames - 1) for b in t.boundaries}
+    )
+    return {part: {"boundaries": bounds}}
+
+
+def change_part_map(capture: Capture, user: Any, part_map: dict[str, Any]) -> SegmentationRun:
+    """A new body-part map is stored on the capture and starts a new run (paper defaults)."""
+    try:
+        pm = PartMap.from_dict(part_map, motion_of(capture)).to_dict()
+    except ParameterError as exc:
+        raise ServiceError(str(exc)) from None
+    with transaction.atomic():
+        capture.part_map = pm
+        capture.save(update_fields=["part_map", "updated_at"])
+        return _new_auto_run(capture, user, DEFAULT_METHOD, {}, pm, list(PARTS))
+
+
 def _store_primitives(run: SegmentationRun, parts: dict[str, Any]) -> None:
     fps = run.capture.fps
     rows = []

@@ -171,6 +171,23 @@ class CaptureViewSet(
             status=status.HTTP_201_CREATED,
         )
 
+    @extend_schema(
+        description="Change metadata; a new `part_map` (roles → joints) is stored and starts a new run (its id in `new_run`)."
+    )
+    def partial_update(self, request: Request, *args: Any, **kwargs: Any) -> Response:
+        capture = self.get_object()
+        self.check_object_permissions(request, capture)
+        new_run = None
+        if "part_map" in request.data:
+            pm = request.data["part_map"]
+            if not isinstance(pm, dict):
+                raise ServiceError("part_map: expected an object with 'roles'")
+            new_run = services.change_part_map(capture, request.user, pm)
+        response = super().partial_update(request, *args, **kwargs)
+        if new_run is not None:
+            response.data["new_run"] = {"id": str(new_run.id), "status": new_run.status}
+        return response
+
     def perform_destroy(self, instance: Capture) -> None:
         services.delete_capture(instance)
 
@@ -228,9 +245,14 @@ class CaptureViewSet(
         ser.is_valid(raise_exception=True)
         d = ser.validated_data
         if d["kind"] == RunKind.MANUAL:
-            run = services.create_manual_run(
-                capture, request.user, d.get("parts") or {}, source=d.get("source", "hand")
-            )
+            parts = d.get("parts") or {}
+            source = d.get("source", "hand")
+            if d.get("truth") is not None:
+                parts = services.manual_parts_from_truth(
+                    capture, d["truth"], d.get("truth_part", "RAM")
+                )
+                source = f"truth file {d['truth'].get('source', '')}".strip()
+            run = services.create_manual_run(capture, request.user, parts, source=source)
             return Response(RunDetailSerializer(run).data, status=status.HTTP_201_CREATED)
         parts = d.get("parts")
         if parts is not None and not (

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import io
+import json
 
 import numpy as np
 import pytest
@@ -398,3 +399,58 @@ def test_requests_are_throttled_per_user_and_per_anonymous_address(owner, monkey
     r = client_for(owner).get("/api/captures/")
     assert r.status_code == 429 and "Retry-After" in r
     cache.clear()
+
+
+def test_a_truth_file_becomes_a_manual_run(owner, shared_data):
+    c3d = shared_data / "dfki" / "subject1_run1.c3d"
+    markers = shared_data / "dfki" / "markers.json"
+    with open(c3d, "rb") as f, open(markers, "rb") as m:
+        capture, run = services.create_capture(
+            owner, f, c3d.name, markers=m, markers_name=markers.name
+        )
+    truth = json.loads((shared_data / "dfki" / "subject1_run1.truth.json").read_text())
+    c = client_for(owner)
+    r = c.post(
+        f"/api/captures/{capture.id}/runs/",
+        {"kind": "manual", "truth": truth, "truth_part": "RAM"},
+        format="json",
+    )
+    assert r.status_code == 201, r.json()
+    assert r.json()["result"]["parts"]["RAM"]["boundaries"] == truth["boundaries"]
+    assert r.json()["source"].startswith("truth file")
+    run_now(run)
+    s = c.get(f"/api/runs/{run.id}/score/?against={r.json()['id']}").json()
+    assert s["parts"]["RAM"]["n_c"] == len(truth["boundaries"])
+    wrong = dict(truth, n_frames=truth["n_frames"] * 2)
+    r = c.post(
+        f"/api/captures/{capture.id}/runs/", {"kind": "manual", "truth": wrong}, format="json"
+    )
+    assert r.status_code == 400 and "n_frames" in r.json()["detail"]
+
+
+def test_changing_the_part_map_starts_a_new_run(owner):
+    capture, first = make_capture(owner)
+    c = client_for(owner)
+    pm = {
+        "roles": {
+            "root": "root",
+            "right_hand": "rwrist",
+            "left_hand": "lwrist",
+            "head": "head",
+            "chest": "thorax",
+            "right_foot": "rfoot",
+            "left_foot": "lfoot",
+        }
+    }
+    r = c.patch(f"/api/captures/{capture.id}/", {"part_map": pm}, format="json")
+    assert r.status_code == 200 and r.json()["part_map"]["roles"]["right_hand"] == "rwrist"
+    new = SegmentationRun.objects.get(pk=r.json()["new_run"]["id"])
+    assert new.pk != first.pk and new.part_map["source"] == "explicit"
+    run = run_now(new)
+    assert run.status == "succeeded" and run.result["parts"]["RAM"]["points"] == ["rwrist"]
+    r = c.patch(
+        f"/api/captures/{capture.id}/",
+        {"part_map": {"roles": {"right_hand": "nope"}}},
+        format="json",
+    )
+    assert r.status_code == 400 and "nope" in r.json()["detail"]
