@@ -41,6 +41,7 @@ run: setup
 # Regenerates docs/accuracy.md and its figures from ../shared/data.
 accuracy: setup
 	$(BIN)/buyofu report-accuracy --data ../shared/data --out docs/accuracy.md
+	$(BIN)/python bench/tune_speedvalley2026.py --data ../shared/data --markdown docs/accuracy.md
 
 # Speed benchmarks (not part of make test); results go to docs/benchmarks.md by hand.
 bench: setup

@@ -78,12 +78,62 @@ def line(label: str, s5: Score, s10: Score, s15: Score) -> str:
     )
 
 
+def write_markdown(
+    path: Path,
+    P: dict[float, Score],
+    chance: Score,
+    n_grid: int,
+    keys: list[str],
+    chosen: dict[str, dict[str, float]],
+) -> None:
+    """The held-out section of docs/accuracy.md (the issue's targets beside the figures)."""
+    s5, s10, s15 = P[5.0], P[10.0], P[15.0]
+
+    def mark(ok: bool) -> str:
+        return "met" if ok else "**missed**"
+
+    defaults = SpeedValley2026Params()
+    differs = {
+        n: {k: v for k, v in c.items() if abs(v - getattr(defaults, k)) > 1e-9}
+        for n, c in chosen.items()
+    }
+    picked = "; ".join(f"{n}: {d}" for n, d in differs.items() if d) or "none"
+    lines = [
+        "## speedvalley2026 on held-out DFKI runs (leave-one-run-out)",
+        "",
+        f"For each of the 9 runs, the parameters ({', '.join(keys)}; a grid of {n_grid}"
+        " points) were chosen on the other 8 by pooled F1 at ±5 plus F1 at ±10, then the"
+        " held-out run was segmented with them through the real pipeline; the 9 held-out"
+        " scores are pooled. Folds that chose other than the shipped defaults: "
+        f"{picked}. Reproduce: `.venv/bin/python bench/tune_speedvalley2026.py`.",
+        "",
+        "| figure | held-out | target | |",
+        "|---|---|---|---|",
+        f"| F1 at ±10 | {s10.f1:.3f} | >= 0.94 | {mark(s10.f1 >= 0.94)} |",
+        f"| F1 at ±5 | {s5.f1:.3f} | >= 0.88 | {mark(s5.f1 >= 0.88)} |",
+        f"| C_10 | {s10.c_n:.1f} % | >= 96 % | {mark(s10.c_n >= 96)} |",
+        f"| N_d / N_c | {s10.ratio:.3f} | 0.9 - 1.1 | {mark(0.9 <= s10.ratio <= 1.1)} |",
+        f"| C_5 / C_15 | {s5.c_n:.1f} % / {s15.c_n:.1f} % | | |",
+        f"| E_n | {s10.e_n:.2f} frames | | |",
+        f"| P / R at ±5 | {s5.precision:.3f} / {s5.recall:.3f} | | |",
+        f"| P / R at ±10 | {s10.precision:.3f} / {s10.recall:.3f} | | |",
+        f"| chance F1 at ±5 (same counts) | {chance.f1:.3f} | | |",
+        "",
+        "The margins over the F1 targets are thin (0.004 and 0.008): on other subjects'"
+        " recordings the method may land below them.",
+        "",
+    ]
+    with open(path, "a", encoding="utf-8") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument(
         "--data", type=Path, default=Path(__file__).resolve().parents[1].parent / "shared" / "data"
     )
     ap.add_argument("--quick", action="store_true", help="a small grid (for a fast check)")
+    ap.add_argument("--markdown", type=Path, help="append the held-out section to this file")
     args = ap.parse_args()
     t0 = time.time()
     recs = shared_recordings(args.data)
@@ -118,10 +168,12 @@ def main() -> None:
     print("leave-one-run-out (choose on 8 runs, score the held-out one):")
     held: dict[float, list[Score]] = {t: [] for t in TOLS}
     chance: list[Score] = []
+    chosen: dict[str, dict[str, float]] = {}
     for r in dfki:
         train = [n for n in names if n != r.name]
         best = max(combos, key=lambda c: crit(c, train))
         params = dict(zip(keys, best, strict=True))
+        chosen[r.name] = params
         m = motions[r.name]
         det, _ = run_recording(r, m, NAME, params)  # the real pipeline
         for t in TOLS:
@@ -135,6 +187,8 @@ def main() -> None:
     P = {t: pooled(held[t]) for t in TOLS}
     print(line("HELD-OUT pooled (9 folds)", P[5.0], P[10.0], P[15.0]))
     print(f"  chance F1@5 with the same counts: {pooled(chance).f1:.3f}")
+    if args.markdown:
+        write_markdown(args.markdown, P, pooled(chance), len(combos), keys, chosen)
 
     dflt = tuple(getattr(defaults, k) for k in keys)
     if dflt in per:

@@ -206,7 +206,7 @@ def table1(
     thr_ds: Iterable[int] = (5, 10, 15),
 ) -> dict[str, Any]:
     """The paper's Table 1 (thr_d = n, tolerance n) plus P/R/F1 and the chance F1."""
-    table: dict[str, Any] = {"per_recording": {}, "pooled": {}}
+    table: dict[str, Any] = {"per_recording": {}, "pooled": {}, "has_thr_d": True}
     per_n: dict[int, list[Score]] = {}
     chance_n: dict[int, list[Score]] = {}
     from dataclasses import fields
@@ -214,6 +214,7 @@ def table1(
     from buyofu.segment import get_method
 
     has_thr_d = "thr_d_s" in {f.name for f in fields(get_method(method).params_type)}  # type: ignore[arg-type]
+    table["has_thr_d"] = has_thr_d
     for n in thr_ds:
         p = dict(params or {})
         if has_thr_d:  # the paper's protocol: thr_d = n, scored at tolerance n
@@ -387,7 +388,14 @@ def write_accuracy_report(data: Path, out: Path, methods: list[str] | None = Non
             lines += [f"## {label}: {len(drecs)} recordings, scored on {scored}", ""]
             for method in names:
                 table = table1(drecs, motions, method)
-                lines += [f"### {method}", "", table1_markdown(table, [r.name for r in drecs])]
+                lines += [f"### {method}", ""]
+                if dataset == "dfki" and method != DEFAULT_METHOD:
+                    lines += [
+                        "*In-sample: this method's defaults were tuned on these runs; its"
+                        " held-out (leave-one-run-out) figures are in the last section.*",
+                        "",
+                    ]
+                lines += [table1_markdown(table, [r.name for r in drecs])]
             if dataset == "dfki":
                 lines += _paper_check(drecs, motions)
             if source in (None, "bvh"):

@@ -163,16 +163,26 @@ def quaternions_to_y_up(quats: np.ndarray, up_axis: str) -> np.ndarray:
 # fast path the BVH reader uses (see bench/).
 
 
-def euler_rotations_jm(angles_deg: np.ndarray, order: str) -> np.ndarray:
-    """``(F, 3)`` degrees in ``order`` → ``(3, 3, F)`` intrinsic rotation matrices."""
-    rad = np.radians(np.asarray(angles_deg, dtype=np.float64).T)
+def euler_rotations_jm(
+    angles_deg: np.ndarray, order: str, channel_major: bool = False
+) -> np.ndarray:
+    """``(F, 3)`` degrees in ``order`` (``(3, F)`` with ``channel_major``) → ``(3, 3, F)``
+    intrinsic rotation matrices."""
+    a = np.asarray(angles_deg, dtype=np.float64)
+    rad = np.radians(a if channel_major else a.T)
     n = rad.shape[1]
     r = np.zeros((3, 3, n))
     r[0, 0] = r[1, 1] = r[2, 2] = 1.0
     for k, axis in enumerate(order.upper()):
         c, s = np.cos(rad[k]), np.sin(rad[k])
         i, j = {"X": (1, 2), "Y": (2, 0), "Z": (0, 1)}[axis]
-        ci, cj = r[:, i].copy(), r[:, j].copy()
+        if k == 0:  # the identity times the first rotation: four entries, no products
+            r[i, i] = c
+            r[j, i] = s
+            r[i, j] = -s
+            r[j, j] = c
+            continue
+        ci, cj = r[:, i].copy(), r[:, j]
         r[:, i] = ci * c + cj * s
         r[:, j] = cj * c - ci * s
     return r
@@ -218,6 +228,5 @@ def quaternions_jm(r: np.ndarray) -> np.ndarray:
         q[j, sel] = r[j, i, sel] + r[i, j, sel]
         q[k, sel] = r[k, i, sel] + r[i, k, sel]
         q[3, sel] = r[k, j, sel] - r[j, k, sel]
-    q /= np.sqrt((q * q).sum(axis=0))
-    q *= np.where(q[3] < 0, -1.0, 1.0)
+    q *= np.where(q[3] < 0, -1.0, 1.0) / np.sqrt((q * q).sum(axis=0))
     return q.T

@@ -350,10 +350,13 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
     positions = np.empty((n_frames, n_joints, 3), dtype=np.float32)
     orientations = np.empty((n_frames, n_joints, 4), dtype=np.float32)
     for start in range(0, n_frames, CHUNK_FRAMES):
-        v = values[start : start + CHUNK_FRAMES]
-        f = v.shape[0]
+        vt = np.ascontiguousarray(values[start : start + CHUNK_FRAMES].T)  # channel-major
+        f = vt.shape[1]
         glob_r: list[np.ndarray] = []
         glob_p: list[np.ndarray] = []
+        # joint-major buffers, transposed into the frame-major Motion once per chunk
+        pos_jm = np.empty((n_joints, 3, f), dtype=np.float32)
+        ori_jm = np.empty((n_joints, 4, f), dtype=np.float32)
         for k, j in enumerate(joints):
             local_t = np.broadcast_to(offsets[k][:, None], (3, f))
             if any(c is not None for c in pos_cols[k]):
@@ -362,9 +365,11 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
                     if pcol is not None:
                         # A position channel replaces the offset on that axis (the
                         # common reading: root offsets are 0 and CMU/Mixamo agree).
-                        local_t[axis] = v[:, pcol]
+                        local_t[axis] = vt[pcol]
             local_r = (
-                euler_rotations_jm(v[:, rot_cols[k]], j.rotation_order) if rot_cols[k] else None
+                euler_rotations_jm(vt[rot_cols[k]], j.rotation_order, channel_major=True)
+                if rot_cols[k]
+                else None
             )
             p = parents[k]
             if p < 0:
@@ -379,11 +384,13 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
                 rot = matmul_jm(glob_r[p], local_r) if local_r is not None else glob_r[p]
             glob_p.append(pos)
             glob_r.append(rot)
-            positions[start : start + f, k] = (pos * scale).T
+            np.multiply(pos, scale, out=pos_jm[k], casting="same_kind")
             if k > 0 and rot is glob_r[p] and p >= 0:
-                orientations[start : start + f, k] = orientations[start : start + f, p]
+                ori_jm[k] = ori_jm[p]
             else:
-                orientations[start : start + f, k] = quaternions_jm(np.ascontiguousarray(rot))
+                ori_jm[k] = quaternions_jm(np.ascontiguousarray(rot)).T
+        positions[start : start + f] = pos_jm.transpose(2, 0, 1)
+        orientations[start : start + f] = ori_jm.transpose(2, 0, 1)
 
     orders = {j.name: j.rotation_order for j in joints if j.rotation_order}
     distinct = sorted(set(orders.values()))

@@ -448,8 +448,15 @@ def read_c3d(
     if units is not None:
         src_units = units
         scale = scale_for(units, file, "units")
-        if raw.units and scale_for(raw.units, file, "POINT:UNITS") != scale:
-            assumptions.append(f"units {units!r} given; the file's POINT:UNITS says {raw.units!r}")
+        if raw.units:
+            try:
+                differs = scale_for(raw.units, file, "POINT:UNITS") != scale
+            except MotionFormatError:
+                differs = True
+            if differs:
+                assumptions.append(
+                    f"units {units!r} given; the file's POINT:UNITS says {raw.units!r}"
+                )
     elif raw.units:
         src_units = raw.units
         scale = scale_for(raw.units, file, "POINT:UNITS")
