@@ -375,6 +375,8 @@ def test_units_absent_and_overridden(tmp_path: Path) -> None:
 def test_unknown_point_units(tmp_path: Path) -> None:
     with pytest.raises(MotionFormatError, match="POINT:UNITS: unknown length unit 'parsec'"):
         read_c3d(_three(tmp_path, units="parsec"), markers=MAP3)
+    m = read_c3d(_three(tmp_path, units="parsec"), markers=MAP3, units="mm")
+    assert m.report is not None and any("'parsec'" in a for a in m.report.assumptions)
 
 
 # --- missing samples ----------------------------------------------------------------------

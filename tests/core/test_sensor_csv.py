@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from buyofu.errors import MotionFormatError
@@ -338,3 +340,29 @@ def test_missing_file_and_name(tmp_path: Path) -> None:
 def test_bad_up_axis_override(tmp_path: Path) -> None:
     with pytest.raises(MotionFormatError, match="up axis must be Y or Z"):
         read_sensor_csv(write(tmp_path, SIMPLE), up_axis="W")
+
+
+@settings(
+    max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    edits=st.lists(
+        st.tuples(st.integers(0, len(SIMPLE) - 1), st.sampled_from(list(",.#\n\r :-e0x9 "))),
+        max_size=6,
+    ),
+    cut=st.integers(0, len(SIMPLE)),
+)
+def test_mangled_files_raise_only_format_errors(
+    tmp_path: Path, edits: list[tuple[int, str]], cut: int
+) -> None:
+    chars = list(SIMPLE[:cut])
+    for i, c in edits:
+        if i < len(chars):
+            chars[i] = c
+    p = write(tmp_path, "".join(chars), "m.csv")
+    try:
+        m = read_sensor_csv(p)
+    except MotionFormatError as exc:
+        assert exc.file == "m.csv" and "\n" not in str(exc)
+    else:
+        assert m.n_frames >= 1 and m.positions.shape[2] == 3
