@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup test lint services accuracy bench run clean
+.PHONY: setup test lint services frontend browser accuracy bench bench-service run clean
 
 # The suite's real services (PostgreSQL, Redis); a throw-away media folder per run.
 TEST_ENV = DATABASE_URL=postgres://$${PGUSER:-postgres}@127.0.0.1:5432/buyofu_ci \
@@ -28,12 +28,29 @@ lint: setup
 services:
 	bash scripts/services.sh
 
-test: setup lint services
+# Front end: pinned npm packages, the static build Django serves, node unit tests, eslint.
+frontend: frontend/node_modules/.installed
+	cd frontend && npm run build --silent
+	cd frontend && node --test test/
+	cd frontend && npx eslint src test scripts eslint.config.js
+
+frontend/node_modules/.installed: frontend/package-lock.json
+	cd frontend && npm ci --no-audit --no-fund --loglevel=error
+	touch $@
+
+# Debian's Chromium (no browser download works here) and CJK fonts for the e2e tests.
+browser:
+	@command -v chromium >/dev/null && fc-list | grep -qi "noto.*cjk" || { \
+	  [ "$$(id -u)" = 0 ] || { echo "browser: chromium or CJK fonts missing; install chromium fonts-noto-cjk" >&2; exit 1; }; \
+	  apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium fonts-noto-cjk >/dev/null; }
+
+test: setup lint services frontend browser
 	rm -rf var/test && mkdir -p var/test/media
 	$(TEST_ENV) $(BIN)/pytest
 
 # The single-machine default: SQLite, files under ./var, a worker on the filesystem broker.
-run: setup
+run: setup frontend/node_modules/.installed
+	cd frontend && npm run build --silent
 	BUYOFU_DEMO_LOGIN=true $(BIN)/python manage.py migrate --noinput
 	BUYOFU_DEMO_LOGIN=true $(BIN)/python manage.py demo_setup
 	BUYOFU_DEMO_LOGIN=true bash scripts/run.sh
@@ -46,6 +63,10 @@ accuracy: setup
 # Speed benchmarks (not part of make test); results go to docs/benchmarks.md by hand.
 bench: setup
 	$(BIN)/python bench/bench_core.py
+
+# Service benchmarks against PostgreSQL, Redis, gunicorn and a worker (docs/benchmarks.md).
+bench-service: setup services
+	$(BIN)/python bench/bench_service.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache

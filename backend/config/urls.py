@@ -1,6 +1,5 @@
 from django.contrib import admin
 from django.urls import include, path
-from django.views.generic import RedirectView
 from drf_spectacular.views import SpectacularAPIView, SpectacularSwaggerView
 
 urlpatterns = [
@@ -9,6 +8,5 @@ urlpatterns = [
     path("api/docs/", SpectacularSwaggerView.as_view(url_name="schema"), name="api-docs"),
     path("api/", include("archive.urls")),
     path("accounts/", include("django.contrib.auth.urls")),
-    # until the web front end lands (issue 4), the root shows the interactive API docs
-    path("", RedirectView.as_view(url="/api/docs/", permanent=False)),
+    path("", include("web.urls")),
 ]

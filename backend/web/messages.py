@@ -29,7 +29,7 @@ MESSAGES = {
     "case.0": _("manual"),
     # library
     "library.empty": _("No captures match these filters."),
-    "library.count": _("{n} captures"),
+    "library.count": _("Captures: {n}"),
     "library.page": _("page {page} of {pages}"),
     "library.untitled": _("(untitled)"),
     "library.noPerformer": _("performer unknown"),
@@ -61,6 +61,11 @@ MESSAGES = {
     "lane.block": _("{part} primitive {index}: {start} – {end} s ({duration} s)"),
     "lane.tick": _("boundary at {time} s (frame {frame}); {cases}"),
     # runs
+    "status.queued": _("queued"),
+    "status.running": _("running"),
+    "status.succeeded": _("succeeded"),
+    "status.failed": _("failed"),
+    "status.canceled": _("canceled"),
     "runs.none": _("No runs yet."),
     "runs.manual": _("manual"),
     "runs.started": _("Run started."),

@@ -1,0 +1,164 @@
+/**
+ * The only module that talks to the server (fetch and, for upload progress, one
+ * XMLHttpRequest). Session auth: unsafe methods send the csrftoken cookie as X-CSRFToken.
+ * Every failure is an ApiError whose message is the server's own `detail` text.
+ */
+
+export class ApiError extends Error {
+  constructor(message, status, body) {
+    super(message);
+    this.status = status;
+    this.body = body;
+  }
+}
+
+export function csrfToken(cookie = typeof document !== "undefined" ? document.cookie : "") {
+  for (const part of cookie.split(";")) {
+    const [k, ...v] = part.trim().split("=");
+    if (k === "csrftoken") return decodeURIComponent(v.join("="));
+  }
+  return "";
+}
+
+/** The server's message from an error body: DRF's {detail} or a field → [messages] map. */
+export function errorMessage(body, status) {
+  if (body && typeof body === "object") {
+    if (typeof body.detail === "string") return body.detail;
+    const parts = [];
+    for (const [k, v] of Object.entries(body)) parts.push(`${k}: ${Array.isArray(v) ? v.join(" ") : v}`);
+    if (parts.length) return parts.join("; ");
+  }
+  if (typeof body === "string" && body.trim()) return body.trim().slice(0, 500);
+  return status ? `HTTP ${status}` : "network error";
+}
+
+async function request(method, url, { json, headers = {} } = {}) {
+  const h = { Accept: "application/json", ...headers };
+  const init = { method, headers: h, credentials: "same-origin" };
+  if (method !== "GET" && method !== "HEAD") h["X-CSRFToken"] = csrfToken();
+  if (json !== undefined) {
+    h["Content-Type"] = "application/json";
+    init.body = JSON.stringify(json);
+  }
+  let resp;
+  try {
+    resp = await fetch(url, init);
+  } catch (err) {
+    throw new ApiError(`network error: ${err.message}`, 0, null);
+  }
+  return resp;
+}
+
+async function json(method, url, opts) {
+  const resp = await request(method, url, opts);
+  const text = await resp.text();
+  let body = null;
+  try {
+    body = text ? JSON.parse(text) : null;
+  } catch {
+    body = text;
+  }
+  if (!resp.ok) throw new ApiError(errorMessage(body, resp.status), resp.status, body);
+  return body;
+}
+
+export function listCaptures(params) {
+  return json("GET", `/api/captures/?${params.toString()}`);
+}
+
+export function getCapture(id) {
+  return json("GET", `/api/captures/${id}/`);
+}
+
+/** Positions for the viewer: {nFrames, nPoints, fps, buffer}. */
+export async function getMotion(id) {
+  const resp = await request("GET", `/api/captures/${id}/motion/`, {
+    headers: { Accept: "*/*" },
+  });
+  if (!resp.ok) {
+    let body = null;
+    try {
+      body = await resp.json();
+    } catch {
+      body = null;
+    }
+    throw new ApiError(errorMessage(body, resp.status), resp.status, body);
+  }
+  return {
+    nFrames: parseInt(resp.headers.get("X-Buyofu-Frames"), 10),
+    nPoints: parseInt(resp.headers.get("X-Buyofu-Points"), 10),
+    fps: parseFloat(resp.headers.get("X-Buyofu-Fps")),
+    buffer: await resp.arrayBuffer(),
+  };
+}
+
+/** Every run of a capture, newest first (follows the pages). */
+export async function listRuns(captureId) {
+  let url = `/api/captures/${captureId}/runs/?page_size=200`;
+  const out = [];
+  while (url) {
+    const page = await json("GET", url);
+    out.push(...page.results);
+    url = page.next;
+  }
+  return out;
+}
+
+export function getRun(id) {
+  return json("GET", `/api/runs/${id}/`);
+}
+
+export function getCurves(id) {
+  return json("GET", `/api/runs/${id}/curves/`);
+}
+
+export function startRun(captureId, body) {
+  return json("POST", `/api/captures/${captureId}/runs/`, { json: body });
+}
+
+export function saveManualRun(captureId, body) {
+  return json("POST", `/api/captures/${captureId}/runs/`, { json: body });
+}
+
+export function getScore(runId, againstId, tolerance) {
+  const q = new URLSearchParams({ against: againstId, tolerance: String(tolerance) });
+  return json("GET", `/api/runs/${runId}/score/?${q}`);
+}
+
+/** Poll a run until it is finished; onProgress(run) after every answer. */
+export async function waitForRun(id, onProgress, intervalMs = 500) {
+  for (;;) {
+    const run = await getRun(id);
+    if (onProgress) onProgress(run);
+    if (["succeeded", "failed", "canceled"].includes(run.status)) return run;
+    await new Promise((r) => setTimeout(r, intervalMs));
+  }
+}
+
+/**
+ * Upload a take (multipart). XMLHttpRequest, because fetch has no upload progress:
+ * onProgress(share 0..1) while the bytes go out. Resolves with the server's 201 body.
+ */
+export function uploadCapture(formData, onProgress) {
+  return new Promise((resolve, reject) => {
+    const xhr = new XMLHttpRequest();
+    xhr.open("POST", "/api/captures/");
+    xhr.setRequestHeader("X-CSRFToken", csrfToken());
+    xhr.setRequestHeader("Accept", "application/json");
+    xhr.upload.addEventListener("progress", (ev) => {
+      if (ev.lengthComputable && onProgress) onProgress(ev.loaded / ev.total);
+    });
+    xhr.addEventListener("load", () => {
+      let body = null;
+      try {
+        body = JSON.parse(xhr.responseText);
+      } catch {
+        body = xhr.responseText;
+      }
+      if (xhr.status >= 200 && xhr.status < 300) resolve(body);
+      else reject(new ApiError(errorMessage(body, xhr.status), xhr.status, body));
+    });
+    xhr.addEventListener("error", () => reject(new ApiError("network error", 0, null)));
+    xhr.send(formData);
+  });
+}

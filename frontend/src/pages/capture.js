@@ -1,0 +1,176 @@
+/** The capture page: wires the hub, the api and the panels; panels never call each other. */
+
+import * as api from "../api.js";
+import { createHub } from "../hub.js";
+import { decodeMotion } from "../model/motion.js";
+import { defaultRun, isFinished } from "../model/runs.js";
+import { formatDuration } from "../model/query.js";
+import { t } from "../i18n.js";
+import { createPlayer } from "../player.js";
+import { createTimelines } from "../timelines.js";
+import { createPlots } from "../plots.js";
+import { createRunsPanel } from "../runs.js";
+import { createEditor } from "../editor.js";
+import { createScorePanel } from "../score.js";
+
+const $ = (id) => document.getElementById(id);
+const root = $("capture");
+const captureId = root.dataset.captureId;
+const hub = createHub();
+window.buyofu = { hub }; // for the end-to-end tests and the curious
+
+function showError(message, withLogin = false) {
+  const el = $("c-error");
+  el.hidden = false;
+  el.textContent = message + " ";
+  if (withLogin) {
+    const a = document.createElement("a");
+    a.href = `/accounts/login/?next=${encodeURIComponent(location.pathname)}`;
+    a.textContent = t("capture.signIn");
+    el.appendChild(a);
+  }
+}
+
+const player = createPlayer(
+  {
+    play: $("play"),
+    stepBack: $("step-back"),
+    stepFwd: $("step-fwd"),
+    speed: $("speed"),
+    scrub: $("scrub"),
+    frameLabel: $("frame-label"),
+    loop: $("loop"),
+    loopIn: $("loop-in"),
+    loopOut: $("loop-out"),
+    loopClear: $("loop-clear"),
+    loopLabel: $("loop-label"),
+  },
+  hub,
+);
+
+async function showRun(id) {
+  const run = await api.getRun(id);
+  hub.set("run", run);
+  $("lanes-run").textContent = `— ${run.kind === "manual" ? t("runs.manual") : run.method} ${String(run.id).slice(0, 8)}`;
+  if (run.kind === "auto" && run.status === "succeeded") {
+    try {
+      hub.set("curves", (await api.getCurves(id)).parts);
+    } catch (err) {
+      hub.set("curves", null);
+      $("plots-status").textContent = err.message;
+    }
+  } else {
+    hub.set("curves", null);
+  }
+}
+
+async function reloadRuns() {
+  const runs = await api.listRuns(captureId);
+  hub.set("runs", runs);
+  return runs;
+}
+
+let score = null;
+const editorActions = createEditor(
+  {
+    mode: $("edit-mode"),
+    add: $("edit-add"),
+    part: $("edit-part"),
+    del: $("edit-delete"),
+    undo: $("edit-undo"),
+    redo: $("edit-redo"),
+    save: $("edit-save"),
+    status: $("edit-status"),
+    help: $("edit-help"),
+  },
+  hub,
+  { reloadRuns, scoreAgainst: (id) => score && score.scoreAgainst(id) },
+);
+
+const info = document.createElement("p");
+info.id = "lane-info";
+info.className = "lane-info mono";
+info.setAttribute("aria-live", "polite");
+$("lanes").parentElement.before(info);
+createTimelines($("lanes"), info, $("legend"), hub, {
+  playPrimitive: (start, end) => player.playRange(start, end),
+  ...editorActions,
+});
+createPlots($("plots"), $("plots-status"), hub);
+createRunsPanel(
+  {
+    form: $("run-form"),
+    method: $("r-method"),
+    start: $("run-start"),
+    progress: $("run-progress"),
+    status: $("run-status"),
+    rows: $("run-rows"),
+    cmpA: $("cmp-a"),
+    cmpB: $("cmp-b"),
+    compareOut: $("compare-out"),
+  },
+  hub,
+  { reloadRuns, showRun },
+);
+score = createScorePanel({ against: $("score-against"), tol: $("score-tol"), out: $("score-out") }, hub);
+
+async function startViewer() {
+  try {
+    const { createViewer } = await import("../viewer.js");
+    const viewer = createViewer($("viewport"), hub);
+    if (!viewer.ok) throw viewer.error;
+    for (const b of document.querySelectorAll("[data-camera]")) {
+      b.addEventListener("click", () => {
+        if (b.dataset.camera === "mirror") b.setAttribute("aria-pressed", String(viewer.setMirror(!viewer.isMirrored())));
+        else viewer.preset(b.dataset.camera);
+      });
+    }
+    return viewer;
+  } catch (err) {
+    $("viewport").textContent = `${t("player.noWebgl")} (${err.message})`;
+    return null;
+  }
+}
+
+async function main() {
+  let capture;
+  try {
+    capture = await api.getCapture(captureId);
+  } catch (err) {
+    if (err.status === 404) showError(t("capture.notFound"), !document.body.dataset.user);
+    else showError(t("capture.loadError", { error: err.message }));
+    return;
+  }
+  document.title = `${capture.title || capture.original_name} · ${document.title.split(" · ").pop()}`;
+  $("c-title").textContent = capture.title || capture.original_name;
+  $("c-meta").textContent = [
+    capture.performer_name || capture.performer_romanized,
+    capture.piece,
+    capture.genre,
+    `${capture.format} · ${capture.fps} fps · ${capture.n_frames} frames · ${formatDuration(capture.duration_s)}`,
+    capture.visibility,
+  ]
+    .filter(Boolean)
+    .join(" · ");
+  hub.set("capture", capture);
+  hub.set("view", [0, capture.n_frames / capture.fps]);
+  await startViewer();
+  $("frame-label").textContent = t("player.loading");
+  const [motion, runs] = await Promise.all([
+    api.getMotion(captureId).then((m) => decodeMotion(m.buffer, m.nFrames, m.nPoints, m.fps)),
+    reloadRuns(),
+  ]);
+  hub.set("motion", motion);
+  let first = defaultRun(runs);
+  if (first && !isFinished(first)) {
+    $("run-status").textContent = t("runs.waiting");
+    first = await api.waitForRun(first.id, (r) => {
+      $("run-progress").value = r.progress || 0;
+    });
+    await reloadRuns();
+  }
+  if (first && first.status === "succeeded") await showRun(first.id);
+  root.dataset.ready = "true";
+}
+
+main().catch((err) => showError(t("capture.loadError", { error: err.message })));

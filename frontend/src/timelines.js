@@ -1,0 +1,214 @@
+/**
+ * One lane per part under the player: primitives as blocks, boundaries as ticks coloured
+ * by case, the shared time cursor. Click a block: play that primitive; hover or focus a
+ * block: its start, end and duration. In correction mode ticks can be dragged, selected
+ * and deleted, and a double-click adds a boundary (the edits go through the hub's `edit`).
+ */
+
+import { CASE_COLORS, PARTS, laneOf, primitivesFrom } from "./model/boundaries.js";
+import { nearestFrame } from "./model/time.js";
+import { partName, t } from "./i18n.js";
+
+function pct(x, view) {
+  return (((x - view[0]) / (view[1] - view[0] || 1)) * 100).toFixed(4) + "%";
+}
+
+export function createTimelines(root, infoEl, legendEl, hub, actions) {
+  const lanes = {};
+  for (const part of PARTS) {
+    const lane = document.createElement("div");
+    lane.className = "lane";
+    lane.dataset.part = part;
+    const label = document.createElement("div");
+    label.className = "lane-label";
+    label.id = `lane-label-${part}`;
+    label.textContent = partName(part);
+    const track = document.createElement("div");
+    track.className = "lane-track";
+    track.setAttribute("role", "group");
+    track.setAttribute("aria-labelledby", label.id);
+    const cursor = document.createElement("div");
+    cursor.className = "cursor";
+    cursor.setAttribute("aria-hidden", "true");
+    lane.append(label, track);
+    root.appendChild(lane);
+    lanes[part] = { lane, track, cursor, blocks: [], ticks: [] };
+    track.addEventListener("dblclick", (ev) => {
+      if (!hub.state.edit || ev.target.classList.contains("tick")) return;
+      actions.addBoundary(part, frameAtPointer(track, ev.clientX));
+    });
+  }
+
+  for (const c of [1, 2, 3, 4, 5, 6, 7, 0]) {
+    const item = document.createElement("span");
+    item.className = "legend-item";
+    const sw = document.createElement("span");
+    sw.className = "swatch";
+    sw.style.background = CASE_COLORS[c];
+    item.append(sw, document.createTextNode(t(`case.${c}`)));
+    legendEl.appendChild(item);
+  }
+
+  function view() {
+    const cap = hub.state.capture;
+    return hub.state.view || [0, cap ? cap.n_frames / cap.fps : 1];
+  }
+
+  function frameAtPointer(track, clientX) {
+    const r = track.getBoundingClientRect();
+    const v = view();
+    const time = v[0] + ((clientX - r.left) / (r.width || 1)) * (v[1] - v[0]);
+    const cap = hub.state.capture;
+    return nearestFrame(time, cap.fps, cap.n_frames);
+  }
+
+  function showInfo(text) {
+    infoEl.textContent = text;
+  }
+
+  function laneData(part) {
+    const run = hub.state.run;
+    const cap = hub.state.capture;
+    const pr = run && run.result && run.result.parts ? run.result.parts[part] : undefined;
+    const edit = hub.state.edit;
+    if (edit && edit.boundaries[part]) {
+      const caseOf = new Map();
+      if (pr && pr.available) pr.boundaries.forEach((b, i) => caseOf.set(b, pr.cases[i] || []));
+      const bounds = edit.boundaries[part];
+      return laneOf(
+        { available: true, boundaries: bounds, cases: bounds.map((b) => caseOf.get(b) || []), primitives: primitivesFrom(bounds, cap.n_frames) },
+        cap.fps,
+        cap.n_frames,
+      );
+    }
+    return laneOf(pr, cap.fps, cap.n_frames);
+  }
+
+  function build() {
+    const cap = hub.state.capture;
+    if (!cap) return;
+    const v = view();
+    const edit = hub.state.edit;
+    for (const part of PARTS) {
+      const L = lanes[part];
+      L.track.replaceChildren();
+      const data = hub.state.run ? laneData(part) : { available: false, reason: "", blocks: [], ticks: [] };
+      L.lane.classList.toggle("unavailable", !data.available);
+      if (!data.available) {
+        if (hub.state.run) {
+          const p = document.createElement("span");
+          p.className = "lane-note";
+          p.textContent = t("lane.unavailable", { reason: data.reason || "–" });
+          L.track.appendChild(p);
+        }
+        L.track.appendChild(L.cursor);
+        continue;
+      }
+      L.blocks = data.blocks.map((b) => {
+        const el = document.createElement("button");
+        el.type = "button";
+        el.className = "block" + (b.index % 2 ? " odd" : "");
+        el.dataset.part = part;
+        el.dataset.index = String(b.index);
+        el.dataset.start = String(b.start);
+        el.dataset.end = String(b.end);
+        el.style.left = pct(b.startS, v);
+        el.style.width = pct(v[0] + b.durationS, v);
+        const text = t("lane.block", {
+          part: partName(part),
+          index: b.index + 1,
+          start: b.startS.toFixed(2),
+          end: b.endS.toFixed(2),
+          duration: b.durationS.toFixed(2),
+        });
+        el.setAttribute("aria-label", text);
+        el.title = text;
+        el.addEventListener("mouseenter", () => showInfo(text));
+        el.addEventListener("focus", () => showInfo(text));
+        el.addEventListener("click", () => {
+          if (!hub.state.edit) actions.playPrimitive(b.start, b.end);
+          else hub.set("frame", b.start);
+        });
+        L.track.appendChild(el);
+        return el;
+      });
+      L.ticks = data.ticks.map((tk) => {
+        const el = document.createElement(edit ? "button" : "div");
+        el.className = "tick";
+        el.dataset.part = part;
+        el.dataset.frame = String(tk.frame);
+        el.style.left = pct(tk.t, v);
+        el.style.background = tk.color;
+        const text = t("lane.tick", {
+          time: tk.t.toFixed(2),
+          frame: tk.frame,
+          cases: tk.cases.length ? tk.cases.map((c) => t(`case.${c}`)).join(", ") : t("case.0"),
+        });
+        el.title = text;
+        if (edit) {
+          el.type = "button";
+          el.setAttribute("aria-label", text);
+          const sel = edit.selected;
+          if (sel && sel.part === part && sel.frame === tk.frame) el.classList.add("selected");
+          attachDrag(el, L.track, part, tk.frame);
+        } else {
+          el.setAttribute("aria-hidden", "true");
+        }
+        el.addEventListener("mouseenter", () => showInfo(text));
+        L.track.appendChild(el);
+        return el;
+      });
+      L.track.appendChild(L.cursor);
+    }
+    moveCursor(hub.state.frame);
+  }
+
+  function attachDrag(el, track, part, frame) {
+    el.addEventListener("pointerdown", (ev) => {
+      ev.preventDefault();
+      ev.stopPropagation();
+      actions.selectBoundary(part, frame);
+      const startX = ev.clientX;
+      let moved = false;
+      const onMove = (e) => {
+        if (Math.abs(e.clientX - startX) > 2) moved = true;
+        if (moved) {
+          const r = track.getBoundingClientRect();
+          el.style.left = `${(((e.clientX - r.left) / (r.width || 1)) * 100).toFixed(3)}%`;
+        }
+      };
+      const onUp = (e) => {
+        window.removeEventListener("pointermove", onMove);
+        window.removeEventListener("pointerup", onUp);
+        if (moved) actions.moveBoundary(part, frame, frameAtPointer(track, e.clientX));
+      };
+      window.addEventListener("pointermove", onMove);
+      window.addEventListener("pointerup", onUp);
+    });
+    el.addEventListener("keydown", (ev) => {
+      if (ev.key === "Delete" || ev.key === "Backspace") {
+        ev.preventDefault();
+        actions.deleteBoundary(part, frame);
+      } else if (ev.key === "ArrowLeft" || ev.key === "ArrowRight") {
+        ev.preventDefault();
+        ev.stopPropagation();
+        actions.moveBoundary(part, frame, frame + (ev.key === "ArrowLeft" ? -1 : 1));
+      }
+    });
+  }
+
+  function moveCursor(frame) {
+    const cap = hub.state.capture;
+    if (!cap) return;
+    const v = view();
+    const left = pct(frame / cap.fps, v);
+    for (const part of PARTS) lanes[part].cursor.style.left = left;
+  }
+
+  hub.on("run", build);
+  hub.on("edit", build);
+  hub.on("view", build);
+  hub.on("capture", build);
+  hub.on("frame", moveCursor);
+  return { lanes, build };
+}
