@@ -633,3 +633,83 @@ def delete_capture(capture: Capture) -> None:
     capture.delete()
     for name in names:
         default_storage.delete(name)
+
+
+# ---------------------------------------------------------------------------
+# The library list, built from rows (the same shape as serializers.CaptureSerializer)
+
+LIST_COLUMNS = (
+    "id",
+    "visibility",
+    "title",
+    "performer_name",
+    "performer_romanized",
+    "piece",
+    "genre",
+    "place",
+    "capture_date",
+    "capture_system",
+    "licence",
+    "citation",
+    "notes",
+    "format",
+    "original_name",
+    "sha256",
+    "size_bytes",
+    "fps",
+    "n_frames",
+    "duration_s",
+    "units",
+    "n_points",
+    "n_parts_available",
+    "created_at",
+    "updated_at",
+)
+
+
+def _iso(value: Any) -> Any:
+    if value is None:
+        return None
+    if hasattr(value, "utcoffset") and hasattr(value, "hour"):
+        text = timezone.localtime(value, timezone.get_default_timezone()).isoformat()
+        return text[:-6] + "Z" if text.endswith("+00:00") else text
+    return value.isoformat()
+
+
+def list_items(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Rows of ``LIST_COLUMNS`` (+ ``owner_id``) → API items, with three more queries."""
+    from django.contrib.auth import get_user_model
+    from django.db import connection
+
+    ids = [r["id"] for r in rows]
+    owners = dict(
+        get_user_model()
+        .objects.filter(pk__in={r["owner_id"] for r in rows})
+        .values_list("pk", "username")
+    )
+    tags: dict[Any, list[str]] = {i: [] for i in ids}
+    for cid, name in Capture.tags.through.objects.filter(capture_id__in=ids).values_list(
+        "capture_id", "tag__name"
+    ):
+        tags[cid].append(name)
+    runs = SegmentationRun.objects.filter(capture_id__in=ids).order_by("capture_id", "-created_at")
+    if connection.vendor == "postgresql":
+        runs = runs.distinct("capture_id")
+    latest: dict[Any, dict[str, Any]] = {}
+    for r in runs.values("capture_id", "id", "status", "kind", "method"):
+        latest.setdefault(
+            r["capture_id"],
+            {"id": str(r["id"]), "status": r["status"], "kind": r["kind"], "method": r["method"]},
+        )
+    out = []
+    for r in rows:
+        item: dict[str, Any] = {"id": str(r["id"]), "owner": owners.get(r["owner_id"])}
+        for key in LIST_COLUMNS[1:]:
+            item[key] = r[key]
+        item["capture_date"] = _iso(r["capture_date"])
+        item["created_at"] = _iso(r["created_at"])
+        item["updated_at"] = _iso(r["updated_at"])
+        item["tags"] = tags[r["id"]]
+        item["latest_run"] = latest.get(r["id"])
+        out.append(item)
+    return out

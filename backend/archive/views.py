@@ -89,16 +89,26 @@ class CaptureViewSet(
     http_method_names = ["get", "post", "patch", "delete", "head", "options"]
 
     def get_queryset(self) -> Any:
+        if self.action == "list":
+            return services.visible_captures(self.request.user)
         return (
             services.visible_captures(self.request.user)
             .select_related("owner")
             .prefetch_related("tags", _latest_runs())
-            .defer("ingest", "part_map", "skeleton")
-            if self.action == "list"
-            else services.visible_captures(self.request.user)
-            .select_related("owner")
-            .prefetch_related("tags", _latest_runs())
         )
+
+    @extend_schema(responses={200: CaptureSerializer(many=True)})
+    def list(self, request: Request, *args: Any, **kwargs: Any) -> Response:
+        """The library: the same items as `CaptureSerializer`, built from plain rows.
+
+        A list page is read with five queries whatever its size (count, the page, its
+        owners, tags and each capture's latest run) and serialized without per-field objects, so it
+        stays fast on a large archive (see docs/benchmarks.md).
+        """
+        qs = self.filter_queryset(self.get_queryset())
+        page = self.paginate_queryset(qs.values(*services.LIST_COLUMNS, "owner_id"))
+        items = services.list_items(list(page or []))
+        return self.get_paginated_response(items)
 
     def get_serializer_class(self) -> Any:
         if self.action == "create":

@@ -454,3 +454,14 @@ def test_changing_the_part_map_starts_a_new_run(owner):
         format="json",
     )
     assert r.status_code == 400 and "nope" in r.json()["detail"]
+
+
+def test_a_list_item_is_the_detail_without_the_heavy_fields(owner):
+    capture, _ = make_capture(owner, "public", seed=7, title="Sanchin", capture_date="2004-02-02")
+    capture.tags.set([services.Tag.objects.create(name="kata")])
+    c = client_for(owner)
+    item = c.get("/api/captures/").json()["results"][0]
+    detail = c.get(f"/api/captures/{capture.id}/").json()
+    for key in ("skeleton", "ingest", "part_map"):
+        detail.pop(key)
+    assert item == detail
