@@ -168,10 +168,12 @@ def euler_rotations_jm(
 ) -> np.ndarray:
     """``(F, 3)`` degrees in ``order`` (``(3, F)`` with ``channel_major``) → ``(3, 3, F)``
     intrinsic rotation matrices."""
-    a = np.asarray(angles_deg, dtype=np.float64)
+    a = np.asarray(angles_deg)
+    if a.dtype not in (np.float32, np.float64):
+        a = a.astype(np.float64)
     rad = np.radians(a if channel_major else a.T)
     n = rad.shape[1]
-    r = np.zeros((3, 3, n))
+    r = np.zeros((3, 3, n), dtype=a.dtype)
     r[0, 0] = r[1, 1] = r[2, 2] = 1.0
     for k, axis in enumerate(order.upper()):
         c, s = np.cos(rad[k]), np.sin(rad[k])
@@ -190,7 +192,7 @@ def euler_rotations_jm(
 
 def matmul_jm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``(3, 3, F) @ (3, 3, F)``."""
-    out = np.empty((3, 3, a.shape[2]))
+    out = np.empty((3, 3, a.shape[2]), dtype=np.result_type(a, b))
     for i in range(3):
         for k in range(3):
             out[i, k] = a[i, 0] * b[0, k] + a[i, 1] * b[1, k] + a[i, 2] * b[2, k]
@@ -213,7 +215,7 @@ def quaternions_jm(r: np.ndarray) -> np.ndarray:
     tr = m00 + m11 + m22
     cands = np.stack([m00, m11, m22, tr])
     choice = np.argmax(cands, axis=0)
-    q = np.empty((4, r.shape[2]))
+    q = np.empty((4, r.shape[2]), dtype=r.dtype)
     # w largest
     q[0] = r[2, 1] - r[1, 2]
     q[1] = r[0, 2] - r[2, 0]

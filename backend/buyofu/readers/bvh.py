@@ -349,8 +349,12 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
 
     positions = np.empty((n_frames, n_joints, 3), dtype=np.float32)
     orientations = np.empty((n_frames, n_joints, 4), dtype=np.float32)
+    offsets32 = offsets.astype(np.float32)
+    eye32 = np.eye(3, dtype=np.float32)[:, :, None]
     for start in range(0, n_frames, CHUNK_FRAMES):
-        vt = np.ascontiguousarray(values[start : start + CHUNK_FRAMES].T)  # channel-major
+        # channel-major, float32: the stored Motion is float32, and float32 kinematics
+        # halve the memory traffic (positions agree with bvhio to ~1e-6 relative)
+        vt = np.ascontiguousarray(values[start : start + CHUNK_FRAMES].T, dtype=np.float32)
         f = vt.shape[1]
         glob_r: list[np.ndarray] = []
         glob_p: list[np.ndarray] = []
@@ -358,7 +362,7 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
         pos_jm = np.empty((n_joints, 3, f), dtype=np.float32)
         ori_jm = np.empty((n_joints, 4, f), dtype=np.float32)
         for k, j in enumerate(joints):
-            local_t = np.broadcast_to(offsets[k][:, None], (3, f))
+            local_t = np.broadcast_to(offsets32[k][:, None], (3, f))
             if any(c is not None for c in pos_cols[k]):
                 local_t = np.array(local_t)
                 for axis, pcol in enumerate(pos_cols[k]):
@@ -374,11 +378,7 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
             p = parents[k]
             if p < 0:
                 pos = np.array(local_t)
-                rot = (
-                    local_r
-                    if local_r is not None
-                    else np.broadcast_to(np.eye(3)[:, :, None], (3, 3, f))
-                )
+                rot = local_r if local_r is not None else np.broadcast_to(eye32, (3, 3, f))
             else:
                 pos = glob_p[p] + apply_jm(glob_r[p], local_t if local_t.ndim == 2 else local_t)
                 rot = matmul_jm(glob_r[p], local_r) if local_r is not None else glob_r[p]
