@@ -35,7 +35,7 @@ class Yukawa2004Params(Params):
     thr_r: float = 0.05
     thr_d_s: float = 10 / 30
     step_block_s: float = 4 / 30
-    speed_range: str = "step"
+    speed_range: str = "raw"
     analysis_fps: float = 30.0
     body_frame: str = "waist_origin"
 
