@@ -37,6 +37,7 @@ THR_V = 0.02
 THR_R = 0.05
 THR_D_S = 10 / 30
 STEP_BLOCK_S = 4 / 30
+SHRINK_COARSEST_S = 16 / 30  # buyofu's default step: Haar shrinkage (universal threshold)
 ANALYSIS_FPS = 30.0  # the procedures run at the paper's 30 fps
 
 WAIST = "root"
@@ -319,6 +320,40 @@ def haar_step(signal, block):
     return out
 
 
+def haar_shrink(signal, level):
+    """Haar transform to ``level`` (orthonormal, as PyWavelets' periodization), hard
+    threshold of the details at sigma * sqrt(2 ln n), inverse; loop by loop."""
+    n = len(signal)
+    block = 2**level
+    padded = list(signal) + [signal[-1]] * ((-n) % block)
+    m = len(padded)
+    r2 = math.sqrt(2.0)
+    approx = padded
+    details = []
+    for _ in range(level):
+        a, d = [], []
+        for k in range(0, len(approx), 2):
+            a.append((approx[k] + approx[k + 1]) / r2)
+            d.append((approx[k] - approx[k + 1]) / r2)
+        details.append(d)
+        approx = a
+    finest = sorted(abs(x) for x in details[0])
+    h = len(finest)
+    med = finest[h // 2] if h % 2 else (finest[h // 2 - 1] + finest[h // 2]) / 2
+    thr = med / 0.6745 * math.sqrt(2.0 * math.log(m))
+    for d in details:
+        for k in range(len(d)):
+            if abs(d[k]) <= thr:
+                d[k] = 0.0
+    for d in reversed(details):
+        out = []
+        for k in range(len(d)):
+            out.append((approx[k] + d[k]) / r2)
+            out.append((approx[k] - d[k]) / r2)
+        approx = out
+    return approx[:n]
+
+
 # --- procedures 1-3 --------------------------------------------------------------------
 
 
@@ -457,7 +492,7 @@ def segment(path, max_frames=None, decimate_early=False):
     times["fk_s"] = t2 - t1
     afps = ANALYSIS_FPS
     thr_d = THR_D_S * afps
-    block = 2 ** max(0, int(round(math.log2(max(STEP_BLOCK_S * afps, 1.0)))))
+    level = max(0, int(round(math.log2(max(SHRINK_COARSEST_S * afps, 1.0)))))
     boundaries = {}
     for part, points in PART_POINTS.items():
         candidates = []
@@ -468,8 +503,8 @@ def segment(path, max_frames=None, decimate_early=False):
             elif every > 1:
                 prepared, qw = prepared[::every], qw[::every]
             v = speed(prepared, afps)
-            step = haar_step(v, block) if block > 1 else list(v)
-            thr_v_abs = THR_V * (max(step) - min(step))
+            step = haar_shrink(v, level) if level > 0 else list(v)
+            thr_v_abs = THR_V * (max(v) - min(v))  # 2 % of the speed's range
             candidates += procedure1(step, thr_v_abs, thr_d)
             thr_r_abs = THR_R * (max(qw) - min(qw))
             candidates += procedure2(qw, thr_r_abs)

@@ -42,3 +42,26 @@ def haar_step(signal: np.ndarray, level: int) -> np.ndarray:
     coeffs = pywt.wavedec(padded, "haar", mode="periodization", level=level)
     coeffs = [coeffs[0]] + [np.zeros_like(c) for c in coeffs[1:]]
     return np.asarray(pywt.waverec(coeffs, "haar", mode="periodization")[:n])
+
+
+def haar_shrink(signal: np.ndarray, level: int | None = None, scale: float = 1.0) -> np.ndarray:
+    """Haar denoising as compression (Stollnitz, DeRose & Salesin, the paper's ref. 6):
+    decompose fully, keep only the detail coefficients larger than the universal
+    threshold ``scale * sigma * sqrt(2 ln n)`` (``sigma`` from the median absolute finest
+    detail), reconstruct. Still a step function, but its steps adapt to the signal:
+    long where the speed is flat, short at sharp changes.
+    """
+    x = np.asarray(signal, dtype=np.float64)
+    n = x.shape[0]
+    if n < 4:
+        return x.copy()
+    max_level = int(np.floor(np.log2(n)))
+    lev = max_level if level is None else min(level, max_level)
+    block = 2**lev
+    padded_len = -(-n // block) * block
+    padded = np.concatenate([x, np.full(padded_len - n, x[-1])]) if padded_len > n else x
+    coeffs = pywt.wavedec(padded, "haar", mode="periodization", level=lev)
+    sigma = float(np.median(np.abs(coeffs[-1]))) / 0.6745
+    thr = scale * sigma * np.sqrt(2.0 * np.log(padded_len))
+    kept = [coeffs[0]] + [pywt.threshold(c, thr, mode="hard") for c in coeffs[1:]]
+    return np.asarray(pywt.waverec(kept, "haar", mode="periodization")[:n])

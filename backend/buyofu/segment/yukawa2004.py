@@ -1,6 +1,8 @@
 """Method ``yukawa2004``: Yukawa, Obara & Tamamoto, IPSJ Journal 2004, section 3.
 
-1. Speed → Haar step function (:func:`buyofu.wavelet.haar_step`).
+1. Speed → Haar step function: by default the paper's reference 6 reading, Haar
+   compression (:func:`buyofu.wavelet.haar_shrink`); or block means at one level
+   (:func:`buyofu.wavelet.haar_step`).
 2. Procedure 1 (:func:`speed_candidates`): jumps of the step function larger than
    ``thr_v``; every negative jump directly followed by a positive one gives a case-1
    candidate at the negative jump and a case-2 candidate at the positive one, or, when
@@ -26,7 +28,7 @@ from buyofu.errors import ParameterError
 from buyofu.features import BODY_FRAMES, Feed
 from buyofu.segment.base import Candidate, Params, PartOutput, finish, merge_close
 from buyofu.segment.result import FeedCurves
-from buyofu.wavelet import haar_step, level_for
+from buyofu.wavelet import haar_shrink, haar_step, level_for
 
 
 @dataclass(frozen=True)
@@ -34,7 +36,10 @@ class Yukawa2004Params(Params):
     thr_v: float = 0.02
     thr_r: float = 0.05
     thr_d_s: float = 10 / 30
+    step_mode: str = "shrink"
     step_block_s: float = 4 / 30
+    shrink_coarsest_s: float = 16 / 30
+    shrink_scale: float = 1.0
     speed_range: str = "raw"
     analysis_fps: float = 30.0
     body_frame: str = "waist_origin"
@@ -43,7 +48,12 @@ class Yukawa2004Params(Params):
         "thr_v": "speed-jump threshold, a share of (max - min) of the step speed (paper: 2 %)",
         "thr_r": "rotation swing threshold, a share of (max - min) of Qw (paper: 5 %)",
         "thr_d_s": "merge distance in seconds (paper: 5/10/15 frames at 30 fps; default 10)",
-        "step_block_s": "Haar step block length in seconds (2**level frames; 4 frames at 30 fps)",
+        "step_mode": "how the Haar step function is made: 'shrink' (keep the detail"
+        " coefficients above the universal threshold: steps adapt to the speed) or 'blocks'"
+        " (drop every detail below one level: block means)",
+        "step_block_s": "'blocks': the block length in seconds (2**level frames; 4 frames at 30 fps)",
+        "shrink_coarsest_s": "'shrink': the coarsest Haar block in seconds (16 frames at 30 fps)",
+        "shrink_scale": "'shrink': multiple of the universal threshold sigma * sqrt(2 ln n)",
         "speed_range": "'step' or 'raw': which speed curve's range thr_v is a share of",
         "body_frame": "how head, torso and arm points are taken relative to the waist:"
         " waist_origin (the paper's waist origin), waist (origin + orientation),"
@@ -66,6 +76,14 @@ class Yukawa2004Params(Params):
             raise ParameterError(
                 f"body_frame must be one of {', '.join(BODY_FRAMES)}, got {self.body_frame!r}"
             )
+        if self.step_mode not in ("shrink", "blocks"):
+            raise ParameterError(f"step_mode must be 'shrink' or 'blocks', got {self.step_mode!r}")
+        if not 0 < self.shrink_coarsest_s <= 60:
+            raise ParameterError(
+                f"shrink_coarsest_s must be in (0, 60] seconds, got {self.shrink_coarsest_s}"
+            )
+        if not 0 <= self.shrink_scale <= 100:
+            raise ParameterError(f"shrink_scale must be in [0, 100], got {self.shrink_scale}")
         if self.speed_range not in ("step", "raw"):
             raise ParameterError(f"speed_range must be 'step' or 'raw', got {self.speed_range!r}")
 
@@ -177,12 +195,18 @@ class Yukawa2004:
         self, part: str, feeds: list[Feed], fps: float, params: Yukawa2004Params
     ) -> PartOutput:
         thr_d = params.thr_d_s * fps
-        level = level_for(params.step_block_s, fps)
+        if params.step_mode == "blocks":
+            level = level_for(params.step_block_s, fps)
+        else:
+            level = level_for(params.shrink_coarsest_s, fps)
         candidates: list[Candidate] = []
         curves: list[FeedCurves] = []
         thresholds: dict[str, float] = {"thr_d_frames": thr_d, "haar_level": level}
         for feed in feeds:
-            step = haar_step(feed.speed, level)
+            if params.step_mode == "blocks":
+                step = haar_step(feed.speed, level)
+            else:
+                step = haar_shrink(feed.speed, level, params.shrink_scale)
             ref = step if params.speed_range == "step" else feed.speed
             thr_v_abs = params.thr_v * float(np.ptp(ref)) if ref.size else 0.0
             found = speed_candidates(step, thr_v_abs, thr_d)
