@@ -89,6 +89,36 @@ class Capture(models.Model):
         return self.title or self.original_name
 
 
+# The columns a capture shows in lists (the API's list items and CaptureSerializer).
+CAPTURE_COLUMNS = (
+    "id",
+    "visibility",
+    "title",
+    "performer_name",
+    "performer_romanized",
+    "piece",
+    "genre",
+    "place",
+    "capture_date",
+    "capture_system",
+    "licence",
+    "citation",
+    "notes",
+    "format",
+    "original_name",
+    "sha256",
+    "size_bytes",
+    "fps",
+    "n_frames",
+    "duration_s",
+    "units",
+    "n_points",
+    "n_parts_available",
+    "created_at",
+    "updated_at",
+)
+
+
 class CaptureFile(models.Model):
     """An original file kept byte for byte: the take, its ASF skeleton or marker map."""
 

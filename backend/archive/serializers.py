@@ -4,7 +4,7 @@ from typing import Any
 
 from rest_framework import serializers
 
-from archive.models import Capture, Primitive, SegmentationRun, Tag
+from archive.models import CAPTURE_COLUMNS, Capture, Primitive, SegmentationRun, Tag
 
 
 class TagsField(serializers.ListField):
@@ -21,36 +21,7 @@ class CaptureSerializer(serializers.ModelSerializer):
 
     class Meta:
         model = Capture
-        fields = [
-            "id",
-            "owner",
-            "visibility",
-            "title",
-            "performer_name",
-            "performer_romanized",
-            "piece",
-            "genre",
-            "place",
-            "capture_date",
-            "capture_system",
-            "licence",
-            "citation",
-            "notes",
-            "tags",
-            "format",
-            "original_name",
-            "sha256",
-            "size_bytes",
-            "fps",
-            "n_frames",
-            "duration_s",
-            "units",
-            "n_points",
-            "n_parts_available",
-            "created_at",
-            "updated_at",
-            "latest_run",
-        ]
+        fields = ["id", "owner", *CAPTURE_COLUMNS[1:], "tags", "latest_run"]
         read_only_fields = [
             "id",
             "owner",

@@ -19,6 +19,7 @@ from django.utils import timezone
 
 from archive.dispatch import enqueue_run
 from archive.models import (
+    CAPTURE_COLUMNS,
     FINISHED,
     Capture,
     CaptureFile,
@@ -638,33 +639,7 @@ def delete_capture(capture: Capture) -> None:
 # ---------------------------------------------------------------------------
 # The library list, built from rows (the same shape as serializers.CaptureSerializer)
 
-LIST_COLUMNS = (
-    "id",
-    "visibility",
-    "title",
-    "performer_name",
-    "performer_romanized",
-    "piece",
-    "genre",
-    "place",
-    "capture_date",
-    "capture_system",
-    "licence",
-    "citation",
-    "notes",
-    "format",
-    "original_name",
-    "sha256",
-    "size_bytes",
-    "fps",
-    "n_frames",
-    "duration_s",
-    "units",
-    "n_points",
-    "n_parts_available",
-    "created_at",
-    "updated_at",
-)
+LIST_COLUMNS = CAPTURE_COLUMNS
 
 
 def _iso(value: Any) -> Any:

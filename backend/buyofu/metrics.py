@@ -156,23 +156,8 @@ def score(
         e_n = float("nan")
     pairs = match_one_to_one(man, det, tolerance)
     matched = len(pairs)
-    precision = matched / n_d if n_d else (1.0 if not n_c else 0.0)
-    recall = matched / n_c if n_c else 1.0
-    f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
     offset = float(np.mean([det[j] - man[i] for i, j in pairs])) if pairs else float("nan")
-    return Score(
-        tolerance,
-        n_c,
-        n_d,
-        c_n,
-        e_n,
-        precision,
-        recall,
-        f1,
-        matched,
-        offset,
-        n_d / n_c if n_c else float("nan"),
-    )
+    return _score(tolerance, n_c, n_d, c_n, e_n, matched, offset)
 
 
 def evenly_spaced(count: int, n_frames: int) -> list[int]:
@@ -193,21 +178,17 @@ def pooled(scores: list[Score]) -> Score:
     c_n = sum(s.c_n * s.n_c for s in scores) / n_c if n_c else 100.0
     e_vals = [(s.e_n, s.n_c) for s in scores if s.n_c and s.e_n == s.e_n]
     e_n = sum(e * n for e, n in e_vals) / sum(n for _, n in e_vals) if e_vals else float("nan")
-    precision = matched / n_d if n_d else 0.0
-    recall = matched / n_c if n_c else 1.0
-    f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
     offs = [(s.mean_offset, s.matched) for s in scores if s.matched]
     offset = sum(o * m for o, m in offs) / matched if matched else float("nan")
-    return Score(
-        tol,
-        n_c,
-        n_d,
-        c_n,
-        e_n,
-        precision,
-        recall,
-        f1,
-        matched,
-        offset,
-        n_d / n_c if n_c else float("nan"),
-    )
+    return _score(tol, n_c, n_d, c_n, e_n, matched, offset)
+
+
+def _score(
+    tol: float, n_c: int, n_d: int, c_n: float, e_n: float, matched: int, offset: float
+) -> Score:
+    """Precision, recall and F1 from the counts (no detection and no truth: perfect)."""
+    precision = matched / n_d if n_d else (1.0 if not n_c else 0.0)
+    recall = matched / n_c if n_c else 1.0
+    f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
+    ratio = n_d / n_c if n_c else float("nan")
+    return Score(tol, n_c, n_d, c_n, e_n, precision, recall, f1, matched, offset, ratio)
