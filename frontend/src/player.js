@@ -13,9 +13,27 @@ export function createPlayer(els, hub) {
   let direction = 1;
   let last = 0;
   let timer = 0;
-  // A timer, not requestAnimationFrame: rAF stops in hidden or starved pages (headless
-  // Chromium under load), and the cursor must follow the wall clock regardless.
-  const TICK_MS = 1000 / 60;
+  let raf = 0;
+  // One tick per displayed frame (requestAnimationFrame), with a timer as a watchdog:
+  // rAF stops in hidden or starved pages (headless Chromium under load), and the cursor
+  // must follow the wall clock regardless.
+  const WATCHDOG_MS = 100;
+
+  function schedule() {
+    raf = requestAnimationFrame(() => {
+      clearTimeout(timer);
+      tick(performance.now());
+    });
+    timer = setTimeout(() => {
+      cancelAnimationFrame(raf);
+      tick(performance.now());
+    }, WATCHDOG_MS);
+  }
+
+  function unschedule() {
+    clearTimeout(timer);
+    cancelAnimationFrame(raf);
+  }
 
   const n = () => (hub.state.motion ? hub.state.motion.nFrames : 0);
   const fps = () => (hub.state.motion ? hub.state.motion.fps : 30);
@@ -38,7 +56,7 @@ export function createPlayer(els, hub) {
     position = r.position;
     hub.set("frame", Math.round(position) >= n() ? n() - 1 : Math.floor(position));
     if (r.stopped) hub.set("playing", false);
-    else timer = setTimeout(() => tick(performance.now()), TICK_MS);
+    else schedule();
   }
 
   function play(dir = 1) {
@@ -55,12 +73,12 @@ export function createPlayer(els, hub) {
   }
 
   hub.on("playing", (on) => {
-    clearTimeout(timer);
+    unschedule();
     els.play.textContent = on ? t("player.pause") : t("player.play");
     els.play.setAttribute("aria-pressed", on ? "true" : "false");
     if (on) {
       last = performance.now();
-      timer = setTimeout(() => tick(performance.now()), TICK_MS);
+      schedule();
     }
   });
 

@@ -16,7 +16,6 @@ function sameView(a, b) {
 export function createPlots(root, statusEl, hub) {
   const plots = {}; // part -> {el, nShapes}
   let applying = false;
-  let cursorTimer = 0;
 
   function Plotly() {
     return window.Plotly;
@@ -34,11 +33,7 @@ export function createPlots(root, statusEl, hub) {
     const edit = hub.state.edit;
     const bounds = edit && edit.boundaries[part] ? edit.boundaries[part] : pr && pr.available ? pr.boundaries : [];
     const cases = edit ? bounds.map(() => []) : pr && pr.available ? pr.cases : [];
-    const t0 = hub.state.frame / cap.fps;
-    return [
-      ...boundaryShapes(bounds, cases, cap.fps),
-      { type: "line", xref: "x", yref: "paper", x0: t0, x1: t0, y0: 0, y1: 1, line: { color: CURSOR_COLOR, width: 2, dash: "dot" } },
-    ];
+    return boundaryShapes(bounds, cases, cap.fps);
   }
 
   function build() {
@@ -92,7 +87,15 @@ export function createPlots(root, statusEl, hub) {
         },
         { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["select2d", "lasso2d"] },
       );
-      plots[part] = { el: fig, nShapes: shapes.length };
+      // The time cursor is an overlay moved with a transform: a Plotly shape would redraw
+      // the whole plot (hundreds of boundary lines) on every frame of playback.
+      const cursor = document.createElement("div");
+      cursor.className = "plot-cursor";
+      cursor.setAttribute("aria-hidden", "true");
+      cursor.style.borderLeftColor = CURSOR_COLOR;
+      fig.appendChild(cursor);
+      plots[part] = { el: fig, nShapes: shapes.length, cursor };
+      fig.on("plotly_afterplot", () => placeCursor(plots[part]));
       fig.on("plotly_relayout", (ev) => {
         if (applying) return;
         let next = null;
@@ -135,25 +138,25 @@ export function createPlots(root, statusEl, hub) {
     }
   }
 
+  function placeCursor(p) {
+    const cap = hub.state.capture;
+    const xa = p && p.el._fullLayout && p.el._fullLayout.xaxis;
+    if (!cap || !xa || typeof xa.l2p !== "function") {
+      if (p) p.cursor.style.display = "none";
+      return;
+    }
+    const x = hub.state.frame / cap.fps;
+    const [a, b] = xa.range;
+    if (x < a || x > b) {
+      p.cursor.style.display = "none";
+      return;
+    }
+    p.cursor.style.display = "";
+    p.cursor.style.transform = `translateX(${(xa._offset + xa.l2p(x)).toFixed(1)}px)`;
+  }
+
   function moveCursor() {
-    // at most ~8 redraws a second: the lanes' cursor is the precise one
-    if (cursorTimer) return;
-    cursorTimer = setTimeout(() => {
-      cursorTimer = 0;
-      const P = Plotly();
-      const cap = hub.state.capture;
-      if (!P || !cap) return;
-      const x = hub.state.frame / cap.fps;
-      applying = true;
-      try {
-        for (const p of Object.values(plots)) {
-          const i = p.nShapes - 1;
-          P.relayout(p.el, { [`shapes[${i}].x0`]: x, [`shapes[${i}].x1`]: x });
-        }
-      } finally {
-        applying = false;
-      }
-    }, 120);
+    for (const p of Object.values(plots)) placeCursor(p);
   }
 
   hub.on("curves", build);

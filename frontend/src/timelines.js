@@ -84,7 +84,10 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
     return laneOf(pr, cap.fps, cap.n_frames);
   }
 
+  let trackWidth = 0; // cached: reading it during playback would force a layout
+
   function build() {
+    trackWidth = 0;
     const cap = hub.state.capture;
     if (!cap) return;
     const v = view();
@@ -197,13 +200,26 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
     });
   }
 
+  // The cursor moves with a transform (compositing only): changing `left` would lay out
+  // the whole track, thousands of blocks, on every frame of playback.
   function moveCursor(frame) {
     const cap = hub.state.capture;
     if (!cap) return;
     const v = view();
-    const left = pct(frame / cap.fps, v);
-    for (const part of PARTS) lanes[part].cursor.style.left = left;
+    if (!trackWidth) trackWidth = lanes[PARTS[0]].track.clientWidth;
+    const share = (frame / cap.fps - v[0]) / (v[1] - v[0]);
+    const shown = share >= 0 && share <= 1;
+    const transform = `translateX(${(share * trackWidth).toFixed(1)}px)`;
+    for (const part of PARTS) {
+      const c = lanes[part].cursor;
+      c.style.display = shown ? "" : "none";
+      c.style.transform = transform;
+    }
   }
+  window.addEventListener("resize", () => {
+    trackWidth = 0;
+    moveCursor(hub.state.frame);
+  });
 
   hub.on("run", build);
   hub.on("edit", build);

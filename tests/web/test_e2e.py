@@ -115,15 +115,18 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
     end = int(block.get_attribute("data-end"))
     block.hover()
     assert f"{start / fps:.2f}" in page.inner_text("#lane-info")
-    cursor_before = page.eval_on_selector('.lane[data-part="RAM"] .cursor', "e => e.style.left")
+    where = "e => e.getBoundingClientRect().left"  # where the cursor is drawn
+    cursor_before = page.eval_on_selector('.lane[data-part="RAM"] .cursor', where)
     block.click()
     page.wait_for_timeout(200)
     page.keyboard.press("k")
     frame = page.evaluate(STATE, "frame")
     assert start <= frame < end
     assert page.evaluate(STATE, "selection") == {"start": start, "end": end}
-    cursor_after = page.eval_on_selector('.lane[data-part="RAM"] .cursor', "e => e.style.left")
+    cursor_after = page.eval_on_selector('.lane[data-part="RAM"] .cursor', where)
     assert cursor_after != cursor_before
+    box = block.bounding_box()
+    assert box["x"] - 2 <= cursor_after <= box["x"] + box["width"] + 2  # inside the block
 
     # Correct: delete one boundary, add one at the cursor, undo/redo, drag one; save
     page.check("#edit-mode")
