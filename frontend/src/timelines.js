@@ -163,6 +163,7 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
       });
       L.track.appendChild(L.cursor);
     }
+    drawCompare();
     moveCursor(hub.state.frame);
   }
 
@@ -202,6 +203,34 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
 
   // The cursor moves with a transform (compositing only): changing `left` would lay out
   // the whole track, thousands of blocks, on every frame of playback.
+  // The comparison of two runs drawn over the lanes: where run B adds, removes or shifts
+  // a boundary of run A (model/diff.js), a coloured mark in the upper half of the lane.
+  function drawCompare() {
+    const cap = hub.state.capture;
+    const c = hub.state.compare;
+    const v = view();
+    for (const part of PARTS) {
+      const L = lanes[part];
+      for (const old of L.track.querySelectorAll(".cmp")) old.remove();
+      const d = cap && c && c.diff && c.diff[part];
+      if (!d) continue;
+      const marks = [
+        ...(d.added || []).map((f) => ["added", f, `+${f}`]),
+        ...(d.removed || []).map((f) => ["removed", f, `−${f}`]),
+        ...(d.shifted || []).map((s) => ["shifted", s.to, `${s.from}→${s.to}`]),
+      ];
+      for (const [kind, frame, label] of marks) {
+        const el = document.createElement("div");
+        el.className = `cmp ${kind}`;
+        el.dataset.frame = String(frame);
+        el.style.left = pct(frame / cap.fps, v);
+        el.title = `${t(`compare.${kind}`)}: ${label}`;
+        el.setAttribute("aria-hidden", "true");
+        L.track.insertBefore(el, L.cursor);
+      }
+    }
+  }
+
   function moveCursor(frame) {
     const cap = hub.state.capture;
     if (!cap) return;
@@ -226,5 +255,6 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
   hub.on("view", build);
   hub.on("capture", build);
   hub.on("frame", moveCursor);
+  hub.on("compare", drawCompare);
   return { lanes, build };
 }

@@ -150,6 +150,7 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
     page.click("#edit-redo")
     assert ticks.count() == len(original)
     tick = page.locator(f'.lane[data-part="RAM"] button.tick[data-frame="{original[6]}"]')
+    tick.scroll_into_view_if_needed()  # mouse events only land inside the viewport
     box = tick.bounding_box()
     page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
     page.mouse.down()
@@ -171,6 +172,20 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
     row = page.inner_text('#score-out tr[data-part="RAM"]')
     assert f"{score['parts']['RAM']['f1']:.2f}" in row
     assert score["parts"]["RAM"]["f1"] < 1.0  # the correction differs from the run
+
+    # Compare the run (A) with the correction (B): the differences are drawn on the lanes
+    page.select_option("#cmp-a", run_id)
+    page.select_option("#cmp-b", manual[0]["id"])
+    page.wait_for_function(
+        "(ids) => { const c = window.buyofu.hub.state.compare;"
+        " return c && c.a.id === ids[0] && c.b.id === ids[1]; }",
+        arg=[run_id, manual[0]["id"]],
+    )
+    diff = page.evaluate("window.buyofu.hub.state.compare.diff.RAM")
+    n_changes = len(diff["added"]) + len(diff["removed"]) + len(diff["shifted"])
+    assert n_changes >= 2  # one deleted, one added, one dragged
+    assert page.locator('.lane[data-part="RAM"] .cmp').count() == n_changes
+    assert page.locator('.lane[data-part="RAM"] .cmp.removed').count() == len(diff["removed"])
     shot(page, "ui_capture", full_page=True)
 
     # The library finds it; then the language switch (a cookie; URLs unchanged)
