@@ -119,6 +119,23 @@ CAPTURE_COLUMNS = (
 )
 
 
+# What the reader found (not a curator's to change): read-only in the API.
+CAPTURE_DERIVED = (
+    "format",
+    "original_name",
+    "sha256",
+    "size_bytes",
+    "fps",
+    "n_frames",
+    "duration_s",
+    "units",
+    "n_points",
+    "n_parts_available",
+    "created_at",
+    "updated_at",
+)
+
+
 class CaptureFile(models.Model):
     """An original file kept byte for byte: the take, its ASF skeleton or marker map."""
 

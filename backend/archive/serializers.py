@@ -4,7 +4,14 @@ from typing import Any
 
 from rest_framework import serializers
 
-from archive.models import CAPTURE_COLUMNS, Capture, Primitive, SegmentationRun, Tag
+from archive.models import (
+    CAPTURE_COLUMNS,
+    CAPTURE_DERIVED,
+    Capture,
+    Primitive,
+    SegmentationRun,
+    Tag,
+)
 
 
 class TagsField(serializers.ListField):
@@ -22,22 +29,7 @@ class CaptureSerializer(serializers.ModelSerializer):
     class Meta:
         model = Capture
         fields = ["id", "owner", *CAPTURE_COLUMNS[1:], "tags", "latest_run"]
-        read_only_fields = [
-            "id",
-            "owner",
-            "format",
-            "original_name",
-            "sha256",
-            "size_bytes",
-            "fps",
-            "n_frames",
-            "duration_s",
-            "units",
-            "n_points",
-            "n_parts_available",
-            "created_at",
-            "updated_at",
-        ]
+        read_only_fields = ["id", "owner", *CAPTURE_DERIVED]
 
     def get_latest_run(self, obj: Capture) -> dict[str, Any] | None:
         runs = getattr(obj, "prefetched_latest", None)
