@@ -374,8 +374,14 @@ def resample(prepared, qw, fps):
     return out_p, out_q
 
 
-def procedure1(step, thr_v_abs, thr_d):
-    """Speed jumps: cases 1 and 2, or 3 when the two jumps are closer than thr_d."""
+def procedure1(step, thr_v_abs, thr_d, speed=None):
+    """Speed jumps: cases 1 and 2, or 3 when the two jumps are closer than thr_d.
+
+    With ``speed``, case 1 moves to the first frame after the previous jump where the
+    speed is within thr_v of the level after jump i, and case 2 to the last frame before
+    the next jump where it is within thr_v of the level before jump j (buyofu's default
+    ``localise = "speed"``).
+    """
     jumps = []
     for t in range(len(step) - 1):
         a = step[t + 1] - step[t]
@@ -386,6 +392,22 @@ def procedure1(step, thr_v_abs, thr_d):
         i, ai = jumps[k]
         j, aj = jumps[k + 1]
         if ai < 0 and aj > 0:
+            if speed is not None:
+                lo = jumps[k - 1][0] + 1 if k > 0 else 0
+                hi = jumps[k + 2][0] if k + 2 < len(jumps) else len(step) - 1
+                i2 = j2 = None
+                for t in range(lo, j + 1):
+                    if speed[t] <= step[i + 1] + thr_v_abs:
+                        i2 = t
+                        break
+                for t in range(hi, i - 1, -1):
+                    if speed[t] <= step[j] + thr_v_abs:
+                        j2 = t
+                        break
+                i2 = i if i2 is None else i2
+                j2 = j if j2 is None else j2
+                if j2 >= i2:
+                    i, j = i2, j2
             if j - i < thr_d:
                 out.append(((i + j) // 2, {3}))
             else:
@@ -505,7 +527,7 @@ def segment(path, max_frames=None, decimate_early=False):
             v = speed(prepared, afps)
             step = haar_shrink(v, level) if level > 0 else list(v)
             thr_v_abs = THR_V * (max(v) - min(v))  # 2 % of the speed's range
-            candidates += procedure1(step, thr_v_abs, thr_d)
+            candidates += procedure1(step, thr_v_abs, thr_d, v)
             thr_r_abs = THR_R * (max(qw) - min(qw))
             candidates += procedure2(qw, thr_r_abs)
         analysis = finish(procedure3(candidates, thr_d), len(prepared))

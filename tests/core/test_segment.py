@@ -39,6 +39,33 @@ def test_procedure_1_finds_cases_1_2_and_3():
     assert (13, [3]) in got
 
 
+def test_localise_moves_cases_1_and_2_to_where_the_speed_changes():
+    # A ramp down to rest whose tail the Haar grid put into the rest's block: the step
+    # jumps at frame 7, but the speed only reaches the rest level (within thr_v) at 11.
+    # It leaves the rest at 21, one block before the step's jump at 23.
+    speed = np.array(
+        [4, 4, 4, 4, 3.5, 3, 2.5, 2, 1.5, 1, 0.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.5, 1.5, 3, 4],
+        dtype=float,
+    )
+    step = np.concatenate([np.full(8, 3.0), np.full(16, 0.3), np.full(2, 3.5)])
+    assert speed.shape == step.shape
+    at_jumps = speed_candidates(step, thr_v_abs=0.4, thr_d_frames=3)
+    assert [(c.frame, sorted(c.cases)) for c in at_jumps] == [(7, [1]), (23, [2])]
+    localised = speed_candidates(step, thr_v_abs=0.4, thr_d_frames=3, speed=speed)
+    # first frame at or under 0.3 + 0.4 after the previous jump: 10 (0.5); last frame
+    # still at or under it before the next jump: 22 (0.5)
+    assert [(c.frame, sorted(c.cases)) for c in localised] == [(10, [1]), (22, [2])]
+
+
+def test_localise_jump_keeps_the_printed_reading():
+    motion, _ = demo_motion(seconds=20, fps=30, seed=3)
+    a = segment(motion, parts=["RAM"], params={"localise": "jump"}).parts["RAM"]
+    b = segment(motion, parts=["RAM"]).parts["RAM"]
+    assert a.boundaries != b.boundaries  # the default localises on the speed
+    with pytest.raises(ParameterError, match="localise"):
+        segment(motion, parts=["RAM"], params={"localise": "nearest"})
+
+
 def test_procedure_2_keeps_only_macroscopic_extrema():
     t = np.linspace(0, 4 * np.pi, 400)
     r = np.sin(t) + 0.01 * np.sin(40 * t)  # big swings with ripple

@@ -43,6 +43,7 @@ class Yukawa2004Params(Params):
     speed_range: str = "raw"
     analysis_fps: float = 30.0
     body_frame: str = "waist_origin"
+    localise: str = "speed"
 
     DOC: ClassVar[dict[str, str]] = {
         "thr_v": "speed-jump threshold, a share of (max - min) of the step speed (paper: 2 %)",
@@ -58,6 +59,9 @@ class Yukawa2004Params(Params):
         "body_frame": "how head, torso and arm points are taken relative to the waist:"
         " waist_origin (the paper's waist origin), waist (origin + orientation),"
         " waist_heading (origin + heading), world",
+        "localise": "where a case-1/2 candidate sits: 'speed' (where the speed itself reaches or"
+        " leaves the constant step level, within thr_v) or 'jump' (at the step's jump index,"
+        " on the Haar grid)",
         "analysis_fps": "rate the procedures run at (the paper's 30 fps); 0 runs at the file's rate",
     }
 
@@ -84,17 +88,27 @@ class Yukawa2004Params(Params):
             )
         if not 0 <= self.shrink_scale <= 100:
             raise ParameterError(f"shrink_scale must be in [0, 100], got {self.shrink_scale}")
+        if self.localise not in ("speed", "jump"):
+            raise ParameterError(f"localise must be 'speed' or 'jump', got {self.localise!r}")
         if self.speed_range not in ("step", "raw"):
             raise ParameterError(f"speed_range must be 'step' or 'raw', got {self.speed_range!r}")
 
 
-def speed_candidates(step: np.ndarray, thr_v_abs: float, thr_d_frames: float) -> list[Candidate]:
+def speed_candidates(
+    step: np.ndarray,
+    thr_v_abs: float,
+    thr_d_frames: float,
+    speed: np.ndarray | None = None,
+) -> list[Candidate]:
     """Procedure 1 on a step-approximated speed ``(n,)``; cases 1, 2 and 3.
 
     ``a_n = v[n+1] - v[n]`` is recorded where ``|a_n| > thr_v_abs``. Consecutive
     recorded jumps ``(a_i, a_j)`` with ``a_i < 0 < a_j`` (deceleration, then
     acceleration) give ``i`` (case 1) and ``j`` (case 2); if ``j - i < thr_d`` they are
     one case-3 candidate ``floor((i + j) / 2)``.
+
+    With ``speed`` (the speed the step function approximates), each case-1 and case-2
+    frame is localised on it (:func:`localise`) before the case-3 test.
     """
     jumps = np.diff(step)
     idx = np.flatnonzero(np.abs(jumps) > thr_v_abs)
@@ -102,16 +116,43 @@ def speed_candidates(step: np.ndarray, thr_v_abs: float, thr_d_frames: float) ->
         return []
     a = jumps[idx]
     pair = np.flatnonzero((a[:-1] < 0) & (a[1:] > 0))
-    i = idx[pair]
-    j = idx[pair + 1]
     out: list[Candidate] = []
-    for ii, jj in zip(i.tolist(), j.tolist(), strict=True):
+    n = step.shape[0]
+    for p in pair.tolist():
+        ii, jj = int(idx[p]), int(idx[p + 1])
+        if speed is not None:
+            lo = int(idx[p - 1]) + 1 if p > 0 else 0
+            hi = int(idx[p + 2]) if p + 2 < idx.size else n - 1
+            ii, jj = localise(speed, step, ii, jj, lo, hi, thr_v_abs)
         if jj - ii < thr_d_frames:
             out.append(Candidate((ii + jj) // 2, {3}))
         else:
             out.append(Candidate(ii, {1}))
             out.append(Candidate(jj, {2}))
     return out
+
+
+def localise(
+    speed: np.ndarray, step: np.ndarray, i: int, j: int, lo: int, hi: int, thr_v_abs: float
+) -> tuple[int, int]:
+    """Place a deceleration → constant → acceleration pair on the speed itself.
+
+    The step function's jumps sit on the dyadic Haar grid, so a jump can be up to a
+    block away from where the speed actually changes. Case 1 (deceleration → constant)
+    becomes the first frame, after the previous recorded jump ``lo``, at which the speed
+    is within ``thr_v`` of the constant level that follows jump ``i``; case 2 (constant →
+    acceleration) the last frame, before the next recorded jump ``hi``, at which it is
+    still within ``thr_v`` of the level before jump ``j``. ``thr_v`` is the paper's own
+    "no change" margin, so no new threshold is introduced. Where the speed never comes
+    that close the jump index is kept.
+    """
+    near_1 = np.flatnonzero(speed[lo : j + 1] <= step[i + 1] + thr_v_abs)
+    i2 = lo + int(near_1[0]) if near_1.size else i
+    near_2 = np.flatnonzero(speed[i : hi + 1] <= step[j] + thr_v_abs)
+    j2 = i + int(near_2[-1]) if near_2.size else j
+    if j2 < i2:
+        return i, j
+    return i2, j2
 
 
 def local_extrema(r: np.ndarray) -> np.ndarray:
@@ -209,7 +250,9 @@ class Yukawa2004:
                 step = haar_shrink(feed.speed, level, params.shrink_scale)
             ref = step if params.speed_range == "step" else feed.speed
             thr_v_abs = params.thr_v * float(np.ptp(ref)) if ref.size else 0.0
-            found = speed_candidates(step, thr_v_abs, thr_d)
+            found = speed_candidates(
+                step, thr_v_abs, thr_d, feed.speed if params.localise == "speed" else None
+            )
             thresholds[f"thr_v_abs[{feed.point}]"] = thr_v_abs
             if feed.rotation is not None and feed.rotation.size:
                 thr_r_abs = params.thr_r * float(np.ptp(feed.rotation))
