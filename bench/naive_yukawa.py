@@ -468,6 +468,30 @@ def procedure2(r, thr_r_abs):
     return [(points[k], {4}) for k in kept if 0 < points[k] < n - 1]
 
 
+def noise_threshold(signal):
+    """Universal threshold from the finest Haar details of the signal, loop by loop."""
+    n = len(signal) - len(signal) % 2
+    if n < 2:
+        return 0.0
+    d = sorted(abs(signal[k] - signal[k + 1]) / math.sqrt(2.0) for k in range(0, n, 2))
+    h = len(d)
+    med = d[h // 2] if h % 2 else (d[h // 2 - 1] + d[h // 2]) / 2
+    return med / 0.6745 * math.sqrt(2.0 * math.log(max(n, 2)))
+
+
+def arrival(r, extrema, margin):
+    """Each extremum moved back to the first frame from which r stays within margin."""
+    out = []
+    prev = 0
+    for e, cases in extrema:
+        a = e
+        while a - 1 >= prev and abs(r[a - 1] - r[e]) <= margin:
+            a -= 1
+        out.append((a, cases))
+        prev = e
+    return out
+
+
 def procedure3(candidates, thr_d):
     """Merge candidates closer than thr_d into their floored mean, chaining."""
     out = []
@@ -529,7 +553,8 @@ def segment(path, max_frames=None, decimate_early=False):
             thr_v_abs = THR_V * (max(v) - min(v))  # 2 % of the speed's range
             candidates += procedure1(step, thr_v_abs, thr_d, v)
             thr_r_abs = THR_R * (max(qw) - min(qw))
-            candidates += procedure2(qw, thr_r_abs)
+            margin = min(thr_r_abs, noise_threshold(qw))
+            candidates += arrival(qw, procedure2(qw, thr_r_abs), margin)
         analysis = finish(procedure3(candidates, thr_d), len(prepared))
         native = []
         for b in analysis:  # analysis frames -> the file's frames

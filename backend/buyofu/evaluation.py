@@ -14,6 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from buyofu.errors import MotionFormatError
 from buyofu.metrics import Score, Truth, evenly_spaced, load_truth, pooled, score
 
@@ -327,21 +329,54 @@ def _plot_recording(rec: Recording, motion: Any, results: dict[str, Any], out: P
     plt.close(fig)
 
 
-def _paper_check(recs: list[Recording], motions: dict[str, Any]) -> list[str]:
-    """The issue's bar for ``yukawa2004`` at thr_d = 10, each figure beside its target."""
+def _bar_scores(
+    recs: list[Recording], motions: dict[str, Any], params: dict[str, Any] | None = None
+) -> tuple[Score, Score, Score]:
+    """``yukawa2004`` at thr_d = 10: pooled scores at ±10 and ±5 and the chance at ±5."""
     s10, s5, c5 = [], [], []
     for rec in recs:
         m = motions[rec.name]
-        det, _ = run_recording(rec, m, "yukawa2004", {"thr_d_s": 10 / 30})
+        det, _ = run_recording(rec, m, "yukawa2004", {"thr_d_s": 10 / 30, **(params or {})})
         s10.append(score_recording(rec, det, m.fps, m.n_frames, 10.0))
         s5.append(score_recording(rec, det, m.fps, m.n_frames, 5.0))
         c5.append(chance_score(rec, len(det), m.fps, m.n_frames, 5.0))
-    a, b, c = pooled(s10), pooled(s5), pooled(c5)
+    return pooled(s10), pooled(s5), pooled(c5)
+
+
+def trimmed(rec: Recording, motion: Any, k: int) -> tuple[Recording, Any]:
+    """The recording with its first ``k`` frames cut off (truth shifted, lost ones dropped)."""
+    from dataclasses import replace
+
+    from buyofu.motion import Motion
+
+    cut = Motion(
+        positions=motion.positions[k:],
+        orientations=None if motion.orientations is None else motion.orientations[k:],
+        fps=motion.fps,
+        names=motion.names,
+        parents=motion.parents,
+        is_end_site=motion.is_end_site,
+        metadata=motion.metadata,
+        report=motion.report,
+    )
+    shift = k * rec.truth.fps / motion.fps
+    bounds = [int(round(b - shift)) for b in rec.truth.boundaries]
+    truth = replace(
+        rec.truth, n_frames=cut.n_frames, boundaries=[b for b in bounds if 0 < b < cut.n_frames]
+    )
+    return replace(rec, truth=truth), cut
+
+
+def _paper_check(recs: list[Recording], motions: dict[str, Any]) -> list[str]:
+    """The issue's bar for ``yukawa2004`` at thr_d = 10, each figure beside its target,
+    then how far the figures move when the takes start a little later, and without the
+    localisation of candidates."""
+    a, b, c = _bar_scores(recs, motions)
 
     def mark(ok: bool) -> str:
         return "met" if ok else "**missed**"
 
-    return [
+    lines = [
         "#### yukawa2004 at thr_d = 10 against the paper-behaviour bar",
         "",
         "| figure | measured | bar | |",
@@ -353,6 +388,41 @@ def _paper_check(recs: list[Recording], motions: dict[str, Any]) -> list[str]:
         f" | >= 0.15 | {mark(b.f1 - c.f1 >= 0.15)} |",
         "",
     ]
+    # The Haar grid starts at the first frame, so where a take starts moves some step
+    # jumps: the same takes cut 0, 2, ..., 30 frames later show how much of the figure
+    # is the grid's luck. Boundaries cut off with the frames are dropped from the truth.
+    cuts = list(range(0, 31, 2))
+    rows: dict[str, list[tuple[Score, Score, Score]]] = {}
+    for loc in ("curve", "speed", "printed"):
+        for k in cuts:
+            pairs = [trimmed(r, motions[r.name], k) for r in recs]
+            rs = [p[0] for p in pairs]
+            ms = {p[0].name: p[1] for p in pairs}
+            rows.setdefault(loc, []).append(_bar_scores(rs, ms, {"localise": loc}))
+    lines += [
+        "#### How far these figures move: start of the take, and `localise`",
+        "",
+        "Each take cut 0, 2, ..., 30 frames (0 to 0.5 s) later, 16 versions of the 9 runs;"
+        " median, then [min, max] over the 16. `localise = curve` is the default; `speed`"
+        " localises only cases 1/2; `printed` keeps the step's jump index and the extreme"
+        " frame, as the paper prints them (see `docs/algorithm.md`).",
+        "",
+        "| `localise` | E_10 uncut | E_10 median [min, max] | C_10 median [min, max] |"
+        " N_d / N_c median | F1 ±5 over chance median [min, max] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for loc, scores in rows.items():
+        e = np.array([s[0].e_n for s in scores])
+        cn = np.array([s[0].c_n for s in scores])
+        r = np.array([s[0].ratio for s in scores])
+        f = np.array([s[1].f1 - s[2].f1 for s in scores])
+        lines.append(
+            f"| {loc} | {e[0]:.2f} | {np.median(e):.2f} [{e.min():.2f}, {e.max():.2f}]"
+            f" | {np.median(cn):.1f} [{cn.min():.1f}, {cn.max():.1f}] | {np.median(r):.2f}"
+            f" | {np.median(f):.3f} [{f.min():.3f}, {f.max():.3f}] |"
+        )
+    lines.append("")
+    return lines
 
 
 def write_accuracy_report(data: Path, out: Path, methods: list[str] | None = None) -> Path:

@@ -29,7 +29,7 @@ def haar_step(signal: np.ndarray, level: int) -> np.ndarray:
     The signal is padded at its end with its last value to a multiple of ``2**level`` so
     every block is whole; the padding is cut off again.
 
-    >>> haar_step(np.array([1.0, 3.0, 5.0, 7.0]), 1).tolist()
+    >>> np.round(haar_step(np.array([1.0, 3.0, 5.0, 7.0]), 1), 9).tolist()
     [2.0, 2.0, 6.0, 6.0]
     """
     x = np.asarray(signal, dtype=np.float64)
@@ -61,7 +61,28 @@ def haar_shrink(signal: np.ndarray, level: int | None = None, scale: float = 1.0
     padded_len = -(-n // block) * block
     padded = np.concatenate([x, np.full(padded_len - n, x[-1])]) if padded_len > n else x
     coeffs = pywt.wavedec(padded, "haar", mode="periodization", level=lev)
-    sigma = float(np.median(np.abs(coeffs[-1]))) / 0.6745
-    thr = scale * sigma * np.sqrt(2.0 * np.log(padded_len))
+    thr = scale * _universal(coeffs[-1], padded_len)
     kept = [coeffs[0]] + [pywt.threshold(c, thr, mode="hard") for c in coeffs[1:]]
     return np.asarray(pywt.waverec(kept, "haar", mode="periodization")[:n])
+
+
+def _universal(finest_detail: np.ndarray, n: int) -> float:
+    """Donoho & Johnstone's universal threshold from the finest Haar details."""
+    sigma = float(np.median(np.abs(finest_detail))) / 0.6745
+    return sigma * float(np.sqrt(2.0 * np.log(max(n, 2))))
+
+
+def noise_threshold(signal: np.ndarray) -> float:
+    """The universal threshold ``sigma * sqrt(2 ln n)`` of ``(n,)``: the largest change
+    its noise alone is likely to make (``sigma`` from the finest Haar details, the same
+    estimate :func:`haar_shrink` uses).
+
+    >>> noise_threshold(np.zeros(8))
+    0.0
+    """
+    x = np.asarray(signal, dtype=np.float64)
+    n = x.shape[0] - x.shape[0] % 2
+    if n < 2:
+        return 0.0
+    detail = pywt.dwt(x[:n], "haar", mode="periodization")[1]
+    return _universal(detail, n)

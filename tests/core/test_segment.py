@@ -9,9 +9,14 @@ from buyofu.errors import ParameterError
 from buyofu.metrics import score
 from buyofu.segment import segment
 from buyofu.segment.base import Candidate, merge_close
-from buyofu.segment.yukawa2004 import local_extrema, rotation_extrema, speed_candidates
+from buyofu.segment.yukawa2004 import (
+    arrival_at_extrema,
+    local_extrema,
+    rotation_extrema,
+    speed_candidates,
+)
 from buyofu.synthetic import demo_motion, generate, to_motion
-from buyofu.wavelet import haar_step, level_for
+from buyofu.wavelet import haar_step, level_for, noise_threshold
 
 
 def test_haar_step_is_the_block_mean():
@@ -57,13 +62,33 @@ def test_localise_moves_cases_1_and_2_to_where_the_speed_changes():
     assert [(c.frame, sorted(c.cases)) for c in localised] == [(10, [1]), (22, [2])]
 
 
-def test_localise_jump_keeps_the_printed_reading():
+def test_localise_printed_keeps_the_papers_frames():
     motion, _ = demo_motion(seconds=20, fps=30, seed=3)
-    a = segment(motion, parts=["RAM"], params={"localise": "jump"}).parts["RAM"]
-    b = segment(motion, parts=["RAM"]).parts["RAM"]
-    assert a.boundaries != b.boundaries  # the default localises on the speed
+    printed = segment(motion, parts=["RAM"], params={"localise": "printed"}).parts["RAM"]
+    result = segment(motion, parts=["RAM"])
+    assert result.params["localise"] == "curve"
+    curve = result.parts["RAM"]
+    assert printed.boundaries != curve.boundaries  # the default localises on the curves
     with pytest.raises(ParameterError, match="localise"):
         segment(motion, parts=["RAM"], params={"localise": "nearest"})
+
+
+def test_rotation_extrema_move_to_where_the_rotation_arrives():
+    # a turn to a held pose whose noisy plateau peaks late, then a turn back
+    rng = np.random.default_rng(0)
+    r = np.concatenate([np.linspace(0.0, 1.0, 20), 1.0 + 0.01 * rng.standard_normal(30)])
+    r = np.concatenate([r, np.linspace(1.0, 0.0, 20)])
+    kept = rotation_extrema(r, thr_r_abs=0.05)
+    assert len(kept) == 1 and 20 <= kept[0] < 50  # somewhere on the plateau
+    arrived = arrival_at_extrema(r, kept, margin=0.05)
+    # the ramp reaches 1 - 0.05 at frame 19 * 0.95 = 18.05, so the first frame within is 19
+    assert arrived.tolist() == [19]
+    # the method's margin is the feature's universal threshold (capped at thr_r): on a
+    # curve that is still most of the time it is nothing, and the extremum stays put
+    clean = np.concatenate([np.linspace(0, 1, 20), np.full(60, 1.0), np.linspace(1, 0, 20)])
+    assert noise_threshold(clean) == 0.0
+    kept = rotation_extrema(clean, thr_r_abs=0.05)
+    assert arrival_at_extrema(clean, kept, noise_threshold(clean)).tolist() == kept.tolist()
 
 
 def test_procedure_2_keeps_only_macroscopic_extrema():

@@ -28,7 +28,9 @@ from buyofu.errors import ParameterError
 from buyofu.features import BODY_FRAMES, Feed
 from buyofu.segment.base import Candidate, Params, PartOutput, finish, merge_close
 from buyofu.segment.result import FeedCurves
-from buyofu.wavelet import haar_shrink, haar_step, level_for
+from buyofu.wavelet import haar_shrink, haar_step, level_for, noise_threshold
+
+LOCALISE = ("curve", "speed", "printed")
 
 
 @dataclass(frozen=True)
@@ -43,7 +45,7 @@ class Yukawa2004Params(Params):
     speed_range: str = "raw"
     analysis_fps: float = 30.0
     body_frame: str = "waist_origin"
-    localise: str = "speed"
+    localise: str = "curve"
 
     DOC: ClassVar[dict[str, str]] = {
         "thr_v": "speed-jump threshold, a share of (max - min) of the step speed (paper: 2 %)",
@@ -59,9 +61,11 @@ class Yukawa2004Params(Params):
         "body_frame": "how head, torso and arm points are taken relative to the waist:"
         " waist_origin (the paper's waist origin), waist (origin + orientation),"
         " waist_heading (origin + heading), world",
-        "localise": "where a case-1/2 candidate sits: 'speed' (where the speed itself reaches or"
-        " leaves the constant step level, within thr_v) or 'jump' (at the step's jump index,"
-        " on the Haar grid)",
+        "localise": "where candidates sit: 'curve' (case 1/2 where the speed itself reaches or"
+        " leaves the constant step level within thr_v; case 4 where the rotation arrives"
+        " within its universal threshold, capped at thr_r, of its extreme value), 'speed'"
+        " (cases 1/2 only), or 'printed' (the"
+        " step's jump index and the extreme frame, as the paper prints them)",
         "analysis_fps": "rate the procedures run at (the paper's 30 fps); 0 runs at the file's rate",
     }
 
@@ -88,8 +92,10 @@ class Yukawa2004Params(Params):
             )
         if not 0 <= self.shrink_scale <= 100:
             raise ParameterError(f"shrink_scale must be in [0, 100], got {self.shrink_scale}")
-        if self.localise not in ("speed", "jump"):
-            raise ParameterError(f"localise must be 'speed' or 'jump', got {self.localise!r}")
+        if self.localise not in LOCALISE:
+            raise ParameterError(
+                f"localise must be one of {', '.join(LOCALISE)}, got {self.localise!r}"
+            )
         if self.speed_range not in ("step", "raw"):
             raise ParameterError(f"speed_range must be 'step' or 'raw', got {self.speed_range!r}")
 
@@ -223,6 +229,33 @@ def rotation_extrema(r: np.ndarray, thr_r_abs: float) -> np.ndarray:
     return idx[(idx > 0) & (idx < n - 1)]
 
 
+def arrival_at_extrema(r: np.ndarray, extrema: np.ndarray, margin: float) -> np.ndarray:
+    """Move each macroscopic extremum of ``r`` to where the curve arrives at it.
+
+    Near a held pose the rotation feature is almost flat, and the frame of its most
+    extreme value wanders over the plateau with small fluctuations. Changes that small are
+    not macroscopic, so the extremum is placed at the first frame from which ``r`` stays
+    within ``margin`` of the extreme value up to it: the moment the rotation stops
+    changing. :class:`Yukawa2004` passes the feature's universal threshold
+    (:func:`buyofu.wavelet.noise_threshold`, the rule its Haar shrink drops details by),
+    capped at ``thr_r``. On a curve that is still most of the time that threshold is
+    zero and the extremum stays put; on a hand that is always moving it reflects the
+    typical frame-to-frame change (about 0.6 thr_r on the DFKI takes). The search never
+    goes back past the previous kept extremum.
+
+    >>> r = np.array([0.0, 1.0, 2.0, 2.9, 2.95, 3.0, 2.98, 2.0, 1.0])
+    >>> arrival_at_extrema(r, np.array([5]), 0.2).tolist()
+    [3]
+    """
+    out = np.array(extrema, dtype=np.int64, copy=True)
+    prev = 0
+    for k, e in enumerate(out.tolist()):
+        far = np.flatnonzero(np.abs(r[prev : e + 1] - r[e]) > margin)
+        out[k] = prev + int(far[-1]) + 1 if far.size else prev
+        prev = e
+    return out
+
+
 class Yukawa2004:
     name = "yukawa2004"
     version = "1.0"
@@ -251,15 +284,21 @@ class Yukawa2004:
             ref = step if params.speed_range == "step" else feed.speed
             thr_v_abs = params.thr_v * float(np.ptp(ref)) if ref.size else 0.0
             found = speed_candidates(
-                step, thr_v_abs, thr_d, feed.speed if params.localise == "speed" else None
+                step,
+                thr_v_abs,
+                thr_d,
+                feed.speed if params.localise in ("curve", "speed") else None,
             )
             thresholds[f"thr_v_abs[{feed.point}]"] = thr_v_abs
             if feed.rotation is not None and feed.rotation.size:
                 thr_r_abs = params.thr_r * float(np.ptp(feed.rotation))
                 thresholds[f"thr_r_abs[{feed.point}]"] = thr_r_abs
-                found += [
-                    Candidate(int(e), {4}) for e in rotation_extrema(feed.rotation, thr_r_abs)
-                ]
+                extrema = rotation_extrema(feed.rotation, thr_r_abs)
+                if params.localise == "curve":
+                    margin = min(thr_r_abs, noise_threshold(feed.rotation))
+                    thresholds[f"arrival_margin[{feed.point}]"] = margin
+                    extrema = arrival_at_extrema(feed.rotation, extrema, margin)
+                found += [Candidate(int(e), {4}) for e in extrema]
             for c in found:
                 c.sources = {feed.point: set(c.cases)}
             candidates += found
