@@ -258,7 +258,7 @@ def arrival_at_extrema(r: np.ndarray, extrema: np.ndarray, margin: float) -> np.
 
 class Yukawa2004:
     name = "yukawa2004"
-    version = "1.0"
+    version = "1.1"  # 1.1: localise = "curve" by default
     summary = (
         "the 2004 paper, faithful: Haar step speed (cases 1-3) + macroscopic Qw extrema"
         " (case 4), merged within thr_d"
