@@ -232,3 +232,75 @@ def quaternions_jm(r: np.ndarray) -> np.ndarray:
         q[3, sel] = r[k, j, sel] - r[j, k, sel]
     q *= np.where(q[3] < 0, -1.0, 1.0) / np.sqrt((q * q).sum(axis=0))
     return q.T
+
+
+# ---------------------------------------------------------------------------
+# Joint-major quaternion kernels: the BVH reader's kinematics. A joint's rotation is a
+# ``(4, F)`` quaternion ``(x, y, z, w)``; composing two costs 16 products per frame
+# against 27 for matrices, and the stored orientations come out directly, with no
+# matrix-to-quaternion conversion.
+
+_AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
+
+
+def quat_mul_jm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a ⊗ b`` of ``(4, F)`` quaternions (rotation ``b``, then ``a``
+    in the parent's frame: ``R(a ⊗ b) = R(a) @ R(b)``)."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
+    out[0] = aw * bx + ax * bw + ay * bz - az * by
+    out[1] = aw * by - ax * bz + ay * bw + az * bx
+    out[2] = aw * bz + ax * by - ay * bx + az * bw
+    out[3] = aw * bw - ax * bx - ay * by - az * bz
+    return out
+
+
+def euler_quaternions_jm(angles_deg: np.ndarray, order: str) -> np.ndarray:
+    """``(3, F)`` channel-major angles in degrees, listed in ``order`` → ``(4, F)``.
+
+    Intrinsic rotations in the listed order, the same rotation as
+    :func:`euler_rotations_jm`: ``q = q_order[0] ⊗ q_order[1] ⊗ q_order[2]``, each an
+    elementary ``(sin(θ/2) e_axis, cos(θ/2))``.
+
+    >>> q = euler_quaternions_jm(np.array([[90.0], [0.0], [0.0]]), "ZYX")
+    >>> np.round(q[:, 0], 6).tolist()  # 90 degrees about Z
+    [0.0, 0.0, 0.707107, 0.707107]
+    """
+    a = np.asarray(angles_deg)
+    if a.dtype not in (np.float32, np.float64):
+        a = a.astype(np.float64)
+    half = np.radians(a) * a.dtype.type(0.5)
+    axes = [_AXIS_INDEX[c] for c in order.upper()]
+    q = np.zeros((4, a.shape[1]), dtype=a.dtype)
+    q[3] = np.cos(half[0])
+    q[axes[0]] = np.sin(half[0])
+    for k in range(1, len(axes)):
+        c, s = np.cos(half[k]), np.sin(half[k])
+        i = axes[k]
+        j, m = (i + 1) % 3, (i + 2) % 3
+        # q ⊗ (s e_i, c): only the terms with e_i survive
+        new = np.empty_like(q)
+        new[i] = q[3] * s + q[i] * c
+        new[j] = q[j] * c + q[m] * s
+        new[m] = q[m] * c - q[j] * s
+        new[3] = q[3] * c - q[i] * s
+        q = new
+    return q
+
+
+def quat_apply_jm(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rotate ``(3, F)`` vectors (or a constant ``(3,)``) by ``(4, F)`` unit quaternions."""
+    u = q[:3]
+    w = q[3]
+    if v.ndim == 1:
+        v = v[:, None]
+    # t = 2 u x v ; v' = v + w t + u x t
+    t0 = 2 * (u[1] * v[2] - u[2] * v[1])
+    t1 = 2 * (u[2] * v[0] - u[0] * v[2])
+    t2 = 2 * (u[0] * v[1] - u[1] * v[0])
+    out = np.empty((3, q.shape[1]), dtype=np.result_type(q, v))
+    out[0] = v[0] + w * t0 + (u[1] * t2 - u[2] * t1)
+    out[1] = v[1] + w * t1 + (u[2] * t0 - u[0] * t2)
+    out[2] = v[2] + w * t2 + (u[0] * t1 - u[1] * t0)
+    return out

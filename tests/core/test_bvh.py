@@ -93,6 +93,49 @@ def test_crlf_tabs_and_scientific_notation_read_the_same():
     np.testing.assert_array_equal(plain.positions, other.positions)
 
 
+def test_both_motion_parsers_give_the_same_numbers(shared_data):
+    from buyofu.readers.bvh import _parse_arrow, _parse_loadtxt, parse_hierarchy
+
+    data = (shared_data / "cmu" / "86_01.bvh").read_bytes()
+    h = parse_hierarchy(data, "86_01.bvh")
+    body = data[h.motion_offset :]
+    n_channels = sum(len(j.channels) for j in h.joints)
+    fast = _parse_arrow(body, n_channels, h.n_frames)
+    slow = _parse_loadtxt(body, h, n_channels, "86_01.bvh")
+    assert fast is not None and fast.shape == (n_channels, h.n_frames)
+    np.testing.assert_array_equal(fast, slow)  # both correctly rounded to float32
+
+
+@pytest.mark.parametrize(
+    ("change", "parser"),
+    [
+        (lambda t: t, "arrow"),
+        (lambda t: t.replace("\n", "\r\n"), "arrow"),
+        (lambda t: t.replace(" 0 0\n", " 0 0 \n"), "loadtxt"),  # trailing spaces
+        (lambda t: t.replace("90 0", "90  0"), "loadtxt"),  # two spaces
+        (lambda t: t.replace("2 90 0 20", "2\t90 0 20"), "loadtxt"),  # a tab on a later line
+    ],
+)
+def test_any_whitespace_reads_the_same(change, parser):
+    plain = parse_bvh(SIMPLE.encode(), "a.bvh", units="cm")
+    other = parse_bvh(change(SIMPLE).encode(), "b.bvh", units="cm")
+    np.testing.assert_array_equal(plain.positions, other.positions)
+    assert other.report.extra["motion_parser"] == parser
+
+
+def test_a_bad_number_deep_in_a_real_file_is_located(shared_data):
+    data = (shared_data / "cmu" / "86_01.bvh").read_bytes()
+    lines = data.split(b"\n")
+    motion_at = next(i for i, line in enumerate(lines) if line.startswith(b"Frame Time"))
+    k = motion_at + 3001  # frame 3000, file line k + 1
+    values = lines[k].split(b" ")
+    values[7] = b"1.2.3"
+    lines[k] = b" ".join(values)
+    err = _bad(b"\n".join(lines))
+    assert err.where == f"line {k + 1}"
+    assert "value 8 of frame 3000" in err.message
+
+
 def test_it_supports_several_roots():
     two = SIMPLE.replace(
         "MOTION",

@@ -6,8 +6,9 @@
 - End Sites become points (``is_end_site``) for drawing; they are never features.
 - Several ROOTs are supported: each is its own tree in one motion.
 - CRLF, tabs, scientific notation. ``Frame Time`` gives fps.
-- The motion block, most of the file, is parsed vectorised with numpy's C parser
-  (``np.loadtxt``); per-line Python only runs to locate an error.
+- The motion block, most of the file, is parsed vectorised: Apache Arrow's CSV reader
+  for the plain one-space layout, numpy's C parser (``np.loadtxt``) for any other
+  whitespace; per-line Python only runs to locate an error.
 """
 
 from __future__ import annotations
@@ -21,11 +22,10 @@ import numpy as np
 
 from buyofu.errors import MotionFormatError
 from buyofu.kinematics import (
-    apply_jm,
-    euler_rotations_jm,
+    euler_quaternions_jm,
     forward_kinematics,
-    matmul_jm,
-    quaternions_jm,
+    quat_apply_jm,
+    quat_mul_jm,
 )
 from buyofu.motion import IngestReport, Motion
 from buyofu.readers.units import guess_units_from_height, scale_for
@@ -229,12 +229,77 @@ def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
     return BvhHierarchy(joints, motion_line + 1, n_frames, frame_time, min(pos, len(data)))
 
 
-def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> np.ndarray:
-    """``(n_frames, n_channels)`` float64 from the motion block, vectorised."""
+def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> tuple[np.ndarray, str]:
+    """``(n_channels, n_frames)`` float32, channel-major, from the motion block, and the
+    name of the parser that read it (``"arrow"`` or ``"loadtxt"``).
+
+    The common layout (one space between numbers, nothing else on a line) goes through
+    Apache Arrow's CSV reader, which converts with a correctly rounded parser on every
+    core. Anything else, or any error there, goes through numpy's ``loadtxt``, which
+    takes any whitespace and whose failures are then located line by line.
+    """
     n_channels = sum(len(j.channels) for j in h.joints)
     body = data[h.motion_offset :]
     if n_channels == 0:
         raise MotionFormatError(file, "HIERARCHY", "no joint has CHANNELS")
+    parser = "arrow"
+    values = _parse_arrow(body, n_channels, h.n_frames)
+    if values is None:
+        parser = "loadtxt"
+        values = _parse_loadtxt(body, h, n_channels, file)
+    n_rows = values.shape[1]
+    if n_rows < h.n_frames:
+        raise MotionFormatError(
+            file,
+            f"line {h.motion_line + n_rows}",
+            f"'Frames: {h.n_frames}' declared but the file holds {n_rows} frames",
+        )
+    bad = ~np.isfinite(values)
+    if bad.any():
+        row, col = (int(x) for x in np.argwhere(bad.T)[0])
+        raise MotionFormatError(
+            file,
+            f"line {h.motion_line + row}",
+            f"value {col + 1} of frame {row} is {values[col, row]}; expected a finite number",
+        )
+    return values, parser
+
+
+def _parse_arrow(body: bytes, n_channels: int, n_frames: int) -> np.ndarray | None:
+    """The fast path, or None when the block is not in the plain layout."""
+    head = body[:4096]
+    first = head.split(b"\n", 1)[0].rstrip(b"\r")
+    if b"\t" in head or b"  " in head or not first or first[:1] == b" " or first[-1:] == b" ":
+        return None
+    try:
+        import pyarrow as pa
+        import pyarrow.csv as pacsv
+    except ImportError:  # pragma: no cover - a dependency; loadtxt still reads the file
+        return None
+    names = [str(i) for i in range(n_channels)]
+    try:
+        table = pacsv.read_csv(
+            pa.py_buffer(body),
+            read_options=pacsv.ReadOptions(column_names=names, block_size=1 << 19),
+            parse_options=pacsv.ParseOptions(
+                delimiter=" ", quote_char=False, double_quote=False, escape_char=False
+            ),
+            convert_options=pacsv.ConvertOptions(
+                column_types=dict.fromkeys(names, pa.float32()), strings_can_be_null=False
+            ),
+        )
+    except (pa.ArrowInvalid, pa.ArrowTypeError, pa.ArrowNotImplementedError):
+        return None
+    rows = min(table.num_rows, n_frames)
+    out = np.empty((n_channels, rows), dtype=np.float32)
+    for k, column in enumerate(table.columns):
+        if column.null_count:
+            return None
+        out[k] = column.to_numpy()[:rows]
+    return out
+
+
+def _parse_loadtxt(body: bytes, h: BvhHierarchy, n_channels: int, file: str) -> np.ndarray:
     # Memory stays bounded by the file's real size, whatever 'Frames:' declares: a frame
     # needs at least two bytes per channel ("0 "), so no more rows can be in the file.
     possible_rows = len(body) // (2 * n_channels) + 1
@@ -248,27 +313,13 @@ def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> np.ndarray:
         )
     except ValueError as exc:
         raise _locate_motion_error(body, h, n_channels, file, str(exc)) from None
-    if values.shape[0] < h.n_frames:
-        raise MotionFormatError(
-            file,
-            f"line {h.motion_line + values.shape[0]}",
-            f"'Frames: {h.n_frames}' declared but the file holds {values.shape[0]} frames",
-        )
-    if values.shape[1] != n_channels:
+    if values.shape[0] and values.shape[1] != n_channels:
         raise MotionFormatError(
             file,
             f"line {h.motion_line}",
             f"frames have {values.shape[1]} values; the HIERARCHY declares {n_channels} channels",
         )
-    bad = ~np.isfinite(values)
-    if bad.any():
-        row, col = (int(x) for x in np.argwhere(bad)[0])
-        raise MotionFormatError(
-            file,
-            f"line {h.motion_line + row}",
-            f"value {col + 1} of frame {row} is {values[row, col]}; expected a finite number",
-        )
-    return values
+    return np.ascontiguousarray(values.T, dtype=np.float32)
 
 
 def _locate_motion_error(
@@ -311,7 +362,7 @@ def read_bvh(path: str | Path, *, units: str | None = None, name: str | None = N
 def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
     """Parse BVH bytes (the whole file) into a :class:`Motion`; ``file`` names it in errors."""
     h = parse_hierarchy(data, file)
-    values = _parse_motion_block(data, h, file)
+    values, parser = _parse_motion_block(data, h, file)
     joints = h.joints
     n_frames = h.n_frames
     n_joints = len(joints)
@@ -350,45 +401,47 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
     positions = np.empty((n_frames, n_joints, 3), dtype=np.float32)
     orientations = np.empty((n_frames, n_joints, 4), dtype=np.float32)
     offsets32 = offsets.astype(np.float32)
-    eye32 = np.eye(3, dtype=np.float32)[:, :, None]
     for start in range(0, n_frames, CHUNK_FRAMES):
-        # channel-major, float32: the stored Motion is float32, and float32 kinematics
-        # halve the memory traffic (positions agree with bvhio to ~1e-6 relative)
-        vt = np.ascontiguousarray(values[start : start + CHUNK_FRAMES].T, dtype=np.float32)
+        # channel-major float32 (the stored Motion is float32, and float32 kinematics
+        # halve the memory traffic: positions agree with bvhio to ~1e-6 relative),
+        # joint-major buffers transposed into the frame-major Motion once per chunk
+        vt = values[:, start : start + CHUNK_FRAMES]
         f = vt.shape[1]
-        glob_r: list[np.ndarray] = []
-        glob_p: list[np.ndarray] = []
-        # joint-major buffers, transposed into the frame-major Motion once per chunk
+        identity = np.zeros((4, f), dtype=np.float32)
+        identity[3] = 1.0
+        glob_q: list[np.ndarray] = []
         pos_jm = np.empty((n_joints, 3, f), dtype=np.float32)
         ori_jm = np.empty((n_joints, 4, f), dtype=np.float32)
         for k, j in enumerate(joints):
-            local_t = np.broadcast_to(offsets32[k][:, None], (3, f))
+            local_t: np.ndarray = offsets32[k]
             if any(c is not None for c in pos_cols[k]):
-                local_t = np.array(local_t)
+                local_t = np.repeat(offsets32[k][:, None], f, axis=1)
                 for axis, pcol in enumerate(pos_cols[k]):
                     if pcol is not None:
                         # A position channel replaces the offset on that axis (the
                         # common reading: root offsets are 0 and CMU/Mixamo agree).
                         local_t[axis] = vt[pcol]
-            local_r = (
-                euler_rotations_jm(vt[rot_cols[k]], j.rotation_order, channel_major=True)
-                if rot_cols[k]
-                else None
+            local_q = (
+                euler_quaternions_jm(vt[rot_cols[k]], j.rotation_order) if rot_cols[k] else None
             )
             p = parents[k]
             if p < 0:
-                pos = np.array(local_t)
-                rot = local_r if local_r is not None else np.broadcast_to(eye32, (3, 3, f))
+                pos_jm[k] = local_t[:, None] if local_t.ndim == 1 else local_t
+                rot = local_q if local_q is not None else identity
             else:
-                pos = glob_p[p] + apply_jm(glob_r[p], local_t if local_t.ndim == 2 else local_t)
-                rot = matmul_jm(glob_r[p], local_r) if local_r is not None else glob_r[p]
-            glob_p.append(pos)
-            glob_r.append(rot)
-            np.multiply(pos, scale, out=pos_jm[k], casting="same_kind")
-            if k > 0 and rot is glob_r[p] and p >= 0:
-                ori_jm[k] = ori_jm[p]
-            else:
-                ori_jm[k] = quaternions_jm(np.ascontiguousarray(rot)).T
+                np.add(pos_jm[p], quat_apply_jm(glob_q[p], local_t), out=pos_jm[k])
+                if local_q is not None:
+                    rot = quat_mul_jm(glob_q[p], local_q)
+                    rot *= 1.0 / np.sqrt(np.einsum("cf,cf->f", rot, rot))
+                else:
+                    rot = glob_q[p]
+            glob_q.append(rot)
+            ori_jm[k] = rot
+        pos_jm *= np.float32(scale)
+        # stored orientations: unit length, w >= 0 (q and -q are the same rotation)
+        norm = np.sqrt(np.einsum("jcf,jcf->jf", ori_jm, ori_jm))
+        norm[ori_jm[:, 3] < 0] *= -1.0
+        ori_jm /= norm[:, None, :]
         positions[start : start + f] = pos_jm.transpose(2, 0, 1)
         orientations[start : start + f] = ori_jm.transpose(2, 0, 1)
 
@@ -415,7 +468,8 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
         assumptions=assumptions,
         extra={
             "roots": roots,
-            "n_channels": int(values.shape[1]),
+            "n_channels": int(values.shape[0]),
+            "motion_parser": parser,
             "frame_time": h.frame_time,
             "distinct_rotation_orders": distinct,
             "end_sites": sum(1 for j in joints if j.end_site),
