@@ -87,15 +87,22 @@ def work_generate(a: dict[str, Any]) -> dict[str, Any]:
 
 def work_read(a: dict[str, Any]) -> dict[str, Any]:
     """Numeric parse of the motion block, and the whole read_bvh, ``reps`` times each."""
+    import pyarrow
+    import pyarrow.csv  # noqa: F401  imported before timing, as bvhio is in its worker
+
     from buyofu.readers.bvh import _parse_motion_block, read_bvh
 
+    if a.get("arrow_threads"):
+        pyarrow.set_cpu_count(a["arrow_threads"])
+        pyarrow.set_io_thread_count(a["arrow_threads"])
     path = a["path"]
     data = Path(path).read_bytes()
     h, body = _motion_body(data)
     parse_s = []
+    parser = ""
     for _ in range(a["reps"]):
         t0 = time.perf_counter()
-        values = _parse_motion_block(data, h, "bench")
+        values, parser = _parse_motion_block(data, h, "bench")
         parse_s.append(time.perf_counter() - t0)
         del values
     del data
@@ -112,6 +119,7 @@ def work_read(a: dict[str, Any]) -> dict[str, Any]:
         "n_frames": n_frames,
         "parse_s": parse_s,
         "read_s": read_s,
+        "parser": parser,
     }
 
 
@@ -414,6 +422,16 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         r["motion_mb_s"] = r["body_bytes"] / 1e6 / r["parse_s_median"]
         r["file_mb_s"] = r["file_bytes"] / 1e6 / r["read_s_median"]
         files[key]["n_frames"] = r["n_frames"]
+        # the same read with Arrow's CSV reader on one thread (the default uses every core)
+        one = run_child(
+            "read",
+            {"path": str(paths[key]), "reps": reps_slow if slow else reps_fast, "arrow_threads": 1},
+        )
+        r["one_thread"] = {
+            "parse_s_median": med(one["parse_s"]),
+            "read_s_median": med(one["read_s"]),
+            "motion_mb_s": one["body_bytes"] / 1e6 / med(one["parse_s"]),
+        }
         reading[key] = r
     res["reading"] = reading
 
@@ -597,6 +615,14 @@ def table(res: dict[str, Any]) -> str:
             f"| {fmt_up(rd[key]['read_s_median'], 3)} s | {peer} | {fmt(b['ratio'], 1)}x "
             f"| >= 30x | {vd[f'bvhio_{key}']} |"
         )
+        one = rd[key].get("one_thread")
+        if one:
+            peer_s = b["extrapolated_s"] if key == "long" else b["median_s"]
+            rows.append(
+                f"| Read, `read_bvh` vs bvhio, Arrow on one thread | {names[key]} "
+                f"| {fmt_up(one['read_s_median'], 3)} s (parse {fmt(one['motion_mb_s'], 1)} MB/s)"
+                f" | (as above) | {fmt(peer_s / one['read_s_median'], 1)}x | - | - |"
+            )
     if "cmu_hierarchy" in bv:
         h = bv["cmu_hierarchy"]
         rows.append(
@@ -682,8 +708,10 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         f"{m['loadavg_start'][0]:.2f} at the start, {m['loadavg_end'][0]:.2f} at the end "
         "(a shared, noisy machine).",
         "",
-        "Every measurement runs in a child process on one core (`OMP_NUM_THREADS=1 "
-        "OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1`); figures are medians "
+        "Every measurement runs in a child process with `OMP_NUM_THREADS=1 "
+        "OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1`: numpy on one core. Arrow's CSV reader "
+        "(the BVH motion block) uses its own thread pool, every core by default; the "
+        "'one thread' rows pin it to one. Figures are medians "
         f"(fast measurements x{2 if res['quick'] else 5}, slow ones x{1 if res['quick'] else 3}, "
         "the naive peer as listed in results.json), ratios are between measurements of the same "
         "run. Rates are truncated, times rounded up.",
@@ -696,7 +724,8 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         f"`bvh_text` (31 joints, 96 channels, 4 decimals): {f['long']['path']} "
         f"({f['long']['n_frames']:,} frames) and {f['ten']['path']} ({f['ten']['n_frames']:,}).",
         "- Motion-block rate: bytes after the `Frame Time` line / time of the numeric parse "
-        "(`_parse_motion_block`: `np.loadtxt` and the finiteness check). Whole-file rate: "
+        f"(`_parse_motion_block`: Arrow's CSV reader, `{rd_parser(res)}` here, and the "
+        "finiteness check; `np.loadtxt` for other layouts). Whole-file rate: "
         "file bytes / `read_bvh` (read, parse, forward kinematics, orientations).",
         f"- bvhio: `bvhio.readAsBvh(path)` (parse, Euler to quaternion per joint; no forward "
         f"kinematics), timed in its own process. On the long take it read the first "
@@ -719,6 +748,10 @@ def fragment(res: dict[str, Any], tab: str) -> str:
             "`segment` on the long take)."
         )
     return "\n".join(lines) + "\n"
+
+
+def rd_parser(res: dict[str, Any]) -> str:
+    return ", ".join(sorted({r.get("parser", "?") for r in res["reading"].values()}))
 
 
 def main() -> None:
