@@ -737,7 +737,7 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         "2 GB = 2e9 bytes.",
         "- Naive peer: `bench/naive_yukawa.py`, the paper loop by loop (line-by-line `str.split`/"
         "`float`, forward kinematics per frame per joint with nested lists, features, speed, "
-        "Haar blocks and procedures 1-3 in Python loops, the same parameters and 30 fps analysis "
+        "the Haar shrink and procedures 1-3 with the same localisation, in Python loops, the same parameters and 30 fps analysis "
         "rate). The default peer runs forward kinematics on every 120 fps frame, as buyofu does; "
         "the 'decimated early' variant keeps every 4th frame before the kinematics (the same "
         "boundaries, a stronger peer). " + agreement_text(res),

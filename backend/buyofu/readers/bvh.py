@@ -280,7 +280,7 @@ def _parse_arrow(body: bytes, n_channels: int, n_frames: int) -> np.ndarray | No
     try:
         table = pacsv.read_csv(
             pa.py_buffer(body),
-            read_options=pacsv.ReadOptions(column_names=names, block_size=1 << 19),
+            read_options=pacsv.ReadOptions(column_names=names, block_size=1 << 20),
             parse_options=pacsv.ParseOptions(
                 delimiter=" ", quote_char=False, double_quote=False, escape_char=False
             ),
