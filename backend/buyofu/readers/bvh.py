@@ -21,12 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from buyofu.errors import MotionFormatError
-from buyofu.kinematics import (
-    euler_quaternions_jm,
-    forward_kinematics,
-    quat_apply_jm,
-    quat_mul_jm,
-)
+from buyofu.kinematics import euler_quaternions_jm, quat_apply_jm, quat_mul_jm
 from buyofu.motion import IngestReport, Motion
 from buyofu.readers.units import guess_units_from_height, scale_for
 
@@ -370,9 +365,9 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
     offsets = np.array([j.offset for j in joints])
 
     # Units: BVH has none; guess from the rest-pose height, unless given.
-    rest = forward_kinematics(parents, offsets, np.broadcast_to(np.eye(3), (1, n_joints, 3, 3)))[0][
-        0
-    ]
+    rest = np.zeros((n_joints, 3))  # the rest pose: offsets added along each chain
+    for k, p in enumerate(parents):
+        rest[k] = offsets[k] + (rest[p] if p >= 0 else 0.0)
     height = float(np.ptp(rest[:, 1])) if n_joints > 1 else 0.0
     assumptions: list[str] = []
     if units is None:
