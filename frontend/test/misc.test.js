@@ -48,6 +48,11 @@ test("the run form's thr_d frames are sent as seconds", () => {
     method: "yukawa2004",
     params: { thr_d_s: 0.5, thr_v: 0.02 },
   });
+  assert.deepEqual(runRequest("yukawa2004", { thr_d: "10", localise: "printed" }).params, {
+    thr_d_s: 10 / 30,
+    localise: "printed",
+  });
+  assert.deepEqual(runRequest("yukawa2004", { localise: "anywhere" }).params, {});
   assert.deepEqual(runRequest("speedvalley2026", { move_prom: "0.2" }).params, { move_prom: 0.2 });
   assert.throws(() => runRequest("magic", {}), /unknown method/);
 });

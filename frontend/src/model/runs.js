@@ -3,6 +3,7 @@
 import { framesAt30ToSeconds } from "./time.js";
 
 export const METHODS = ["yukawa2004", "speedvalley2026"];
+export const LOCALISE = ["curve", "speed", "printed"];
 export const FINISHED = ["succeeded", "failed", "canceled"];
 
 function num(v) {
@@ -26,6 +27,7 @@ export function runRequest(method, values) {
     if (d !== undefined) params.thr_d_s = framesAt30ToSeconds(d);
     put("thr_v", values.thr_v);
     put("thr_r", values.thr_r);
+    if (LOCALISE.includes(values.localise)) params.localise = values.localise;
   } else {
     put("move_prom", values.move_prom);
     put("rest_level", values.rest_level);
