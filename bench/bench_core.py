@@ -87,14 +87,12 @@ def work_generate(a: dict[str, Any]) -> dict[str, Any]:
 
 def work_read(a: dict[str, Any]) -> dict[str, Any]:
     """Numeric parse of the motion block, and the whole read_bvh, ``reps`` times each."""
-    import pyarrow
-    import pyarrow.csv  # noqa: F401  imported before timing, as bvhio is in its worker
+    if a.get("polars_threads"):  # read by polars when it is first imported
+        os.environ["POLARS_MAX_THREADS"] = str(a["polars_threads"])
+    import polars  # noqa: F401  imported before timing, as bvhio is in its worker
 
     from buyofu.readers.bvh import _parse_motion_block, read_bvh
 
-    if a.get("arrow_threads"):
-        pyarrow.set_cpu_count(a["arrow_threads"])
-        pyarrow.set_io_thread_count(a["arrow_threads"])
     path = a["path"]
     data = Path(path).read_bytes()
     h, body = _motion_body(data)
@@ -422,10 +420,14 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         r["motion_mb_s"] = r["body_bytes"] / 1e6 / r["parse_s_median"]
         r["file_mb_s"] = r["file_bytes"] / 1e6 / r["read_s_median"]
         files[key]["n_frames"] = r["n_frames"]
-        # the same read with Arrow's CSV reader on one thread (the default uses every core)
+        # the same read with polars' CSV reader on one thread (the default uses every core)
         one = run_child(
             "read",
-            {"path": str(paths[key]), "reps": reps_slow if slow else reps_fast, "arrow_threads": 1},
+            {
+                "path": str(paths[key]),
+                "reps": reps_slow if slow else reps_fast,
+                "polars_threads": 1,
+            },
         )
         r["one_thread"] = {
             "parse_s_median": med(one["parse_s"]),
@@ -619,7 +621,7 @@ def table(res: dict[str, Any]) -> str:
         if one:
             peer_s = b["extrapolated_s"] if key == "long" else b["median_s"]
             rows.append(
-                f"| Read, `read_bvh` vs bvhio, Arrow on one thread | {names[key]} "
+                f"| Read, `read_bvh` vs bvhio, polars on one thread | {names[key]} "
                 f"| {fmt_up(one['read_s_median'], 3)} s (parse {fmt(one['motion_mb_s'], 1)} MB/s)"
                 f" | (as above) | {fmt(peer_s / one['read_s_median'], 1)}x | - | - |"
             )
@@ -709,9 +711,9 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         "(a shared, noisy machine).",
         "",
         "Every measurement runs in a child process with `OMP_NUM_THREADS=1 "
-        "OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1`: numpy on one core. Arrow's CSV reader "
+        "OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1`: numpy on one core. polars' CSV reader "
         "(the BVH motion block) uses its own thread pool, every core by default; the "
-        "'one thread' rows pin it to one. Figures are medians "
+        "'one thread' rows pin it to one (`POLARS_MAX_THREADS=1`). Figures are medians "
         f"(fast measurements x{2 if res['quick'] else 5}, slow ones x{1 if res['quick'] else 3}, "
         "the naive peer as listed in results.json), ratios are between measurements of the same "
         "run. Rates are truncated, times rounded up.",
@@ -724,7 +726,7 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         f"`bvh_text` (31 joints, 96 channels, 4 decimals): {f['long']['path']} "
         f"({f['long']['n_frames']:,} frames) and {f['ten']['path']} ({f['ten']['n_frames']:,}).",
         "- Motion-block rate: bytes after the `Frame Time` line / time of the numeric parse "
-        f"(`_parse_motion_block`: Arrow's CSV reader, `{rd_parser(res)}` here, and the "
+        f"(`_parse_motion_block`: polars' CSV reader, `{rd_parser(res)}` here, and the "
         "finiteness check; `np.loadtxt` for other layouts). Whole-file rate: "
         "file bytes / `read_bvh` (read, parse, forward kinematics, orientations).",
         f"- bvhio: `bvhio.readAsBvh(path)` (parse, Euler to quaternion per joint; no forward "

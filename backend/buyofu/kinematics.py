@@ -166,12 +166,13 @@ def quaternions_to_y_up(quats: np.ndarray, up_axis: str) -> np.ndarray:
 _AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
 
 
-def quat_mul_jm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def quat_mul_jm(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """Hamilton product ``a ⊗ b`` of ``(4, F)`` quaternions (rotation ``b``, then ``a``
-    in the parent's frame: ``R(a ⊗ b) = R(a) @ R(b)``)."""
+    in the parent's frame: ``R(a ⊗ b) = R(a) @ R(b)``); ``out`` must not be ``a`` or ``b``."""
     ax, ay, az, aw = a
     bx, by, bz, bw = b
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
+    if out is None:
+        out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
     out[0] = aw * bx + ax * bw + ay * bz - az * by
     out[1] = aw * by - ax * bz + ay * bw + az * bx
     out[2] = aw * bz + ax * by - ay * bx + az * bw
@@ -183,7 +184,7 @@ def euler_quaternions_jm(angles_deg: np.ndarray, order: str) -> np.ndarray:
     """``(3, F)`` channel-major angles in degrees, listed in ``order`` → ``(4, F)``.
 
     Intrinsic rotations in the listed order, the same rotation as
-    :func:`euler_rotations_jm`: ``q = q_order[0] ⊗ q_order[1] ⊗ q_order[2]``, each an
+    :func:`euler_matrices`: ``q = q_order[0] ⊗ q_order[1] ⊗ q_order[2]``, each an
     elementary ``(sin(θ/2) e_axis, cos(θ/2))``.
 
     >>> q = euler_quaternions_jm(np.array([[90.0], [0.0], [0.0]]), "ZYX")
@@ -194,21 +195,36 @@ def euler_quaternions_jm(angles_deg: np.ndarray, order: str) -> np.ndarray:
     if a.dtype not in (np.float32, np.float64):
         a = a.astype(np.float64)
     half = np.radians(a) * a.dtype.type(0.5)
+    return euler_quaternions_sc(np.sin(half), np.cos(half), order)
+
+
+def euler_quaternions_sc(
+    sin_half: np.ndarray, cos_half: np.ndarray, order: str, out: np.ndarray | None = None
+) -> np.ndarray:
+    """:func:`euler_quaternions_jm` from the sines and cosines of the half angles
+    (``(k, F)`` each, one row per axis of ``order``), so a reader can take them for all
+    its channels at once."""
     axes = [_AXIS_INDEX[c] for c in order.upper()]
-    q = np.zeros((4, a.shape[1]), dtype=a.dtype)
-    q[3] = np.cos(half[0])
-    q[axes[0]] = np.sin(half[0])
+    n = sin_half.shape[1]
+    q = np.empty((4, n), dtype=sin_half.dtype) if out is None else out
+    q[:3] = 0.0
+    q[3] = cos_half[0]
+    q[axes[0]] = sin_half[0]
+    tmp = np.empty((4, n), dtype=q.dtype)
     for k in range(1, len(axes)):
-        c, s = np.cos(half[k]), np.sin(half[k])
+        c, s = cos_half[k], sin_half[k]
         i = axes[k]
         j, m = (i + 1) % 3, (i + 2) % 3
         # q ⊗ (s e_i, c): only the terms with e_i survive
-        new = np.empty_like(q)
-        new[i] = q[3] * s + q[i] * c
-        new[j] = q[j] * c + q[m] * s
-        new[m] = q[m] * c - q[j] * s
-        new[3] = q[3] * c - q[i] * s
-        q = new
+        np.multiply(q[3], s, out=tmp[i])
+        tmp[i] += q[i] * c
+        np.multiply(q[j], c, out=tmp[j])
+        tmp[j] += q[m] * s
+        np.multiply(q[m], c, out=tmp[m])
+        tmp[m] -= q[j] * s
+        np.multiply(q[3], c, out=tmp[3])
+        tmp[3] -= q[i] * s
+        q[...] = tmp
     return q
 
 

@@ -94,13 +94,13 @@ def test_crlf_tabs_and_scientific_notation_read_the_same():
 
 
 def test_both_motion_parsers_give_the_same_numbers(shared_data):
-    from buyofu.readers.bvh import _parse_arrow, _parse_loadtxt, parse_hierarchy
+    from buyofu.readers.bvh import _parse_fast, _parse_loadtxt, parse_hierarchy
 
     data = (shared_data / "cmu" / "86_01.bvh").read_bytes()
     h = parse_hierarchy(data, "86_01.bvh")
     body = data[h.motion_offset :]
     n_channels = sum(len(j.channels) for j in h.joints)
-    fast = _parse_arrow(body, n_channels, h.n_frames)
+    fast = _parse_fast(body, n_channels, h.n_frames)
     slow = _parse_loadtxt(body, h, n_channels, "86_01.bvh")
     assert fast is not None and fast.shape == (n_channels, h.n_frames)
     np.testing.assert_array_equal(fast, slow)  # both correctly rounded to float32
@@ -109,8 +109,9 @@ def test_both_motion_parsers_give_the_same_numbers(shared_data):
 @pytest.mark.parametrize(
     ("change", "parser"),
     [
-        (lambda t: t, "arrow"),
-        (lambda t: t.replace("\n", "\r\n"), "arrow"),
+        (lambda t: t, "polars"),
+        (lambda t: t.replace("\n", "\r\n"), "polars"),
+        (lambda t: t + "\n\n\n", "polars"),  # blank lines after the last frame
         (lambda t: t.replace(" 0 0\n", " 0 0 \n"), "loadtxt"),  # trailing spaces
         (lambda t: t.replace("90 0", "90  0"), "loadtxt"),  # two spaces
         (lambda t: t.replace("2 90 0 20", "2\t90 0 20"), "loadtxt"),  # a tab on a later line

@@ -6,8 +6,8 @@
 - End Sites become points (``is_end_site``) for drawing; they are never features.
 - Several ROOTs are supported: each is its own tree in one motion.
 - CRLF, tabs, scientific notation. ``Frame Time`` gives fps.
-- The motion block, most of the file, is parsed vectorised: Apache Arrow's CSV reader
-  for the plain one-space layout, numpy's C parser (``np.loadtxt``) for any other
+- The motion block, most of the file, is parsed vectorised: polars' CSV reader for the
+  plain one-space layout, numpy's C parser (``np.loadtxt``) for any other
   whitespace; per-line Python only runs to locate an error.
 """
 
@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from buyofu.errors import MotionFormatError
-from buyofu.kinematics import euler_quaternions_jm, quat_apply_jm, quat_mul_jm
+from buyofu.kinematics import euler_quaternions_sc, quat_apply_jm, quat_mul_jm
 from buyofu.motion import IngestReport, Motion
 from buyofu.readers.units import guess_units_from_height, scale_for
 
@@ -226,19 +226,19 @@ def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
 
 def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> tuple[np.ndarray, str]:
     """``(n_channels, n_frames)`` float32, channel-major, from the motion block, and the
-    name of the parser that read it (``"arrow"`` or ``"loadtxt"``).
+    name of the parser that read it (``"polars"`` or ``"loadtxt"``).
 
     The common layout (one space between numbers, nothing else on a line) goes through
-    Apache Arrow's CSV reader, which converts with a correctly rounded parser on every
-    core. Anything else, or any error there, goes through numpy's ``loadtxt``, which
-    takes any whitespace and whose failures are then located line by line.
+    polars' CSV reader, which converts with a correctly rounded parser on every core.
+    Anything else, or any error there, goes through numpy's ``loadtxt``, which takes any
+    whitespace and whose failures are then located line by line.
     """
     n_channels = sum(len(j.channels) for j in h.joints)
     body = data[h.motion_offset :]
     if n_channels == 0:
         raise MotionFormatError(file, "HIERARCHY", "no joint has CHANNELS")
-    parser = "arrow"
-    values = _parse_arrow(body, n_channels, h.n_frames)
+    parser = "polars"
+    values = _parse_fast(body, n_channels, h.n_frames)
     if values is None:
         parser = "loadtxt"
         values = _parse_loadtxt(body, h, n_channels, file)
@@ -260,38 +260,32 @@ def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> tuple[np.nda
     return values, parser
 
 
-def _parse_arrow(body: bytes, n_channels: int, n_frames: int) -> np.ndarray | None:
-    """The fast path, or None when the block is not in the plain layout."""
+def _parse_fast(body: bytes, n_channels: int, n_frames: int) -> np.ndarray | None:
+    """The fast path (polars' CSV reader), or None when the block is not in the plain
+    layout or anything in it is unexpected; the caller then reads it with ``loadtxt``."""
     head = body[:4096]
     first = head.split(b"\n", 1)[0].rstrip(b"\r")
     if b"\t" in head or b"  " in head or not first or first[:1] == b" " or first[-1:] == b" ":
         return None
     try:
-        import pyarrow as pa
-        import pyarrow.csv as pacsv
+        import polars as pl
     except ImportError:  # pragma: no cover - a dependency; loadtxt still reads the file
         return None
-    names = [str(i) for i in range(n_channels)]
     try:
-        table = pacsv.read_csv(
-            pa.py_buffer(body),
-            read_options=pacsv.ReadOptions(column_names=names, block_size=1 << 20),
-            parse_options=pacsv.ParseOptions(
-                delimiter=" ", quote_char=False, double_quote=False, escape_char=False
-            ),
-            convert_options=pacsv.ConvertOptions(
-                column_types=dict.fromkeys(names, pa.float32()), strings_can_be_null=False
-            ),
+        frame = pl.read_csv(
+            body,
+            separator=" ",
+            has_header=False,
+            schema={str(i): pl.Float32 for i in range(n_channels)},
+            quote_char=None,
+            n_rows=n_frames,
         )
-    except (pa.ArrowInvalid, pa.ArrowTypeError, pa.ArrowNotImplementedError):
+    except (pl.exceptions.PolarsError, ValueError, OverflowError):
         return None
-    rows = min(table.num_rows, n_frames)
-    out = np.empty((n_channels, rows), dtype=np.float32)
-    for k, column in enumerate(table.columns):
-        if column.null_count:
-            return None
-        out[k] = column.to_numpy()[:rows]
-    return out
+    if frame.null_count().sum_horizontal().item():
+        return None  # a short row or an empty field: let loadtxt say where
+    values = frame.to_numpy()  # (frames, channels), column-major: .T is channel-major
+    return values.T if values.T.flags.c_contiguous else np.ascontiguousarray(values.T)
 
 
 def _parse_loadtxt(body: bytes, h: BvhHierarchy, n_channels: int, file: str) -> np.ndarray:
@@ -396,47 +390,52 @@ def parse_bvh(data: bytes, file: str, *, units: str | None = None) -> Motion:
     positions = np.empty((n_frames, n_joints, 3), dtype=np.float32)
     orientations = np.empty((n_frames, n_joints, 4), dtype=np.float32)
     offsets32 = offsets.astype(np.float32)
+    # every rotation channel's row, so their half-angle sines and cosines are taken at once
+    rot_rows = [c for rc in rot_cols for c in rc]
+    row_of = {c: i for i, c in enumerate(rot_rows)}
     for start in range(0, n_frames, CHUNK_FRAMES):
         # channel-major float32 (the stored Motion is float32, and float32 kinematics
         # halve the memory traffic: positions agree with bvhio to ~1e-6 relative),
         # joint-major buffers transposed into the frame-major Motion once per chunk
         vt = values[:, start : start + CHUNK_FRAMES]
         f = vt.shape[1]
-        identity = np.zeros((4, f), dtype=np.float32)
-        identity[3] = 1.0
-        glob_q: list[np.ndarray] = []
+        half = vt[rot_rows]
+        half *= np.float32(np.pi / 360.0)
+        sin_half, cos_half = np.sin(half), np.cos(half)
         pos_jm = np.empty((n_joints, 3, f), dtype=np.float32)
         ori_jm = np.empty((n_joints, 4, f), dtype=np.float32)
+        local_q = np.empty((4, f), dtype=np.float32)
         for k, j in enumerate(joints):
             local_t: np.ndarray = offsets32[k]
             if any(c is not None for c in pos_cols[k]):
-                local_t = np.repeat(offsets32[k][:, None], f, axis=1)
+                local_t = np.empty((3, f), dtype=np.float32)
                 for axis, pcol in enumerate(pos_cols[k]):
-                    if pcol is not None:
-                        # A position channel replaces the offset on that axis (the
-                        # common reading: root offsets are 0 and CMU/Mixamo agree).
-                        local_t[axis] = vt[pcol]
-            local_q = (
-                euler_quaternions_jm(vt[rot_cols[k]], j.rotation_order) if rot_cols[k] else None
-            )
+                    # A position channel replaces the offset on that axis (the common
+                    # reading: root offsets are 0 and CMU/Mixamo agree).
+                    local_t[axis] = offsets32[k][axis] if pcol is None else vt[pcol]
+            rows = [row_of[c] for c in rot_cols[k]]
             p = parents[k]
             if p < 0:
                 pos_jm[k] = local_t[:, None] if local_t.ndim == 1 else local_t
-                rot = local_q if local_q is not None else identity
-            else:
-                np.add(pos_jm[p], quat_apply_jm(glob_q[p], local_t), out=pos_jm[k])
-                if local_q is not None:
-                    rot = quat_mul_jm(glob_q[p], local_q)
-                    rot *= 1.0 / np.sqrt(np.einsum("cf,cf->f", rot, rot))
+                if rows:
+                    euler_quaternions_sc(
+                        sin_half[rows], cos_half[rows], j.rotation_order, out=ori_jm[k]
+                    )
                 else:
-                    rot = glob_q[p]
-            glob_q.append(rot)
-            ori_jm[k] = rot
+                    ori_jm[k] = 0.0
+                    ori_jm[k, 3] = 1.0
+                continue
+            np.add(pos_jm[p], quat_apply_jm(ori_jm[p], local_t), out=pos_jm[k])
+            if rows:
+                euler_quaternions_sc(sin_half[rows], cos_half[rows], j.rotation_order, local_q)
+                rot = quat_mul_jm(ori_jm[p], local_q, out=ori_jm[k])
+                # renormalised at every level, so float32 rounding does not pile up
+                rot *= 1.0 / np.sqrt(np.einsum("cf,cf->f", rot, rot))
+            else:
+                ori_jm[k] = ori_jm[p]
         pos_jm *= np.float32(scale)
-        # stored orientations: unit length, w >= 0 (q and -q are the same rotation)
-        norm = np.sqrt(np.einsum("jcf,jcf->jf", ori_jm, ori_jm))
-        norm[ori_jm[:, 3] < 0] *= -1.0
-        ori_jm /= norm[:, None, :]
+        # stored orientations: w >= 0 (q and -q are the same rotation)
+        ori_jm *= np.where(ori_jm[:, 3:4] < 0, np.float32(-1.0), np.float32(1.0))
         positions[start : start + f] = pos_jm.transpose(2, 0, 1)
         orientations[start : start + f] = ori_jm.transpose(2, 0, 1)
 
