@@ -173,7 +173,7 @@ def _bad(text: str | bytes) -> MotionFormatError:
         (SIMPLE.replace("Frames: 3", "Frames: 0"), "line", "0 frames"),
         (SIMPLE.replace("Frames: 3", "Frames: 30000000"), "line 27", "holds 3 frames"),
         (SIMPLE.replace("2 90 0 20", "2 90 0 nan"), "line 26", "finite"),
-        (SIMPLE.replace("1 90 0 10", "1 90 zz 10"), "line 25", "expected a number"),
+        (SIMPLE.replace("1 90 0 10", "1 90 zz 10"), "line 25", "expected a number, got 'zz'"),
         (SIMPLE.replace("1 90 0 10 0 0", "1 90 0 10 0"), "line 25", "expected 15 channels"),
         (SIMPLE.replace("CHANNELS 3 X", "CHANNELS 4 X"), "line 9", "declares 4"),
         (

@@ -332,7 +332,10 @@ def _locate_motion_error(
                 float(t)
             except ValueError:
                 return MotionFormatError(
-                    file, line, f"value {c + 1} of frame {row}: expected a number, got {t[:40]!r}"
+                    file,
+                    line,
+                    f"value {c + 1} of frame {row}: expected a number,"
+                    f" got {t[:40].decode('utf-8', 'replace')!r}",
                 )
         row += 1
     return MotionFormatError(file, f"line {h.motion_line}", f"motion data unreadable ({msg[:120]})")
