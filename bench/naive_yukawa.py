@@ -487,6 +487,8 @@ def arrival(r, extrema, margin):
         a = e
         while a - 1 >= prev and abs(r[a - 1] - r[e]) <= margin:
             a -= 1
+        if a == prev and abs(r[prev] - r[e]) <= margin:
+            a = e  # within the margin all the way back: where it arrived cannot be told
         out.append((a, cases))
         prev = e
     return out

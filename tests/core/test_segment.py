@@ -89,6 +89,10 @@ def test_rotation_extrema_move_to_where_the_rotation_arrives():
     assert noise_threshold(clean) == 0.0
     kept = rotation_extrema(clean, thr_r_abs=0.05)
     assert arrival_at_extrema(clean, kept, noise_threshold(clean)).tolist() == kept.tolist()
+    # a curve that never left the margin since the first frame: nothing to move to
+    flat_start = np.concatenate([np.full(10, 1.0), [1.01, 1.0], np.linspace(1.0, 0.0, 10)])
+    kept = rotation_extrema(flat_start, thr_r_abs=0.05)
+    assert arrival_at_extrema(flat_start, kept, 0.05).tolist() == kept.tolist()
 
 
 def test_procedure_2_keeps_only_macroscopic_extrema():

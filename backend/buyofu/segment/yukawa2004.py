@@ -241,7 +241,8 @@ def arrival_at_extrema(r: np.ndarray, extrema: np.ndarray, margin: float) -> np.
     capped at ``thr_r``. On a curve that is still most of the time that threshold is
     zero and the extremum stays put; on a hand that is always moving it reflects the
     typical frame-to-frame change (about 0.6 thr_r on the DFKI takes). The search never
-    goes back past the previous kept extremum.
+    goes back past the previous kept extremum (or the first frame); when the curve is
+    within the margin all the way back there, the extremum stays put.
 
     >>> r = np.array([0.0, 1.0, 2.0, 2.9, 2.95, 3.0, 2.98, 2.0, 1.0])
     >>> arrival_at_extrema(r, np.array([5]), 0.2).tolist()
@@ -251,7 +252,9 @@ def arrival_at_extrema(r: np.ndarray, extrema: np.ndarray, margin: float) -> np.
     prev = 0
     for k, e in enumerate(out.tolist()):
         far = np.flatnonzero(np.abs(r[prev : e + 1] - r[e]) > margin)
-        out[k] = prev + int(far[-1]) + 1 if far.size else prev
+        # no frame that far back to the previous extremum (or the start): where it
+        # arrived cannot be told, so the extremum stays where it is
+        out[k] = prev + int(far[-1]) + 1 if far.size else e
         prev = e
     return out
 
