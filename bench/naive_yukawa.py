@@ -377,10 +377,10 @@ def resample(prepared, qw, fps):
 def procedure1(step, thr_v_abs, thr_d, speed=None):
     """Speed jumps: cases 1 and 2, or 3 when the two jumps are closer than thr_d.
 
-    With ``speed``, case 1 moves to the first frame after the previous jump where the
-    speed is within thr_v of the level after jump i, and case 2 to the last frame before
-    the next jump where it is within thr_v of the level before jump j (buyofu's default
-    ``localise = "speed"``).
+    With ``speed``, case 1 moves to the first frame after the speed's peak (between the
+    previous jump and i) where the speed is at most thr_v above the level after jump i,
+    and case 2 to the last frame before the speed's peak (between j and the next jump)
+    where it is at most thr_v above the level before jump j (buyofu's ``localise``).
     """
     jumps = []
     for t in range(len(step) - 1):
@@ -395,12 +395,20 @@ def procedure1(step, thr_v_abs, thr_d, speed=None):
             if speed is not None:
                 lo = jumps[k - 1][0] + 1 if k > 0 else 0
                 hi = jumps[k + 2][0] if k + 2 < len(jumps) else len(step) - 1
+                peak1 = lo
+                for t in range(lo, i + 1):
+                    if speed[t] > speed[peak1]:
+                        peak1 = t
+                peak2 = j
+                for t in range(j, hi + 1):
+                    if speed[t] > speed[peak2]:
+                        peak2 = t
                 i2 = j2 = None
-                for t in range(lo, j + 1):
+                for t in range(peak1, j + 1):
                     if speed[t] <= step[i + 1] + thr_v_abs:
                         i2 = t
                         break
-                for t in range(hi, i - 1, -1):
+                for t in range(peak2, i - 1, -1):
                     if speed[t] <= step[j] + thr_v_abs:
                         j2 = t
                         break

@@ -359,11 +359,10 @@ def trimmed(rec: Recording, motion: Any, k: int) -> tuple[Recording, Any]:
         metadata=motion.metadata,
         report=motion.report,
     )
-    shift = k * rec.truth.fps / motion.fps
+    shift = k * rec.truth.fps / motion.fps  # k motion frames, in truth frames
+    n_truth = int(round(rec.truth.n_frames - shift))
     bounds = [int(round(b - shift)) for b in rec.truth.boundaries]
-    truth = replace(
-        rec.truth, n_frames=cut.n_frames, boundaries=[b for b in bounds if 0 < b < cut.n_frames]
-    )
+    truth = replace(rec.truth, n_frames=n_truth, boundaries=[b for b in bounds if 0 < b < n_truth])
     return replace(rec, truth=truth), cut
 
 

@@ -1,8 +1,10 @@
 """Forward kinematics shared by the skeleton readers (BVH, ASF/AMC).
 
-Shapes: ``F`` frames, ``J`` joints. Rotations are 3x3 matrices acting on column vectors;
-a joint's global rotation is ``parent_global @ local``. All arithmetic in float64; the
-caller stores the result as float32 in a :class:`~buyofu.motion.Motion`.
+Shapes: ``F`` frames, ``J`` joints. The matrix kernels (the ASF/AMC reader's) use 3x3
+matrices acting on column vectors, a joint's global rotation being ``parent_global @
+local``, in float64. The joint-major quaternion kernels at the end (the BVH reader's)
+keep the input's dtype, float32 there. Either way the caller stores float32 in a
+:class:`~buyofu.motion.Motion`.
 """
 
 from __future__ import annotations

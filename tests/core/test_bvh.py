@@ -103,7 +103,7 @@ def test_both_motion_parsers_give_the_same_numbers(shared_data):
     fast = _parse_fast(body, n_channels, h.n_frames)
     slow = _parse_loadtxt(body, h, n_channels, "86_01.bvh")
     assert fast is not None and fast.shape == (n_channels, h.n_frames)
-    np.testing.assert_array_equal(fast, slow)  # both correctly rounded to float32
+    np.testing.assert_array_equal(fast, slow)  # CMU writes 6 decimals: no double-rounding case
 
 
 @pytest.mark.parametrize(
@@ -182,6 +182,10 @@ def _bad(text: str | bytes) -> MotionFormatError:
             "unknown channel",
         ),
         (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: 0"), "line", "positive"),
+        (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: 1e-320"), "line", "1e6 fps"),
+        (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: nan"), "line", "finite"),
+        (SIMPLE.replace("2 90 0 20", "2 90 0 1e39"), "line 26", "finite"),  # beyond float32
+        (SIMPLE.replace("2 90 0 20", "2\t90 0 1e39"), "line 26", "finite"),  # the same, loadtxt
         (SIMPLE.rsplit("}", 1)[0].replace("MOTION", ""), "line", "unclosed"),
     ],
 )

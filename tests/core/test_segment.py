@@ -62,6 +62,26 @@ def test_localise_moves_cases_1_and_2_to_where_the_speed_changes():
     assert [(c.frame, sorted(c.cases)) for c in localised] == [(10, [1]), (22, [2])]
 
 
+def test_localise_never_crosses_the_movement_next_to_the_pair():
+    # rest, a movement whose rise the grid put at frame 7 (the speed only rises at 10),
+    # its end at the jump 23, a rest, the next movement from the jump at 31
+    speed = np.array(
+        [0] * 10 + [1, 3, 4, 4, 4, 4, 4, 4, 4, 4, 4, 3, 1] + [0] * 9 + [1, 3] + [4] * 6
+    )
+    step = np.concatenate([np.full(8, 0.1), np.full(16, 3.6), np.full(8, 0.2), np.full(8, 3.5)])
+    printed = speed_candidates(step, thr_v_abs=0.4, thr_d_frames=3)
+    assert [(c.frame, sorted(c.cases)) for c in printed] == [(23, [1]), (31, [2])]
+    localised = speed_candidates(step, thr_v_abs=0.4, thr_d_frames=3, speed=speed.astype(float))
+    # the deceleration ends at 23 (not at 8, where the rest before the movement ends),
+    # the next acceleration starts after 31
+    assert [(c.frame, sorted(c.cases)) for c in localised] == [(23, [1]), (31, [2])]
+    # mirrored in time (jumps at 7 and 15): the speed reaches the rest at 8 and leaves it
+    # after 16; case 2 must not move on past the next movement (to the rest at 30..39)
+    rev = speed[::-1].astype(float)
+    got = speed_candidates(step[::-1], thr_v_abs=0.4, thr_d_frames=3, speed=rev)
+    assert [(c.frame, sorted(c.cases)) for c in got] == [(8, [1]), (16, [2])]
+
+
 def test_localise_printed_keeps_the_papers_frames():
     motion, _ = demo_motion(seconds=20, fps=30, seed=3)
     printed = segment(motion, parts=["RAM"], params={"localise": "printed"}).parts["RAM"]

@@ -217,9 +217,12 @@ def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
         raise MotionFormatError(
             file, f"line {motion_line - 1}", f"{n_frames} frames; a capture needs at least 2"
         )
-    if frame_time <= 0:
+    if not 1e-6 <= frame_time <= 3600:  # also NaN; up to a million frames per second
         raise MotionFormatError(
-            file, f"line {motion_line}", f"Frame Time must be positive, got {frame_time}"
+            file,
+            f"line {motion_line}",
+            f"Frame Time must be a positive number of seconds up to 3600 (at most 1e6 fps),"
+            f" got {frame_time}",
         )
     return BvhHierarchy(joints, motion_line + 1, n_frames, frame_time, min(pos, len(data)))
 
@@ -229,7 +232,9 @@ def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> tuple[np.nda
     name of the parser that read it (``"polars"`` or ``"loadtxt"``).
 
     The common layout (one space between numbers, nothing else on a line) goes through
-    polars' CSV reader, which converts with a correctly rounded parser on every core.
+    polars' CSV reader, which rounds each number straight to float32, on every core
+    (``loadtxt`` rounds through float64, so a token with more than 8 significant digits
+    can differ by one float32 step between the two).
     Anything else, or any error there, goes through numpy's ``loadtxt``, which takes any
     whitespace and whose failures are then located line by line.
     """
@@ -308,7 +313,8 @@ def _parse_loadtxt(body: bytes, h: BvhHierarchy, n_channels: int, file: str) -> 
             f"line {h.motion_line}",
             f"frames have {values.shape[1]} values; the HIERARCHY declares {n_channels} channels",
         )
-    return np.ascontiguousarray(values.T, dtype=np.float32)
+    with np.errstate(over="ignore"):  # beyond float32: inf, reported by the finiteness check
+        return np.ascontiguousarray(values.T, dtype=np.float32)
 
 
 def _locate_motion_error(

@@ -144,18 +144,26 @@ def localise(
     """Place a deceleration → constant → acceleration pair on the speed itself.
 
     The step function's jumps sit on the dyadic Haar grid, so a jump can be up to a
-    block away from where the speed actually changes. Case 1 (deceleration → constant)
-    becomes the first frame, after the previous recorded jump ``lo``, at which the speed
-    is within ``thr_v`` of the constant level that follows jump ``i``; case 2 (constant →
-    acceleration) the last frame, before the next recorded jump ``hi``, at which it is
-    still within ``thr_v`` of the level before jump ``j``. ``thr_v`` is the paper's own
-    "no change" margin, so no new threshold is introduced. Where the speed never comes
-    that close the jump index is kept.
+    block away from where the speed actually changes. With ``level1`` the constant
+    level after jump ``i`` and ``level2`` the one before jump ``j``, "at the level" means
+    at most ``level + thr_v`` (the paper's own "no change" margin; no new threshold):
+
+    - case 1 (deceleration → constant): the deceleration runs from the speed's peak
+      between the previous recorded jump ``lo`` and ``i`` down to the level; the
+      candidate is the first frame after that peak at ``level1`` (it may lie after ``i``
+      when the speed lags the grid);
+    - case 2 (constant → acceleration), mirrored: the last frame at ``level2`` before
+      the speed's peak between ``j`` and the next recorded jump ``hi``.
+
+    The peak bounds the search, so a candidate never moves across the movement before
+    or after it. Where the speed does not reach the level, the jump index is kept.
     """
-    near_1 = np.flatnonzero(speed[lo : j + 1] <= step[i + 1] + thr_v_abs)
-    i2 = lo + int(near_1[0]) if near_1.size else i
-    near_2 = np.flatnonzero(speed[i : hi + 1] <= step[j] + thr_v_abs)
-    j2 = i + int(near_2[-1]) if near_2.size else j
+    peak_1 = lo + int(np.argmax(speed[lo : i + 1]))
+    reach = np.flatnonzero(speed[peak_1 : j + 1] <= step[i + 1] + thr_v_abs)
+    i2 = peak_1 + int(reach[0]) if reach.size else i
+    peak_2 = j + int(np.argmax(speed[j : hi + 1]))
+    left = np.flatnonzero(speed[i : peak_2 + 1] <= step[j] + thr_v_abs)
+    j2 = i + int(left[-1]) if left.size else j
     if j2 < i2:
         return i, j
     return i2, j2
