@@ -72,3 +72,19 @@ def test_truth_files_are_checked(tmp_path, shared_data):
     bad.write_text("{nope")
     with pytest.raises(MotionFormatError, match="invalid JSON"):
         load_truth(bad)
+
+
+def test_a_trimmed_recording_keeps_its_truth_in_truth_frames():
+    from buyofu.evaluation import Recording, trimmed
+    from buyofu.metrics import Truth
+    from buyofu.synthetic import demo_motion
+
+    motion, _ = demo_motion(seconds=10, fps=30, seed=1)  # 300 frames at 30 fps
+    truth = Truth(fps=120.0, n_frames=1200, boundaries=[200, 600, 1000])  # the same 10 s
+    rec = Recording("x", "take", truth, {}, "RAM")
+    cut_rec, cut = trimmed(rec, motion, 10)  # 10 frames at 30 fps = 40 at 120 fps
+    assert cut.n_frames == 290
+    assert cut_rec.truth.n_frames == 1160
+    assert cut_rec.truth.boundaries == [160, 560, 960]
+    cut_rec, _ = trimmed(rec, motion, 60)  # 240 truth frames: the first boundary goes
+    assert cut_rec.truth.boundaries == [360, 760]
