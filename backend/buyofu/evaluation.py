@@ -347,18 +347,7 @@ def trimmed(rec: Recording, motion: Any, k: int) -> tuple[Recording, Any]:
     """The recording with its first ``k`` frames cut off (truth shifted, lost ones dropped)."""
     from dataclasses import replace
 
-    from buyofu.motion import Motion
-
-    cut = Motion(
-        positions=motion.positions[k:],
-        orientations=None if motion.orientations is None else motion.orientations[k:],
-        fps=motion.fps,
-        names=motion.names,
-        parents=motion.parents,
-        is_end_site=motion.is_end_site,
-        metadata=motion.metadata,
-        report=motion.report,
-    )
+    cut = motion.frames(k)
     shift = k * rec.truth.fps / motion.fps  # k motion frames, in truth frames
     n_truth = int(round(rec.truth.n_frames - shift))
     bounds = [int(round(b - shift)) for b in rec.truth.boundaries]

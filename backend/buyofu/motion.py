@@ -101,6 +101,27 @@ class Motion:
             return np.zeros(self.n_points, dtype=bool)
         return np.any(np.isfinite(self.orientations[..., 3]), axis=0)
 
+    def frames(self, start: int | None = None, stop: int | None = None, step: int = 1) -> Motion:
+        """The frames ``start:stop:step`` as a Motion (views, no copy); every ``step``-th
+        frame is the capture resampled to ``fps / step``.
+
+        >>> m = Motion(np.zeros((10, 1, 3)), 120.0, ("root",), (-1,))
+        >>> sub = m.frames(2, None, 4)
+        >>> (sub.n_frames, sub.fps)
+        (2, 30.0)
+        """
+        sl = slice(start, stop, step)
+        return Motion(
+            positions=self.positions[sl],
+            orientations=None if self.orientations is None else self.orientations[sl],
+            fps=self.fps / step,
+            names=self.names,
+            parents=self.parents,
+            is_end_site=self.is_end_site,
+            metadata=self.metadata,
+            report=self.report,
+        )
+
     def index(self, name: str) -> int:
         try:
             return self.names.index(name)

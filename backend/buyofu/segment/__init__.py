@@ -71,7 +71,7 @@ def segment(
     step = fps / afps
     source = motion
     if step > 1 + 1e-9 and abs(step - round(step)) < 1e-9:
-        source = _decimated(motion, int(round(step)))
+        source = motion.frames(step=int(round(step)))
     for part in wanted:
         try:
             feeds = prepare_part(source, pm, part, getattr(p, "body_frame", "waist_origin"))
@@ -122,20 +122,6 @@ def segment(
         parts=out,
         part_map=pm.to_dict(),
         ingest=motion.report.to_dict() if motion.report else {},
-    )
-
-
-def _decimated(motion: Motion, step: int) -> Motion:
-    """Every ``step``-th frame of ``motion`` (views, no copy)."""
-    return Motion(
-        positions=motion.positions[::step],
-        orientations=None if motion.orientations is None else motion.orientations[::step],
-        fps=motion.fps / step,
-        names=motion.names,
-        parents=motion.parents,
-        is_end_site=motion.is_end_site,
-        metadata=motion.metadata,
-        report=motion.report,
     )
 
 
