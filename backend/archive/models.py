@@ -89,9 +89,8 @@ class Capture(models.Model):
         return self.title or self.original_name
 
 
-# The columns a capture shows in lists (the API's list items and CaptureSerializer).
-CAPTURE_COLUMNS = (
-    "id",
+# What a curator describes a capture with (set on upload, editable later).
+CAPTURE_METADATA = (
     "visibility",
     "title",
     "performer_name",
@@ -104,18 +103,6 @@ CAPTURE_COLUMNS = (
     "licence",
     "citation",
     "notes",
-    "format",
-    "original_name",
-    "sha256",
-    "size_bytes",
-    "fps",
-    "n_frames",
-    "duration_s",
-    "units",
-    "n_points",
-    "n_parts_available",
-    "created_at",
-    "updated_at",
 )
 
 
@@ -134,6 +121,9 @@ CAPTURE_DERIVED = (
     "created_at",
     "updated_at",
 )
+
+# The columns a capture shows in lists (the API's list items and CaptureSerializer).
+CAPTURE_COLUMNS = ("id", *CAPTURE_METADATA, *CAPTURE_DERIVED)
 
 
 class CaptureFile(models.Model):

@@ -20,6 +20,7 @@ from django.utils import timezone
 from archive.dispatch import enqueue_run
 from archive.models import (
     CAPTURE_COLUMNS,
+    CAPTURE_METADATA,
     FINISHED,
     Capture,
     CaptureFile,
@@ -136,20 +137,7 @@ def motion_of(capture: Capture) -> Motion:
                 k.close()
 
 
-METADATA_FIELDS = (
-    "title",
-    "performer_name",
-    "performer_romanized",
-    "piece",
-    "genre",
-    "place",
-    "capture_date",
-    "capture_system",
-    "licence",
-    "citation",
-    "notes",
-    "visibility",
-)
+METADATA_FIELDS = CAPTURE_METADATA
 
 
 def visible_captures(user: Any) -> Any:
