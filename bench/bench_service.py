@@ -17,7 +17,6 @@ import argparse
 import http.client
 import json
 import os
-import signal
 import socket
 import statistics
 import subprocess
@@ -27,6 +26,9 @@ import uuid
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+from tests import processes  # noqa: E402  the suite's worker helper
+
 DB_NAME = "buyofu_bench"
 DB_URL = f"postgres://postgres@127.0.0.1:5432/{DB_NAME}"
 BROKER = "redis://127.0.0.1:6379/14"
@@ -161,40 +163,7 @@ def start_server(port: int) -> subprocess.Popen:
 
 
 def start_worker() -> subprocess.Popen:
-    log = REPO / "var" / "bench" / "worker.log"
-    out = open(log, "wb")  # noqa: SIM115 - the worker owns it
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "celery",
-            "-A",
-            "workers",
-            "worker",
-            "--pool=solo",
-            "--without-gossip",
-            "--without-mingle",
-            "--loglevel=INFO",
-        ],
-        cwd=REPO,
-        env=env(),
-        stdout=out,
-        stderr=subprocess.STDOUT,
-        start_new_session=True,
-    )
-    for _ in range(300):
-        if b"ready." in log.read_bytes():
-            return proc
-        time.sleep(0.1)
-    raise RuntimeError("worker did not start")
-
-
-def stop(proc: subprocess.Popen) -> None:
-    os.killpg(proc.pid, signal.SIGTERM)
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
+    return processes.start_worker(env(), REPO / "var" / "bench" / "worker.log")
 
 
 def multipart(path: Path) -> tuple[bytes, str]:
@@ -302,8 +271,8 @@ def main() -> None:
         listing = bench_list(port, token, args.rate, args.seconds)
         uploads = bench_upload(port, token, args.uploads) if SAMPLE.exists() else []
     finally:
-        stop(worker)
-        stop(server)
+        processes.stop(worker)
+        processes.stop(server)
     out = {
         "captures": args.captures,
         "list": listing,

@@ -61,7 +61,6 @@ import math
 import os
 import platform
 import shutil
-import signal
 import socket
 import statistics
 import subprocess
@@ -73,25 +72,17 @@ from pathlib import Path
 from typing import Any
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+from tests import processes  # noqa: E402  the browser tests' Chromium and process helpers
+
+CHROMIUM_ARGS = processes.CHROMIUM_ARGS
+stop = processes.stop
+CHROMIUM = str(processes.CHROMIUM)
 BACKEND = REPO / "backend"
 OUT = REPO / "bench" / "out"
 PROBE = REPO / "bench" / "viewer_probe.js"
 SYNTHETIC_SRC = BACKEND / "buyofu" / "synthetic.py"
 STATIC = BACKEND / "web" / "static" / "web"
-CHROMIUM = "/usr/bin/chromium"
-# as tests/web/conftest.py (software WebGL: SwiftShader through ANGLE)
-CHROMIUM_ARGS = [
-    "--headless=new",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--enable-unsafe-swiftshader",
-    "--use-angle=swiftshader",
-]
 VIEWPORT = {"width": 1280, "height": 720}
 FPS = 120
 USER, PASSWORD = "bench-viewer", "bench-viewer-pass-1"
@@ -267,18 +258,6 @@ def bench_env(var: Path) -> dict[str, str]:
         DJANGO_SETTINGS_MODULE="config.settings",
     )
     return e
-
-
-def stop(proc: subprocess.Popen) -> None:
-    """Stop a server this script started (its own process group)."""
-    if proc.poll() is not None:
-        return
-    os.killpg(proc.pid, signal.SIGTERM)
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=10)
 
 
 def start_server(kind: str, port: int, env: dict[str, str], logfile: Path) -> subprocess.Popen:

@@ -4,15 +4,14 @@ and a real Celery worker process. Personas: owner, another user, anonymous."""
 from __future__ import annotations
 
 import os
-import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
 from django.conf import settings
 from rest_framework.test import APIClient
+
+from tests.processes import start_worker, stop
 
 REPO = Path(__file__).resolve().parents[2]
 SHARED_DATA = REPO.parent / "shared" / "data"
@@ -72,42 +71,9 @@ def worker_process(django_db_setup, django_db_blocker, tmp_path_factory):
     env = dict(os.environ)
     env.update({"DATABASE_URL": url, "BUYOFU_MEDIA_ROOT": os.environ["BUYOFU_MEDIA_ROOT"]})
     log = tmp_path_factory.mktemp("worker") / "worker.log"
-    with open(log, "wb") as out:
-        proc = subprocess.Popen(
-            [
-                sys.executable,
-                "-m",
-                "celery",
-                "-A",
-                "workers",
-                "worker",
-                "--pool=solo",
-                "--concurrency=1",
-                "--without-gossip",
-                "--without-mingle",
-                "--loglevel=INFO",
-            ],
-            cwd=REPO,
-            env=env,
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        if b"ready." in log.read_bytes():
-            break
-        if proc.poll() is not None:
-            raise RuntimeError(f"worker exited: {log.read_text()[-2000:]}")
-        time.sleep(0.2)
-    else:
-        raise RuntimeError(f"worker did not start: {log.read_text()[-2000:]}")
+    proc = start_worker(env, log)
     yield proc, log
-    os.killpg(proc.pid, signal.SIGTERM)
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
+    stop(proc)
 
 
 def wait_for_run(client: APIClient, run_id: str, timeout: float = 120.0) -> dict:

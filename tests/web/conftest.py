@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import signal
 import socket
 import subprocess
 import sys
@@ -21,23 +20,12 @@ from pathlib import Path
 import pytest
 from django.conf import settings
 
+from tests.processes import CHROMIUM, CHROMIUM_ARGS, start_worker, stop
+
 REPO = Path(__file__).resolve().parents[2]
-CHROMIUM = Path("/usr/bin/chromium")
 STATIC = REPO / "backend" / "web" / "static" / "web"
 ARTIFACTS = REPO / "var" / "test" / "artifacts"
 DOCS_IMG = REPO / "docs" / "img"
-CHROMIUM_ARGS = [
-    "--headless=new",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--enable-unsafe-swiftshader",
-    "--use-angle=swiftshader",
-]
 
 
 def _skip_unless_runnable() -> None:
@@ -64,16 +52,6 @@ def _free_port() -> int:
 
 def _uses_postgres() -> bool:
     return settings.DATABASES["default"]["ENGINE"].endswith("postgresql")
-
-
-def _stop(proc: subprocess.Popen) -> None:
-    if proc.poll() is not None:
-        return
-    os.killpg(proc.pid, signal.SIGTERM)
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
 
 
 @pytest.fixture(scope="session")
@@ -112,24 +90,9 @@ def e2e_env(django_db_setup, django_db_blocker, tmp_path_factory):
 @pytest.fixture(scope="session")
 def worker(e2e_env, tmp_path_factory):
     log = tmp_path_factory.mktemp("e2e-worker") / "worker.log"
-    with open(log, "wb") as out:
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "celery", "-A", "workers", "worker", "--pool=solo"]
-            + ["--concurrency=1", "--without-gossip", "--without-mingle", "--loglevel=INFO"],
-            cwd=REPO,
-            env=e2e_env,
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
-    deadline = time.monotonic() + 60
-    while b"ready." not in log.read_bytes():
-        if proc.poll() is not None or time.monotonic() > deadline:
-            _stop(proc)
-            raise RuntimeError(f"worker did not start: {log.read_text()[-2000:]}")
-        time.sleep(0.2)
+    proc = start_worker(e2e_env, log)
     yield proc
-    _stop(proc)
+    stop(proc)
 
 
 @pytest.fixture(scope="session")
@@ -154,11 +117,11 @@ def server(e2e_env, worker, tmp_path_factory):
                 break
         except OSError:
             if proc.poll() is not None or time.monotonic() > deadline:
-                _stop(proc)
+                stop(proc)
                 raise RuntimeError(f"server did not start: {log.read_text()[-2000:]}") from None
             time.sleep(0.2)
     yield url
-    _stop(proc)
+    stop(proc)
 
 
 @pytest.fixture
