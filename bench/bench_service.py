@@ -68,34 +68,9 @@ def manage(*args: str) -> str:
 
 
 def setup_database(n_captures: int) -> str:
-    subprocess.run(
-        [
-            "psql",
-            "-h",
-            "127.0.0.1",
-            "-U",
-            "postgres",
-            "-d",
-            "postgres",
-            "-qc",
-            f"DROP DATABASE IF EXISTS {DB_NAME}",
-        ],
-        check=True,
-    )
-    subprocess.run(
-        [
-            "psql",
-            "-h",
-            "127.0.0.1",
-            "-U",
-            "postgres",
-            "-d",
-            "postgres",
-            "-qc",
-            f"CREATE DATABASE {DB_NAME}",
-        ],
-        check=True,
-    )
+    for sql in (f"DROP DATABASE IF EXISTS {DB_NAME}", f"CREATE DATABASE {DB_NAME}"):
+        psql = ["psql", "-h", "127.0.0.1", "-U", "postgres", "-d", "postgres", "-qc", sql]
+        subprocess.run(psql, check=True)
     manage("migrate", "--noinput")
     code = f"""
 import uuid, datetime
