@@ -55,7 +55,6 @@ unfavourable side (never rounded into a pass); the PASS/MISS uses the unrounded 
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import math
 import os
@@ -75,13 +74,15 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 from tests import processes  # noqa: E402  the browser tests' Chromium and process helpers
 
+sys.path.insert(0, str(REPO / "bench"))
+from bench_core import synthetic_path  # noqa: E402  the same cached take as the core benchmark
+
 CHROMIUM_ARGS = processes.CHROMIUM_ARGS
 stop = processes.stop
 CHROMIUM = str(processes.CHROMIUM)
 BACKEND = REPO / "backend"
 OUT = REPO / "bench" / "out"
 PROBE = REPO / "bench" / "viewer_probe.js"
-SYNTHETIC_SRC = BACKEND / "buyofu" / "synthetic.py"
 STATIC = BACKEND / "web" / "static" / "web"
 VIEWPORT = {"width": 1280, "height": 720}
 FPS = 120
@@ -214,11 +215,6 @@ def setup_child(spec: dict[str, Any]) -> None:
 
 # ---------------------------------------------------------------------------
 # The take, the database, the server
-
-
-def synthetic_path(seconds: int) -> Path:
-    digest = hashlib.sha256(SYNTHETIC_SRC.read_bytes()).hexdigest()[:8]
-    return OUT / f"synth_{seconds}s_{FPS}fps_seed0_{digest}.bvh"
 
 
 def ensure_take(seconds: int) -> tuple[Path, dict[str, Any]]:

@@ -10,6 +10,7 @@ import pytest
 
 from buyofu.body import auto_part_map
 from buyofu.errors import ParameterError
+from buyofu.evaluation import score_recording
 from buyofu.features import prepare_part, resample_feed
 from buyofu.metrics import pooled, score
 from buyofu.segment import METHODS, register, segment
@@ -165,14 +166,7 @@ def test_dfki_held_out_accuracy(dfki_feeds):
         for i, (r, fps, n, feeds) in enumerate(dfki_feeds):
             det = _detect(feeds, fps, n, params)
             for tol in (5.0, 10.0):
-                scores[c, i, tol] = score(
-                    det,
-                    r.truth.boundaries,
-                    fps=fps,
-                    n_frames=n,
-                    tolerance=tol,
-                    truth_fps=r.truth.fps,
-                )
+                scores[c, i, tol] = score_recording(r, det, fps, n, tol)
     idx = range(len(dfki_feeds))
     held = {5.0: [], 10.0: []}
     for k in idx:
