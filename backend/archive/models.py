@@ -178,6 +178,33 @@ RUN_TRANSITIONS: dict[str, set[str]] = {
 FINISHED = {RunStatus.SUCCEEDED, RunStatus.FAILED, RunStatus.CANCELED}
 
 
+class Job(models.Model):
+    """What every worker job shares with a run's claim discipline (``archive.jobs``):
+    status in ``RunStatus``, progress, a lease held by one worker, a cancel flag, attempts
+    and when its task was last handed to the broker. Concrete jobs: a symbol suggestion
+    (``symbols``), an archive export or import (``exchange``)."""
+
+    id = models.UUIDField(primary_key=True, default=uuid.uuid4, editable=False)
+    owner = models.ForeignKey(settings.AUTH_USER_MODEL, on_delete=models.CASCADE, related_name="+")
+    status = models.CharField(
+        max_length=16, choices=RunStatus.choices, default=RunStatus.QUEUED, db_index=True
+    )
+    progress = models.FloatField(default=0.0)
+    error = models.TextField(blank=True)
+    attempts = models.IntegerField(default=0)
+    worker = models.CharField(max_length=255, blank=True)
+    lease_until = models.DateTimeField(null=True, blank=True)
+    cancel_requested = models.BooleanField(default=False)
+    sent_at = models.DateTimeField(null=True, blank=True)
+    created_at = models.DateTimeField(auto_now_add=True)
+    started_at = models.DateTimeField(null=True, blank=True)
+    finished_at = models.DateTimeField(null=True, blank=True)
+
+    class Meta:
+        abstract = True
+        ordering = ["-created_at"]
+
+
 class RunKind(models.TextChoices):
     AUTO = "auto"
     MANUAL = "manual"

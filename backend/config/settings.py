@@ -37,6 +37,9 @@ INSTALLED_APPS = [
     "drf_spectacular",
     "accounts",
     "archive",
+    "symbols",
+    "notations",
+    "exchange",
     "web",
 ]
 

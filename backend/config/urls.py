@@ -11,6 +11,9 @@ urlpatterns = [
     path("api/docs/", SpectacularSwaggerView.as_view(url_name="schema"), name="api-docs"),
     path("api/auth/token/", TokenView.as_view(), name="api-token"),
     path("api/", include("archive.urls")),
+    path("api/", include("symbols.urls")),
+    path("api/", include("notations.urls")),
+    path("api/", include("exchange.urls")),
     # the login form with the sign-in throttles; the rest of Django's account pages as they are
     path("accounts/login/", LoginView.as_view(), name="login"),
     path("accounts/", include("django.contrib.auth.urls")),
