@@ -19,11 +19,13 @@ _thread: threading.Thread | None = None
 def _loop(interval: float) -> None:
     from django.db import connection
 
+    from archive import jobs
     from archive.execution import sweep
 
     while not _stop.is_set():
         try:
             sweep()
+            jobs.sweep()
         except Exception:  # the database away, for one: try again next time
             log.warning("sweep failed; trying again in %.0f s", interval, exc_info=True)
         finally:
