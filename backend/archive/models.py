@@ -220,6 +220,8 @@ class SegmentationRun(models.Model):
     parts = models.JSONField(default=list)  # the parts asked for
     algorithm_version = models.CharField(max_length=32)
     source = models.CharField(max_length=255, blank=True)  # manual: "hand", "truth file ..."
+    # a curator's name for the run ("thr_d 20, for the fast passages"); blank: none
+    label = models.CharField(max_length=120, blank=True, default="")
     created_by = models.ForeignKey(settings.AUTH_USER_MODEL, null=True, on_delete=models.SET_NULL)
 
     status = models.CharField(

@@ -179,6 +179,13 @@ def change_part_map(capture: Capture, user: Any, part_map: dict[str, Any]) -> Se
         return queue_auto_run(capture, user, DEFAULT_METHOD, {}, pm, list(PARTS))
 
 
+def set_run_label(run: SegmentationRun, label: str) -> SegmentationRun:
+    """Name a run (or unname it with ""): the one field of a run that may change."""
+    SegmentationRun.objects.filter(pk=run.pk).update(label=label[:120])
+    run.label = label[:120]
+    return run
+
+
 def cancel_run(run: SegmentationRun) -> SegmentationRun:
     """A queued run is canceled at once; a running one at the worker's next progress step,
     or at once if its lease expired (its worker died: nothing would ever see the flag)."""

@@ -10,9 +10,12 @@ from archive.models import (
     CAPTURE_METADATA,
     Capture,
     Primitive,
+    RunKind,
     SegmentationRun,
     Tag,
 )
+from buyofu.errors import ParameterError
+from buyofu.segment import get_method
 
 
 class TagsField(serializers.ListField):
@@ -139,8 +142,28 @@ class UploadSerializer(serializers.ModelSerializer):
         return value
 
 
+def _run_params(obj: SegmentationRun) -> Any:
+    """The run's method parameters as the core's type, or None (manual, or a method or
+    parameter set this version does not know)."""
+    if obj.kind == RunKind.MANUAL:
+        return None
+    try:
+        return get_method(obj.method).params_type.from_dict(obj.params)
+    except (KeyError, ValueError, ParameterError):
+        return None
+
+
 class RunSerializer(serializers.ModelSerializer):
     capture = serializers.UUIDField(source="capture_id", read_only=True)
+    params_changed = serializers.SerializerMethodField(
+        help_text="the parameters whose value differs from the method's default (times in"
+        " seconds); {} for a run with the defaults and for a manual run"
+    )
+    min_primitive_s = serializers.SerializerMethodField(
+        help_text="seconds: the shortest primitive the method means to make with these"
+        " parameters (yukawa2004: thr_d_s); null for a manual run. The page refuses a"
+        " correction that makes a shorter one"
+    )
 
     class Meta:
         model = SegmentationRun
@@ -153,6 +176,9 @@ class RunSerializer(serializers.ModelSerializer):
             "parts",
             "algorithm_version",
             "source",
+            "label",
+            "params_changed",
+            "min_primitive_s",
             "status",
             "progress",
             "error",
@@ -163,6 +189,25 @@ class RunSerializer(serializers.ModelSerializer):
             "timings",
         ]
         read_only_fields = fields
+
+    def get_params_changed(self, obj: SegmentationRun) -> dict[str, Any]:
+        p = _run_params(obj)
+        return p.changed() if p is not None else {}
+
+    def get_min_primitive_s(self, obj: SegmentationRun) -> float | None:
+        p = _run_params(obj)
+        return float(p.min_primitive_s()) if p is not None else None
+
+
+class RunLabelSerializer(serializers.Serializer):
+    """What PATCH /api/runs/{id}/ takes: the run's name, the one thing of a run that changes."""
+
+    label = serializers.CharField(
+        max_length=120,
+        allow_blank=True,
+        trim_whitespace=True,
+        help_text='a curator\'s name for the run, up to 120 characters; "" removes it',
+    )
 
 
 class RunDetailSerializer(RunSerializer):

@@ -36,6 +36,7 @@ from archive.runs import (
     change_part_map,
     create_manual_run,
     manual_parts_from_truth,
+    set_run_label,
     start_run,
 )
 from archive.scoring import score_run
@@ -47,6 +48,7 @@ from archive.serializers import (
     NewRunSerializer,
     PrimitiveSerializer,
     RunDetailSerializer,
+    RunLabelSerializer,
     RunSerializer,
     UploadSerializer,
 )
@@ -347,7 +349,8 @@ class CaptureViewSet(
 
 
 class RunViewSet(mixins.RetrieveModelMixin, ApiViewSet):
-    """Segmentation runs. Immutable: other parameters make a new run."""
+    """Segmentation runs. Their results never change (other parameters make a new run);
+    the owner may name one (PATCH `label`)."""
 
     serializer_class = RunDetailSerializer
     permission_classes = [permissions.IsAuthenticatedOrReadOnly, OwnerOrStaffWrites]
@@ -358,6 +361,18 @@ class RunViewSet(mixins.RetrieveModelMixin, ApiViewSet):
             .select_related("capture")
             .defer("curves")
         )
+
+    @extend_schema(
+        request=RunLabelSerializer,
+        responses={200: RunSerializer, 400: ERROR, 403: ERROR, 404: ERROR},
+        description='Name the run (`label`, up to 120 characters; "" removes the name). The'
+        " capture's owner (or staff) only; the run's boundaries and parameters never change.",
+    )
+    def partial_update(self, request: Request, pk: str | None = None, **kwargs: Any) -> Response:
+        run = self.get_object()  # others: 403 on a visible capture, 404 on a private one
+        ser = RunLabelSerializer(data=request.data)
+        ser.is_valid(raise_exception=True)
+        return Response(RunSerializer(set_run_label(run, ser.validated_data["label"])).data)
 
     @extend_schema(request=None, responses={200: RunSerializer, 409: ERROR})
     @action(detail=True, methods=["post"])

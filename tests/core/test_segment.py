@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -10,6 +12,7 @@ from buyofu.metrics import score
 from buyofu.segment import segment
 from buyofu.segment.base import Candidate, merge_close
 from buyofu.segment.yukawa2004 import (
+    Yukawa2004Params,
     arrival_at_extrema,
     local_extrema,
     rotation_extrema,
@@ -207,3 +210,21 @@ def test_the_wavelet_median_is_numpys_median():
             assert _median(x) == float(np.median(x))
     x = np.array([1.0, np.nan, 0.0])
     assert np.isnan(_median(x)) and np.isnan(np.median(x))
+
+
+@pytest.mark.parametrize("thr_d_frames", [5, 10, 20])
+def test_no_two_boundaries_are_nearer_than_the_methods_minimum(thr_d_frames):
+    motion, _ = demo_motion(seconds=30, fps=30, seed=5)
+    params = Yukawa2004Params(thr_d_s=thr_d_frames / 30)
+    assert params.min_primitive_s() == pytest.approx(thr_d_frames / 30)
+    result = segment(motion, params={"thr_d_s": thr_d_frames / 30})
+    gaps = [b - a for pr in result.parts.values() for a, b in itertools.pairwise(pr.boundaries)]
+    assert gaps and min(gaps) >= thr_d_frames
+
+
+def test_changed_names_the_parameters_that_differ_from_the_defaults():
+    assert Yukawa2004Params().changed() == {}
+    assert Yukawa2004Params(thr_d_s=0.5, localise="speed").changed() == {
+        "thr_d_s": 0.5,
+        "localise": "speed",
+    }

@@ -554,3 +554,59 @@ def test_a_list_item_is_the_detail_without_the_heavy_fields(owner):
     for key in ("skeleton", "ingest", "part_map"):
         detail.pop(key)
     assert item == detail
+
+
+def test_the_owner_names_a_run_and_others_cannot(owner, other):
+    capture, run = make_capture(owner, "internal")
+    url = f"/api/runs/{run.id}/"
+    r = client_for(owner).patch(url, {"label": "  thr_d 20, fast passages  "}, format="json")
+    assert r.status_code == 200, r.content
+    assert r.json()["label"] == "thr_d 20, fast passages"  # trimmed
+    listed = client_for(owner).get(f"/api/captures/{capture.id}/runs/").json()["results"]
+    assert [x["label"] for x in listed] == ["thr_d 20, fast passages"]
+    # another user sees the capture (internal) but may not rename its run
+    r = client_for(other).patch(url, {"label": "mine now"}, format="json")
+    assert r.status_code == 403 and set(r.json()) >= {"detail"}
+    assert client_for().patch(url, {"label": "anon"}, format="json").status_code == 401
+    assert SegmentationRun.objects.get(pk=run.pk).label == "thr_d 20, fast passages"
+    # a private capture's run answers another user as a missing one
+    _, secret_run = make_capture(owner, "private", seed=2)
+    r = client_for(other).patch(f"/api/runs/{secret_run.id}/", {"label": "x"}, format="json")
+    assert r.status_code == 404
+    # bad input names the field; "" removes the name; the results never change
+    r = client_for(owner).patch(url, {"label": "x" * 121}, format="json")
+    assert r.status_code == 400 and r.json()["field"] == "label"
+    r = client_for(owner).patch(url, {}, format="json")
+    assert r.status_code == 400 and r.json()["field"] == "label"
+    r = client_for(owner).patch(url, {"label": ""}, format="json")
+    assert r.status_code == 200 and r.json()["label"] == ""
+    assert client_for(owner).put(url, {"label": "y"}, format="json").status_code == 405
+
+
+def test_a_run_shows_the_parameters_it_changed_and_its_shortest_primitive(owner):
+    capture, first = make_capture(owner, "private")
+    c = client_for(owner)
+    body = c.get(f"/api/runs/{first.id}/").json()
+    assert body["params_changed"] == {}
+    assert body["min_primitive_s"] == pytest.approx(10 / 30)
+    r = c.post(
+        f"/api/captures/{capture.id}/runs/",
+        {"method": "yukawa2004", "params": {"thr_d_s": 20 / 30, "localise": "speed"}},
+        format="json",
+    )
+    assert r.status_code == 202, r.content
+    assert r.json()["params_changed"] == {"thr_d_s": pytest.approx(20 / 30), "localise": "speed"}
+    assert r.json()["min_primitive_s"] == pytest.approx(20 / 30)
+    r = c.post(
+        f"/api/captures/{capture.id}/runs/",
+        {"method": "speedvalley2026", "params": {"min_rest_s": 0.6}},
+        format="json",
+    )
+    assert r.json()["params_changed"] == {"min_rest_s": 0.6}
+    assert r.json()["min_primitive_s"] == pytest.approx(0.1)  # 2 × smooth_s
+    manual = c.post(
+        f"/api/captures/{capture.id}/runs/",
+        {"kind": "manual", "parts": {"RAM": {"boundaries": [30]}}},
+        format="json",
+    ).json()
+    assert manual["params_changed"] == {} and manual["min_primitive_s"] is None

@@ -88,6 +88,24 @@ class Params:
     def to_dict(self) -> dict[str, Any]:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
+    def changed(self) -> dict[str, Any]:
+        """The parameters whose value differs from the method's default, by name."""
+        defaults = type(self)()
+        return {
+            f.name: getattr(self, f.name)
+            for f in fields(self)
+            if getattr(self, f.name) != getattr(defaults, f.name)
+        }
+
+    def min_primitive_s(self) -> float:
+        """The shortest primitive (s) the method means to make with these parameters.
+
+        A manual correction that would make a shorter one is refused by the web page. The
+        base rule is one analysis frame (0 when the method runs at the file's rate).
+        """
+        fps = float(getattr(self, "analysis_fps", 0.0) or 0.0)
+        return 1.0 / fps if fps > 0 else 0.0
+
 
 class Method(Protocol):
     name: str

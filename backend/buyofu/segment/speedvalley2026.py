@@ -151,6 +151,12 @@ class SpeedValley2026Params(Params):
                 f"body_frame must be one of {', '.join(FRAMES)}, got {self.body_frame!r}"
             )
 
+    def min_primitive_s(self) -> float:
+        """Two smoothing sigmas (0.1 s by default), and at least one analysis frame: speed
+        humps nearer than 2 × ``smooth_s`` merge into one under the Gaussian, so the method
+        cannot put two boundaries closer than that on purpose."""
+        return max(2 * self.smooth_s, super().min_primitive_s())
+
 
 # ---------------------------------------------------------------------------
 # Step 0: the frame

@@ -99,6 +99,11 @@ class Yukawa2004Params(Params):
         if self.speed_range not in ("step", "raw"):
             raise ParameterError(f"speed_range must be 'step' or 'raw', got {self.speed_range!r}")
 
+    def min_primitive_s(self) -> float:
+        """``thr_d_s``: procedure 3 merges candidates closer than it, so no two boundaries
+        of one part are nearer (10 frames at 30 fps = 1/3 s by default)."""
+        return max(self.thr_d_s, super().min_primitive_s())
+
 
 def speed_candidates(
     step: np.ndarray,
