@@ -88,12 +88,82 @@ MESSAGES = {
     "edit.nothing": _("Nothing to save: start editing from a run."),
     "edit.help": _(
         "Drag a boundary tick to move it; double-click a lane to add one at that time; "
-        "select a tick and press Delete to remove it."
+        "with a tick focused, ← and → move it one frame a press and Delete removes it. "
+        "Unsaved corrections are kept in this browser until you save or discard them."
     ),
-    "edit.selected": _("Selected boundary: {part} frame {frame}"),
+    "edit.selected": _("Selected boundary: {part} at {time} s (frame {frame})"),
     # score
     "score.none": _("Save a manual run to score runs against it."),
     "score.unavailable": _("not scored: {reason}"),
+    # capture page: corrections kept, runs told apart (cap-edit)
+    "edit.tooShort": _(
+        "Refused: {part} would get a primitive {start}–{end} s of {duration} s, shorter "
+        "than the method's minimum of {min} s."
+    ),
+    "edit.leave": _(
+        "You have unsaved boundary corrections. Leave this page? They stay in this browser "
+        "and come back when you return."
+    ),
+    "edit.discardConfirm": _("Discard your unsaved boundary corrections?"),
+    "edit.draftRestored": _(
+        "Restored your unsaved correction from {when} UTC (started from run {run}). "
+        "Save it as a manual run, or discard it."
+    ),
+    "edit.draftRestoredNow": _("Your unsaved correction is back."),
+    "edit.draftKept": _(
+        "Another run is shown: your unsaved correction is kept in this browser."
+    ),
+    "edit.draftRestore": _("Restore it"),
+    "edit.draftDiscard": _("Discard the correction"),
+    "edit.draftDiscarded": _("The unsaved correction was discarded."),
+    "runs.defaults": _("default parameters"),
+    "runs.hand": _("by hand"),
+    "runs.thrDFrames": _("= {frames} frames at the paper's 30 fps"),
+    "runs.rename": _("Name…"),
+    "runs.labelFor": _("Name of run {run}"),
+    "runs.labelSave": _("Save name"),
+    "runs.labelCancel": _("Cancel"),
+    "runs.labelSaved": _("Run name saved."),
+    "units.share": _("share"),
+    "compare.same": _("same"),
+    "compare.tableCaption": _("Runs A and B side by side"),
+    "compare.what": _("What"),
+    "compare.runA": _("Run A"),
+    "compare.runB": _("Run B"),
+    "compare.label": _("Name"),
+    "compare.method": _("Method"),
+    "compare.differs": _("A and B differ"),
+    "compare.sameParams": _("Both runs use the method's default parameters."),
+    "compare.countsHead": _("Primitives per part (count)"),
+    "compare.countsCaption": _("Boundaries of B against A, per part (count)"),
+    "compare.part": _("Part"),
+    "compare.meanShift": _("mean |shift| (s)"),
+    "compare.unavailable.A": _("not available in run A"),
+    "compare.unavailable.B": _("not available in run B"),
+    "compare.unavailable.both": _("not available in either run"),
+    "compare.listFor": _("List for {part} ({n})"),
+    "score.part": _("Part"),
+    "score.legend": _("What the columns mean"),
+    "score.caption": _("{run} against {against} (tolerance ±{tol} s)"),
+    "score.head.p": _(
+        "Precision: the share of this run's boundaries that match a manual one within the "
+        "tolerance (0–1)"
+    ),
+    "score.head.r": _(
+        "Recall: the share of the manual boundaries this run matches within the tolerance (0–1)"
+    ),
+    "score.head.f1": _("F1: the harmonic mean of precision and recall (0–1)"),
+    "score.head.offset": _(
+        "Δ s: the mean signed offset of matched boundaries, this run minus manual, in seconds"
+    ),
+    "score.head.cn": _(
+        "C_n %: the paper's correct-detection rate, the share of manual boundaries with a "
+        "detection within the tolerance, in percent"
+    ),
+    "score.head.en": _(
+        "E_n s: the paper's error, the mean distance from a manual boundary to its nearest "
+        "detection, in seconds (computed in 30 fps frames as the paper does)"
+    ),
     # marker mapping (C3D captures)
     "role.head": _("head"),
     "role.chest": _("chest"),

@@ -141,6 +141,11 @@ export function getRun(id) {
   return json("GET", `/api/runs/${id}/`);
 }
 
+/** Name a run (the capture's owner); "" removes the name. */
+export function renameRun(id, label) {
+  return json("PATCH", `/api/runs/${id}/`, { json: { label } });
+}
+
 export function getCurves(id) {
   return json("GET", `/api/runs/${id}/curves/`);
 }

@@ -1,13 +1,30 @@
 /**
  * The runs panel: parameters (method from a fixed list) → POST a new run and follow its
- * progress; the run list (choose the run shown); a comparison of two runs.
+ * progress; the run list (name, what made it, the parameters that differ from the
+ * defaults; choose the run shown; the owner names a run); a comparison of two runs: a
+ * side-by-side table of their parameters and primitive counts, and per part the
+ * boundaries B adds, removes and shifts against A, counted, in seconds, listed on demand.
  */
 
 import * as api from "./api.js";
-import { diffRuns } from "./model/diff.js";
+import { diffRuns, diffSummary, formatAt, toleranceFrames } from "./model/diff.js";
 import { PARTS } from "./model/boundaries.js";
-import { isFinished, runLabel, runRequest } from "./model/runs.js";
+import { isFinished, paramSummary, runLabel, runRequest, runWhat, runsSideBySide } from "./model/runs.js";
 import { partName, t } from "./i18n.js";
+
+/** The comparison marks: a glyph each, so shape tells them apart as well as colour. */
+export const COMPARE_GLYPHS = { added: "▲", removed: "▽", shifted: "◆" };
+
+function el(tag, props = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(props)) {
+    if (k === "dataset") Object.assign(e.dataset, v);
+    else if (k in e) e[k] = v;
+    else e.setAttribute(k, v);
+  }
+  for (const c of children) e.append(c);
+  return e;
+}
 
 export function createRunsPanel(els, hub, actions) {
   const methodBoxes = els.form.querySelectorAll("[data-method]");
@@ -17,11 +34,24 @@ export function createRunsPanel(els, hub, actions) {
   els.method.addEventListener("change", showMethod);
   showMethod();
 
+  // thr_d is entered in seconds; its frames at the paper's 30 fps are shown beside it
+  const thrD = els.form.querySelector("[name=thr_d_s]");
+  const thrDFrames = els.form.querySelector("#r-thr-d-frames");
+  function showThrDFrames() {
+    const s = parseFloat(thrD.value);
+    thrDFrames.textContent = Number.isFinite(s) ? t("runs.thrDFrames", { frames: (s * 30).toFixed(1) }) : "";
+  }
+  if (thrD && thrDFrames) {
+    thrD.addEventListener("input", showThrDFrames);
+    showThrDFrames();
+  }
+
   els.form.addEventListener("submit", async (ev) => {
     ev.preventDefault();
     const values = Object.fromEntries(new FormData(els.form).entries());
     els.start.disabled = true;
     els.status.textContent = "";
+    els.status.classList.remove("error");
     els.progress.value = 0;
     try {
       const body = runRequest(els.method.value, values);
@@ -43,46 +73,97 @@ export function createRunsPanel(els, hub, actions) {
     }
   });
 
+  function mayRename() {
+    const cap = hub.state.capture;
+    const user = document.body.dataset.user;
+    return Boolean(cap && user && cap.owner === user);
+  }
+
+  /** The run's name cell: label (or what made it) and the parameters that differ. */
+  function nameCell(r) {
+    const td = el("td", { className: "run-name" });
+    const head = el("span", { className: "run-title" }, r.label || runWhat(r));
+    td.append(head);
+    const sub = [r.label ? runWhat(r) : "", paramSummary(r)].filter(Boolean).join(" · ");
+    if (sub) td.append(el("span", { className: "run-params meta" }, sub));
+    td.title = `${runLabel(r)} (${r.id})`;
+    return td;
+  }
+
+  function startRename(tr, r) {
+    const cell = tr.querySelector(".run-name");
+    const input = el("input", { type: "text", maxLength: 120, value: r.label || "", className: "run-label-input" });
+    input.setAttribute("aria-label", t("runs.labelFor", { run: runLabel(r) }));
+    const save = el("button", { type: "button", className: "run-label-save" }, t("runs.labelSave"));
+    const cancel = el("button", { type: "button" }, t("runs.labelCancel"));
+    const form = el("div", { className: "run-label-form" }, input, save, cancel);
+    cell.replaceChildren(form);
+    input.focus();
+    input.select();
+    const done = async (ok) => {
+      if (!ok) {
+        renderList(hub.state.runs || []);
+        return;
+      }
+      save.disabled = true;
+      try {
+        await api.renameRun(r.id, input.value.trim());
+        cache.delete(r.id);
+        await actions.reloadRuns();
+        els.status.textContent = t("runs.labelSaved");
+        els.status.classList.remove("error");
+      } catch (err) {
+        els.status.textContent = err.message;
+        els.status.classList.add("error");
+        save.disabled = false;
+      }
+    };
+    save.addEventListener("click", () => done(true));
+    cancel.addEventListener("click", () => done(false));
+    input.addEventListener("keydown", (ev) => {
+      if (ev.key === "Enter") {
+        ev.preventDefault();
+        done(true);
+      } else if (ev.key === "Escape") {
+        ev.preventDefault();
+        done(false);
+      }
+      ev.stopPropagation(); // typing a name does not play or step the player
+    });
+  }
+
   function renderList(runs) {
     els.rows.replaceChildren();
     if (!runs.length) {
-      const tr = document.createElement("tr");
-      const td = document.createElement("td");
-      td.colSpan = 4;
-      td.textContent = t("runs.none");
-      tr.appendChild(td);
-      els.rows.appendChild(tr);
+      els.rows.append(el("tr", {}, el("td", { colSpan: 4 }, t("runs.none"))));
     }
     const shown = hub.state.run ? hub.state.run.id : null;
+    const rename = mayRename();
     for (const r of runs) {
-      const tr = document.createElement("tr");
-      tr.dataset.run = r.id;
-      tr.dataset.kind = r.kind;
-      tr.dataset.status = r.status;
+      const tr = el("tr", { dataset: { run: r.id, kind: r.kind, status: r.status } });
       if (r.id === shown) tr.classList.add("current");
-      const cells = [r.kind === "manual" ? `${t("runs.manual")} (${r.source || "hand"})` : r.method, t(`status.${r.status}`), (r.created_at || "").replace("T", " ").slice(0, 19)];
-      for (const c of cells) {
-        const td = document.createElement("td");
-        td.textContent = c;
-        tr.appendChild(td);
-      }
-      const td = document.createElement("td");
+      tr.append(nameCell(r), el("td", {}, t(`status.${r.status}`)), el("td", { className: "mono" }, (r.created_at || "").replace("T", " ").slice(0, 16)));
+      const td = el("td", { className: "run-actions" });
       if (r.id === shown) {
-        td.textContent = t("runs.current");
+        td.append(t("runs.current"));
       } else if (r.status === "succeeded") {
-        const b = document.createElement("button");
-        b.type = "button";
-        b.textContent = t("runs.show");
+        const b = el("button", { type: "button" }, t("runs.show"));
         b.setAttribute("aria-label", `${t("runs.show")}: ${runLabel(r)}`);
         b.addEventListener("click", () => actions.showRun(r.id));
-        td.appendChild(b);
+        td.append(b);
       } else if (!isFinished(r)) {
-        td.textContent = `${Math.round((r.progress || 0) * 100)} %`;
+        td.append(`${Math.round((r.progress || 0) * 100)} %`);
       } else if (r.error) {
-        td.textContent = r.error.slice(0, 80);
+        td.append(r.error.slice(0, 80));
       }
-      tr.appendChild(td);
-      els.rows.appendChild(tr);
+      if (rename) {
+        const b = el("button", { type: "button", className: "run-rename" }, t("runs.rename"));
+        b.setAttribute("aria-label", t("runs.labelFor", { run: runLabel(r) }));
+        b.addEventListener("click", () => startRename(tr, r));
+        td.append(" ", b);
+      }
+      tr.append(td);
+      els.rows.append(tr);
     }
     const done = runs.filter((r) => r.status === "succeeded");
     const ids = done.map((r) => r.id);
@@ -98,8 +179,13 @@ export function createRunsPanel(els, hub, actions) {
       [els.cmpB, b],
     ]) {
       sel.replaceChildren(new Option("—", ""));
-      for (const r of done) sel.appendChild(new Option(runLabel(r), r.id));
+      for (const r of done) {
+        const o = new Option(runLabel(r), r.id);
+        o.title = runLabel(r);
+        sel.appendChild(o);
+      }
       sel.value = value;
+      sel.title = value ? runLabel(done.find((r) => r.id === value)) : "";
     }
     compare();
   }
@@ -110,58 +196,115 @@ export function createRunsPanel(els, hub, actions) {
     return cache.get(id);
   }
 
+  function sideBySide(ra, rb) {
+    const table = el("table", { className: "compare-table" });
+    table.append(el("caption", { className: "sr-only" }, t("compare.tableCaption")));
+    table.append(el("thead", {}, el("tr", {}, el("th", { scope: "col" }, t("compare.what")), el("th", { scope: "col" }, t("compare.runA")), el("th", { scope: "col" }, t("compare.runB")))));
+    const body = el("tbody");
+    let countsHeader = false;
+    for (const row of runsSideBySide(ra, rb, PARTS)) {
+      if (row.kind === "count" && !countsHeader) {
+        countsHeader = true;
+        body.append(el("tr", { className: "group" }, el("th", { scope: "rowgroup", colSpan: 3 }, t("compare.countsHead"))));
+      }
+      let name;
+      if (row.kind === "meta") name = t(`compare.${row.key}`);
+      else if (row.kind === "count") name = partName(row.key);
+      else name = row.unit && row.unit !== "×" ? `${row.key} (${row.unit === "share" ? t("units.share") : row.unit})` : row.key;
+      const cell = (v) => el("td", {}, v === null || v === "" ? "—" : String(v));
+      const tr = el("tr", { dataset: { key: row.key, kind: row.kind } });
+      const th = el("th", { scope: "row" }, name);
+      if (row.differs) {
+        tr.classList.add("differs");
+        th.append(el("span", { className: "differs-mark", title: t("compare.differs") }, " ≠"));
+      }
+      tr.append(th, cell(row.a), cell(row.b));
+      body.append(tr);
+    }
+    if (!body.querySelector("[data-kind=param]")) {
+      body.insertBefore(el("tr", {}, el("td", { colSpan: 3, className: "meta" }, t("compare.sameParams"))), body.querySelector(".group"));
+    }
+    table.append(body);
+    return table;
+  }
+
+  function diffTable(summary, withFrames) {
+    const table = el("table", { className: "compare-counts" });
+    table.append(el("caption", {}, t("compare.countsCaption")));
+    const head = el("tr", {}, el("th", { scope: "col" }, t("compare.part")));
+    for (const kind of ["added", "removed", "shifted", "same"]) {
+      const th = el("th", { scope: "col" });
+      if (kind !== "same") th.append(el("span", { className: `cmp-glyph ${kind}`, "aria-hidden": "true" }, COMPARE_GLYPHS[kind]), " ");
+      th.append(t(`compare.${kind}`));
+      head.append(th);
+    }
+    head.append(el("th", { scope: "col" }, t("compare.meanShift")));
+    table.append(el("thead", {}, head));
+    const body = el("tbody");
+    for (const part of PARTS) {
+      const d = summary[part];
+      if (!d) continue;
+      const tr = el("tr", { dataset: { part } });
+      tr.append(el("th", { scope: "row" }, part));
+      if (d.unavailable) {
+        tr.append(el("td", { colSpan: 5, className: "meta" }, t(`compare.unavailable.${d.unavailable}`)));
+        body.append(tr);
+        continue;
+      }
+      for (const kind of ["added", "removed", "shifted", "same"]) tr.append(el("td", { dataset: { kind } }, String(d.counts[kind])));
+      tr.append(el("td", {}, d.meanShiftS === null ? "—" : `${d.meanShiftS.toFixed(3)} s`));
+      body.append(tr);
+      const items = [
+        ...d.added.map((x) => ["added", `+ ${formatAt(x.t, x.frame, withFrames)}`]),
+        ...d.removed.map((x) => ["removed", `− ${formatAt(x.t, x.frame, withFrames)}`]),
+        ...d.shifted.map((x) => ["shifted", `${formatAt(x.fromS, x.from, withFrames)} → ${formatAt(x.toS, x.to, withFrames)} (${x.deltaS >= 0 ? "+" : ""}${x.deltaS.toFixed(2)} s)`]),
+      ];
+      if (items.length) {
+        const details = el("details", { className: "compare-list", dataset: { part } });
+        details.append(el("summary", {}, t("compare.listFor", { part: partName(part), n: items.length })));
+        const ul = el("ul");
+        for (const [kind, text] of items) ul.append(el("li", { dataset: { kind } }, el("span", { className: `cmp-glyph ${kind}`, "aria-hidden": "true" }, COMPARE_GLYPHS[kind]), ` ${t(`compare.${kind}`)}: ${text}`));
+        details.append(ul);
+        body.append(el("tr", { className: "list-row" }, el("td", { colSpan: 6 }, details)));
+      }
+    }
+    table.append(body);
+    return table;
+  }
+
+  let cmpSeq = 0;
   async function compare() {
+    const mine = ++cmpSeq;
     const a = els.cmpA.value;
     const b = els.cmpB.value;
+    const open = new Set([...els.compareOut.querySelectorAll(".compare-list[open]")].map((d) => d.dataset.part));
     els.compareOut.replaceChildren();
+    els.compareTable.replaceChildren();
     if (!a || !b || a === b) {
       els.compareOut.textContent = t("compare.pick");
+      hub.set("compare", null);
       return;
     }
     try {
       const [ra, rb] = await Promise.all([full(a), full(b)]);
+      if (mine !== cmpSeq) return; // a newer choice is being compared
       const cap = hub.state.capture;
-      const tol = Math.max(1, Math.round((10 / 30) * cap.fps)); // the scoring default, 1/3 s
-      const diff = diffRuns(ra, rb, tol);
+      const diff = diffRuns(ra, rb, toleranceFrames(cap.fps));
       hub.set("compare", { a: ra, b: rb, diff });
-      const ul = document.createElement("ul");
-      ul.className = "compare";
-      for (const part of PARTS) {
-        const d = diff[part];
-        if (!d) continue;
-        const li = document.createElement("li");
-        li.dataset.part = part;
-        if (d.unavailable) {
-          li.textContent = `${partName(part)}: ${t("lane.unavailable", { reason: d.unavailable })}`;
-        } else {
-          li.textContent = t("compare.summary", {
-            part: partName(part),
-            added: d.added.length,
-            removed: d.removed.length,
-            shifted: d.shifted.length,
-            same: d.same.length,
-          });
-          const details = [];
-          if (d.added.length) details.push(`${t("compare.added")}: ${d.added.join(", ")}`);
-          if (d.removed.length) details.push(`${t("compare.removed")}: ${d.removed.join(", ")}`);
-          if (d.shifted.length) details.push(`${t("compare.shifted")}: ${d.shifted.map((s) => `${s.from}→${s.to}`).join(", ")}`);
-          if (details.length) {
-            const small = document.createElement("div");
-            small.className = "meta mono";
-            small.textContent = details.join(" · ");
-            li.appendChild(small);
-          }
-        }
-        ul.appendChild(li);
-      }
-      els.compareOut.appendChild(ul);
+      els.compareTable.append(sideBySide(ra, rb));
+      els.compareOut.append(diffTable(diffSummary(diff, cap.fps), els.compareFrames.checked));
+      for (const d of els.compareOut.querySelectorAll(".compare-list")) d.open = open.has(d.dataset.part);
     } catch (err) {
-      els.compareOut.textContent = err.message;
+      if (mine === cmpSeq) els.compareOut.textContent = err.message;
     }
   }
   els.cmpA.addEventListener("change", compare);
   els.cmpB.addEventListener("change", compare);
+  els.compareFrames.addEventListener("change", compare);
 
-  hub.on("runs", renderList);
+  hub.on("runs", (runs) => {
+    for (const r of runs) if (cache.has(r.id) && cache.get(r.id).label !== r.label) cache.set(r.id, { ...cache.get(r.id), label: r.label });
+    renderList(runs);
+  });
   hub.on("run", () => renderList(hub.state.runs || []));
 }

@@ -9,6 +9,35 @@ function fmt(v, digits = 2) {
   return v === null || v === undefined || Number.isNaN(v) ? "–" : Number(v).toFixed(digits);
 }
 
+/** The table's headings (short, as the paper writes them) and their legend's keys. */
+export const HEADINGS = [
+  ["p", "P"],
+  ["r", "R"],
+  ["f1", "F1"],
+  ["offset", "Δ s"],
+  ["cn", "C_n %"],
+  ["en", "E_n s"],
+];
+
+/** Every heading explained, under the table (the headings carry the same as a tooltip). */
+function legend() {
+  const details = document.createElement("details");
+  details.className = "score-legend";
+  const summary = document.createElement("summary");
+  summary.textContent = t("score.legend");
+  details.appendChild(summary);
+  const dl = document.createElement("dl");
+  for (const [key, h] of HEADINGS) {
+    const dt = document.createElement("dt");
+    dt.textContent = h;
+    const dd = document.createElement("dd");
+    dd.textContent = t(`score.head.${key}`);
+    dl.append(dt, dd);
+  }
+  details.appendChild(dl);
+  return details;
+}
+
 export function createScorePanel(els, hub) {
   let seq = 0;
 
@@ -45,13 +74,24 @@ export function createScorePanel(els, hub) {
     const table = document.createElement("table");
     table.className = "score-table";
     const cap = document.createElement("caption");
-    cap.textContent = `${runLabel(hub.state.run)} vs ${String(score.against).slice(0, 8)} (±${fmt(score.tolerance_s, 3)} s)`;
+    const against = (hub.state.runs || []).find((r) => r.id === score.against);
+    cap.textContent = t("score.caption", { run: runLabel(hub.state.run), against: against ? runLabel(against) : String(score.against).slice(0, 8), tol: fmt(score.tolerance_s, 3) });
     table.appendChild(cap);
     const head = document.createElement("tr");
-    for (const h of ["", "P", "R", "F1", "Δ s", "C_n %", "E_n s"]) {
+    {
       const th = document.createElement("th");
       th.scope = "col";
-      th.textContent = h;
+      th.textContent = t("score.part");
+      head.appendChild(th);
+    }
+    for (const [key, h] of HEADINGS) {
+      const th = document.createElement("th");
+      th.scope = "col";
+      th.dataset.key = key;
+      const abbr = document.createElement("abbr");
+      abbr.textContent = h;
+      abbr.title = t(`score.head.${key}`);
+      th.appendChild(abbr);
       head.appendChild(th);
     }
     const thead = document.createElement("thead");
@@ -80,6 +120,7 @@ export function createScorePanel(els, hub) {
     }
     table.appendChild(body);
     els.out.appendChild(table);
+    els.out.appendChild(legend());
   }
 
   els.against.addEventListener("change", update);

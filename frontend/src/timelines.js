@@ -9,6 +9,8 @@ import { CASE_COLORS, PARTS, laneOf, primitivesFrom } from "./model/boundaries.j
 import { nearestFrame } from "./model/time.js";
 import { partName, t } from "./i18n.js";
 
+const CMP_GLYPHS = { added: "▲", removed: "▽", shifted: "◆" };
+
 function pct(x, view) {
   return (((x - view[0]) / (view[1] - view[0] || 1)) * 100).toFixed(4) + "%";
 }
@@ -99,6 +101,8 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
     trackWidth = 0;
     const cap = hub.state.capture;
     if (!cap) return;
+    // a focused tick is rebuilt by an edit: its successor (the selected one) takes the focus
+    const hadFocus = document.activeElement && document.activeElement.classList.contains("tick") && root.contains(document.activeElement);
     const v = view();
     const edit = hub.state.edit;
     for (const part of PARTS) {
@@ -175,6 +179,11 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
     }
     drawCompare();
     moveCursor(hub.state.frame);
+    const sel = edit && edit.selected;
+    if (hadFocus && sel && lanes[sel.part]) {
+      const next = lanes[sel.part].track.querySelector(`.tick[data-frame="${sel.frame}"]`);
+      if (next) next.focus({ preventScroll: true });
+    }
   }
 
   function attachDrag(el, track, part, frame) {
@@ -224,14 +233,16 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
       for (const old of L.track.querySelectorAll(".cmp")) old.remove();
       const d = cap && c && c.diff && c.diff[part];
       if (!d) continue;
+      const s = (f) => `${(f / cap.fps).toFixed(2)} s`;
       const marks = [
-        ...(d.added || []).map((f) => ["added", f, `+${f}`]),
-        ...(d.removed || []).map((f) => ["removed", f, `−${f}`]),
-        ...(d.shifted || []).map((s) => ["shifted", s.to, `${s.from}→${s.to}`]),
+        ...(d.added || []).map((f) => ["added", f, `+ ${s(f)}`]),
+        ...(d.removed || []).map((f) => ["removed", f, `− ${s(f)}`]),
+        ...(d.shifted || []).map((x) => ["shifted", x.to, `${s(x.from)} → ${s(x.to)}`]),
       ];
       for (const [kind, frame, label] of marks) {
         const el = document.createElement("div");
         el.className = `cmp ${kind}`;
+        el.textContent = CMP_GLYPHS[kind]; // shape as well as colour (runs.css)
         el.dataset.frame = String(frame);
         el.style.left = pct(frame / cap.fps, v);
         el.title = `${t(`compare.${kind}`)}: ${label}`;

@@ -24,3 +24,20 @@ test("runs are compared per part, with unavailable parts named", () => {
   assert.deepEqual(d.RAM.added, [9]);
   assert.deepEqual(d.LAM, { unavailable: "A" });
 });
+
+test("the comparison is in seconds at the capture's rate, with frames kept on demand", async () => {
+  const { diffSummary, formatAt, toleranceFrames } = await import("../src/model/diff.js");
+  assert.equal(toleranceFrames(120), 40);
+  assert.equal(toleranceFrames(30), 10);
+  assert.equal(toleranceFrames(1), 1);
+  const d = diffBoundaries([120, 600], [132, 900], toleranceFrames(120));
+  const s = diffSummary({ RAM: d, LAM: { unavailable: "A" } }, 120);
+  assert.deepEqual(s.RAM.counts, { added: 1, removed: 1, shifted: 1, same: 0 });
+  assert.deepEqual(s.RAM.added, [{ t: 7.5, frame: 900 }]);
+  assert.deepEqual(s.RAM.removed, [{ t: 5, frame: 600 }]);
+  assert.equal(s.RAM.shifted[0].deltaS, 0.1);
+  assert.equal(s.RAM.meanShiftS, 0.1);
+  assert.deepEqual(s.LAM, { unavailable: "A" });
+  assert.equal(formatAt(7.5, 900), "7.50 s");
+  assert.equal(formatAt(7.5, 900, true), "7.50 s (f 900)");
+});

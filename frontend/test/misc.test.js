@@ -43,13 +43,13 @@ test("filters round-trip through query parameters", () => {
   assert.equal(formatDuration(20), "20.0 s");
 });
 
-test("the run form's thr_d frames are sent as seconds", () => {
-  assert.deepEqual(runRequest("yukawa2004", { thr_d: "15", thr_v: "0.02", thr_r: "" }), {
+test("the run form's times are entered and sent in seconds", () => {
+  assert.deepEqual(runRequest("yukawa2004", { thr_d_s: "0.5", thr_v: "0.02", thr_r: "" }), {
     method: "yukawa2004",
     params: { thr_d_s: 0.5, thr_v: 0.02 },
   });
-  assert.deepEqual(runRequest("yukawa2004", { thr_d: "10", localise: "printed" }).params, {
-    thr_d_s: 10 / 30,
+  assert.deepEqual(runRequest("yukawa2004", { thr_d_s: "0.333", localise: "printed" }).params, {
+    thr_d_s: 0.333,
     localise: "printed",
   });
   assert.deepEqual(runRequest("yukawa2004", { localise: "anywhere" }).params, {});

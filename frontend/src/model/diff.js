@@ -53,3 +53,40 @@ export function diffRuns(runA, runB, toleranceFrames) {
   }
   return out;
 }
+
+/** The comparison's matching tolerance in the capture's frames: `seconds` (1/3 s, the
+ * scoring default) at `fps`, at least one frame. */
+export function toleranceFrames(fps, seconds = 1 / 3) {
+  return Math.max(1, Math.round(seconds * fps));
+}
+
+/**
+ * A diffRuns result in seconds, per part: counts of each kind, the lists with times in
+ * seconds (frames kept beside them for "frames on demand"), the mean |shift| in seconds.
+ * {PART: {unavailable}} parts are passed through.
+ */
+export function diffSummary(diff, fps) {
+  const out = {};
+  const s = (f) => f / fps;
+  for (const [part, d] of Object.entries(diff)) {
+    if (d.unavailable) {
+      out[part] = { unavailable: d.unavailable };
+      continue;
+    }
+    const shifted = d.shifted.map((x) => ({ fromS: s(x.from), toS: s(x.to), deltaS: s(x.delta), from: x.from, to: x.to }));
+    out[part] = {
+      counts: { added: d.added.length, removed: d.removed.length, shifted: d.shifted.length, same: d.same.length },
+      added: d.added.map((f) => ({ t: s(f), frame: f })),
+      removed: d.removed.map((f) => ({ t: s(f), frame: f })),
+      shifted,
+      meanShiftS: shifted.length ? shifted.reduce((acc, x) => acc + Math.abs(x.deltaS), 0) / shifted.length : null,
+    };
+  }
+  return out;
+}
+
+/** "12.37 s", or "12.37 s (f 371)" with frames on demand. */
+export function formatAt(t, frame, withFrames = false) {
+  const text = `${t.toFixed(2)} s`;
+  return withFrames ? `${text} (f ${frame})` : text;
+}

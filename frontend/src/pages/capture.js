@@ -3,7 +3,7 @@
 import * as api from "../api.js";
 import { createHub } from "../hub.js";
 import { decodeMotion } from "../model/motion.js";
-import { defaultRun, isFinished } from "../model/runs.js";
+import { defaultRun, isFinished, runLabel } from "../model/runs.js";
 import { formatDuration } from "../model/query.js";
 import { t } from "../i18n.js";
 import { createPlayer } from "../player.js";
@@ -51,7 +51,7 @@ const player = createPlayer(
 async function showRun(id) {
   const run = await api.getRun(id);
   hub.set("run", run);
-  $("lanes-run").textContent = `— ${run.kind === "manual" ? t("runs.manual") : run.method} ${String(run.id).slice(0, 8)}`;
+  $("lanes-run").textContent = `— ${runLabel(run)}`;
   if (run.kind === "auto" && run.status === "succeeded") {
     try {
       hub.set("curves", (await api.getCurves(id)).parts);
@@ -82,6 +82,7 @@ const editorActions = createEditor(
     save: $("edit-save"),
     status: $("edit-status"),
     help: $("edit-help"),
+    draft: $("edit-draft"),
   },
   hub,
   { reloadRuns, scoreAgainst: (id) => score && score.scoreAgainst(id) },
@@ -108,6 +109,8 @@ createRunsPanel(
     cmpA: $("cmp-a"),
     cmpB: $("cmp-b"),
     compareOut: $("compare-out"),
+    compareTable: $("compare-table"),
+    compareFrames: $("cmp-frames"),
   },
   hub,
   { reloadRuns, showRun },
