@@ -142,7 +142,7 @@ export function createRunsPanel(els, hub, actions) {
     for (const r of runs) {
       const tr = el("tr", { dataset: { run: r.id, kind: r.kind, status: r.status } });
       if (r.id === shown) tr.classList.add("current");
-      tr.append(nameCell(r), el("td", {}, t(`status.${r.status}`)), el("td", { className: "mono" }, (r.created_at || "").replace("T", " ").slice(0, 16)));
+      tr.append(nameCell(r), el("td", { className: "run-status" }, t(`status.${r.status}`)), el("td", { className: "mono run-when", title: r.created_at || "" }, (r.created_at || "").replace("T", " ").slice(5, 16)));
       const td = el("td", { className: "run-actions" });
       if (r.id === shown) {
         td.append(t("runs.current"));

@@ -19,6 +19,8 @@ test("two runs that differ only in thr_d read differently", () => {
 test("a curator's name leads the label; a manual run says so in the catalogue's words", () => {
   assert.match(runLabel({ ...base, label: "fast passages", params_changed: {} }), /^fast passages · yukawa2004 \[default parameters\]/);
   assert.match(runLabel({ ...base, kind: "manual", method: "manual", source: "" }), /^manual \(by hand\) · /);
+  assert.match(runLabel({ ...base, kind: "manual", method: "manual", source: "hand" }), /^manual \(by hand\) · /);
+  assert.match(runLabel({ ...base, kind: "manual", method: "manual", source: "truth file x.json" }), /^manual \(truth file x.json\) · /);
 });
 
 test("parameters are shown with their units", () => {

@@ -3,6 +3,8 @@ correct boundaries and score against the correction; private captures need a log
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from buyofu.synthetic import bvh_text, generate
@@ -162,7 +164,13 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
     page.evaluate("window.dispatchEvent(new PointerEvent('pointerup'))")
     page.click("#edit-delete")
     assert ticks.count() == len(original) - 1
-    gap = (original[3] + original[4]) // 2
+    # "Add at cursor" in the middle of a primitive long enough for two of the method's
+    # shortest (a shorter half is refused: tests/web/test_e2e_edit.py)
+    least = math.ceil(run["min_primitive_s"] * fps - 1e-6)
+    i = next(
+        i for i in range(2, len(original) - 1) if original[i + 1] - original[i] >= 2 * least + 2
+    )
+    gap = (original[i] + original[i + 1]) // 2
     page.evaluate(
         "(f) => { const s = document.getElementById('scrub'); s.value = String(f);"
         " s.dispatchEvent(new Event('input')); }",
@@ -174,7 +182,12 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
     assert ticks.count() == len(original) - 1
     page.click("#edit-redo")
     assert ticks.count() == len(original)
-    tick = page.locator(f'.lane[data-part="RAM"] button.tick[data-frame="{original[6]}"]')
+    # drag the tick before the longest primitive left (25 px keep well clear of its end)
+    k = max(
+        (k for k in range(1, len(original) - 1) if k not in (i, i + 1)),
+        key=lambda k: original[k + 1] - original[k],
+    )
+    tick = page.locator(f'.lane[data-part="RAM"] button.tick[data-frame="{original[k]}"]')
     tick.scroll_into_view_if_needed()  # mouse events only land inside the viewport
     box = tick.bounding_box()
     page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
@@ -182,7 +195,7 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
     page.mouse.move(box["x"] + box["width"] / 2 + 25, box["y"] + 5, steps=4)
     page.mouse.up()
     edited = page.evaluate("window.buyofu.hub.state.edit.boundaries.RAM")
-    assert original[0] not in edited and gap in edited and original[6] not in edited
+    assert original[0] not in edited and gap in edited and original[k] not in edited
     assert len(edited) == len(original)
     page.click("#edit-save")
     page.wait_for_selector('#score-out tr[data-part="RAM"]', timeout=20_000)

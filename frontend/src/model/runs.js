@@ -90,7 +90,9 @@ export function paramSummary(run) {
 
 /** What made the run: its method, or "manual (source)". */
 export function runWhat(run) {
-  return run.kind === "manual" ? `${t("runs.manual")} (${run.source || t("runs.hand")})` : run.method;
+  if (run.kind !== "manual") return run.method;
+  const source = !run.source || run.source === "hand" ? t("runs.hand") : run.source; // "hand": the API's default
+  return `${t("runs.manual")} (${source})`;
 }
 
 /**
