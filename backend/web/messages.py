@@ -110,9 +110,7 @@ MESSAGES = {
         "Save it as a manual run, or discard it."
     ),
     "edit.draftRestoredNow": _("Your unsaved correction is back."),
-    "edit.draftKept": _(
-        "Another run is shown: your unsaved correction is kept in this browser."
-    ),
+    "edit.draftKept": _("Another run is shown: your unsaved correction is kept in this browser."),
     "edit.draftRestore": _("Restore it"),
     "edit.draftDiscard": _("Discard the correction"),
     "edit.draftDiscarded": _("The unsaved correction was discarded."),
