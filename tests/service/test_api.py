@@ -610,3 +610,15 @@ def test_a_run_shows_the_parameters_it_changed_and_its_shortest_primitive(owner)
         format="json",
     ).json()
     assert manual["params_changed"] == {} and manual["min_primitive_s"] is None
+
+
+def test_the_schema_documents_naming_a_run():
+    r = client_for().get("/api/schema/?format=json")
+    op = r.json()["paths"]["/api/runs/{id}/"]["patch"]
+    assert {"200", "400", "401", "403", "404"} <= set(op["responses"])
+    ref = op["requestBody"]["content"]["application/json"]["schema"]["$ref"]
+    body = r.json()["components"]["schemas"][ref.rsplit("/", 1)[1]]
+    assert set(body["properties"]) == {"label"} and body["properties"]["label"]["maxLength"] == 120
+    run = r.json()["components"]["schemas"]["Run"]["properties"]
+    assert {"label", "params_changed", "min_primitive_s"} <= set(run)
+    assert "put" not in r.json()["paths"]["/api/runs/{id}/"]
