@@ -176,6 +176,7 @@ export function createEditor(els, hub, actions) {
   function refused(before, after, part, edit) {
     const short = shortPrimitive(before, after, part, edit, n(), minimumFrames(minS, fps()));
     if (!short) return false;
+    if (edit.kind === "move") publish(before, { part, frame: edit.from }); // a dragged tick goes back
     els.status.textContent = t("edit.tooShort", {
       part,
       start: (short.start / fps()).toFixed(2),

@@ -197,7 +197,9 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
         if (Math.abs(e.clientX - startX) > 2) moved = true;
         if (moved) {
           const r = track.getBoundingClientRect();
-          el.style.left = `${(((e.clientX - r.left) / (r.width || 1)) * 100).toFixed(3)}%`;
+          // the pointerdown's selection rebuilt the lane: move the tick drawn now
+          const live = el.isConnected ? el : track.querySelector(`.tick[data-frame="${frame}"]`) || el;
+          live.style.left = `${(((e.clientX - r.left) / (r.width || 1)) * 100).toFixed(3)}%`;
         }
       };
       const onUp = (e) => {

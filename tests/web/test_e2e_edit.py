@@ -75,6 +75,25 @@ def test_corrections_move_by_keys_refuse_short_primitives_ask_and_survive(
     assert focused == str(f + 5)
     assert page.evaluate("window.buyofu.hub.state.frame") == 0  # the player did not step
 
+    # a drag that would leave a primitive shorter than the minimum is refused, and the
+    # tick is drawn back where it was
+    g = moved[k + 1]
+    tick = page.locator(f'.lane[data-part="RAM"] button.tick[data-frame="{g}"]')
+    box = tick.bounding_box()
+    track = page.locator('.lane[data-part="RAM"] .lane-track').bounding_box()
+    px = track["width"] / page.evaluate("window.buyofu.hub.state.capture.n_frames")
+    target = moved[k + 2] - least // 2  # half the minimum before the next boundary
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(track["x"] + target * px, box["y"] + 5, steps=4)
+    during = page.locator(f'.lane[data-part="RAM"] button.tick[data-frame="{g}"]').bounding_box()
+    assert during["x"] > box["x"] + 5 * px  # the tick follows the pointer while dragged
+    page.mouse.up()
+    assert page.evaluate(EDIT) == moved
+    assert "Refused" in page.inner_text("#edit-status")
+    back = page.locator(f'.lane[data-part="RAM"] button.tick[data-frame="{g}"]').bounding_box()
+    assert abs(back["x"] - box["x"]) <= 1
+
     # "Add at cursor" at frame 0 (clamped to 1) would make a one-frame primitive: refused
     page.select_option("#edit-part", "RAM")
     set_frame(page, 0)
