@@ -42,7 +42,7 @@ export function createEditor(els, hub, actions) {
   }
 
   function key() {
-    return draftKey(hub.state.capture.id);
+    return draftKey(hub.state.capture.id, document.body.dataset.user);
   }
 
   function dirty() {

@@ -132,7 +132,9 @@ def test_corrections_move_by_keys_refuse_short_primitives_ask_and_survive(
     answer["accept"] = True
     page.click("header nav a[href='/']")
     page.wait_for_url(f"{server}/")
-    kept = page.evaluate("(k) => localStorage.getItem(k)", f"buyofu.draft.{href.split('/')[2]}")
+    kept = page.evaluate(
+        "(k) => localStorage.getItem(k)", f"buyofu.draft.editor.{href.split('/')[2]}"
+    )
     assert kept and str(mid) in kept
 
     # On return it is restored, with a notice, in correction mode

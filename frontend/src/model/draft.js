@@ -7,8 +7,10 @@ import { isValidBoundaries } from "./boundaries.js";
 
 export const DRAFT_VERSION = 1;
 
-export function draftKey(captureId) {
-  return `buyofu.draft.${captureId}`;
+/** One draft per signed-in user and capture ("-": anonymous), so that people sharing a
+ * lab machine's browser do not get each other's corrections back. */
+export function draftKey(captureId, user = "") {
+  return `buyofu.draft.${user || "-"}.${captureId}`;
 }
 
 /** The stored text of a correction of `captureId`, started from run `baseRun`. */
