@@ -57,7 +57,9 @@ def test_it_rebases_the_legs_so_each_clip_starts_where_the_previous_ended(take):
     assert np.allclose(root[90, [0, 2]], root[89, [0, 2]], atol=1e-6)
     # and from then on it moves as its own clip does
     src = take.positions[300:420, 0].astype(float)
-    assert np.allclose(root[90:, [0, 2]] - root[90, [0, 2]], src[:, [0, 2]] - src[0, [0, 2]], atol=1e-4)
+    assert np.allclose(
+        root[90:, [0, 2]] - root[90, [0, 2]], src[:, [0, 2]] - src[0, [0, 2]], atol=1e-4
+    )
 
 
 def joins_within_tolerance(take, blend_s: float) -> tuple[bool, float, float]:
@@ -68,15 +70,20 @@ def joins_within_tolerance(take, blend_s: float) -> tuple[bool, float, float]:
     local = local_rotations(g.motion).astype(float)
     steps = angle_steps(local)
     pos_steps = np.linalg.norm(np.diff(g.motion.positions[:, 0].astype(float), axis=0), axis=1)
-    inside_rot = max(angle_steps(local_rotations(c.motion.frames(c.start_frame, c.end_frame))).max() for c in clips)
+    inside_rot = max(
+        angle_steps(local_rotations(c.motion.frames(c.start_frame, c.end_frame))).max()
+        for c in clips
+    )
     inside_pos = max(
-        np.linalg.norm(np.diff(c.motion.positions[c.start_frame : c.end_frame, 0], axis=0), axis=1).max()
+        np.linalg.norm(
+            np.diff(c.motion.positions[c.start_frame : c.end_frame, 0], axis=0), axis=1
+        ).max()
         for c in clips
     )
     n_b = max(1, round(blend_s * FPS))
     ok = True
     worst_rot = worst_pos = 0.0
-    for part, frame in g.joins:
+    for _part, frame in g.joins:
         # the jump a plain cut would make: last frame of the previous clip vs first of this one
         delta = float(steps[frame - 1].max())
         worst_rot = max(worst_rot, delta)
@@ -84,7 +91,9 @@ def joins_within_tolerance(take, blend_s: float) -> tuple[bool, float, float]:
         window = steps[frame - 1 : frame + n_b].max()
         ok &= bool(window <= inside_rot + 1.5 * np.pi / n_b + 1e-6)
         pwin = pos_steps[frame - 1 : frame + n_b].max()
-        ok &= bool(pwin <= inside_pos + 1.5 * 0.5 / n_b + 1e-6)  # 0.5 m: far above any height change
+        ok &= bool(
+            pwin <= inside_pos + 1.5 * 0.5 / n_b + 1e-6
+        )  # 0.5 m: far above any height change
     return ok and worst_rot <= inside_rot + 1.5 * np.pi / n_b, worst_rot, worst_pos
 
 
@@ -98,7 +107,10 @@ def test_it_is_continuous_at_symbol_joins(take):
 def test_a_plain_cut_would_jump_at_the_joins(take):
     # with a blend of one frame the difference is applied at once: the join jumps
     g = generate(
-        [Placement("RAM", 0, 90, Clip(take, 480, 570, "c")), Placement("RAM", 90, 90, Clip(take, 0, 90, "a"))],
+        [
+            Placement("RAM", 0, 90, Clip(take, 480, 570, "c")),
+            Placement("RAM", 90, 90, Clip(take, 0, 90, "a")),
+        ],
         FPS,
         blend_s=0.0,
     )
@@ -146,4 +158,6 @@ def test_it_refuses_a_clip_without_joint_rotations(take):
 def test_it_refuses_overlapping_clips_on_a_lane(take):
     c = Clip(take, 0, 60, "a")
     with pytest.raises(NotationError, match="before a ends"):
-        generate([Placement("RAM", 0, 60, c), Placement("RAM", 30, 60, Clip(take, 0, 60, "b"))], FPS)
+        generate(
+            [Placement("RAM", 0, 60, c), Placement("RAM", 30, 60, Clip(take, 0, 60, "b"))], FPS
+        )
