@@ -1,3 +1,9 @@
-from django.urls import path  # noqa: F401
+from django.urls import include, path
+from rest_framework.routers import DefaultRouter
 
-urlpatterns: list = []
+from notations import views
+
+router = DefaultRouter()
+router.register("notations", views.NotationViewSet, basename="notation")
+
+urlpatterns = [path("", include(router.urls))]
