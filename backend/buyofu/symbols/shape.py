@@ -1,0 +1,365 @@
+"""One primitive's shape: the features of its part, normalised for duration, size and heading.
+
+:func:`describe` turns spans of a capture into :class:`PrimitiveShape` objects. For each
+representative point of the part (``buyofu.body.PART_ROLES``: the hand for an arm, both
+feet for the legs):
+
+1. **Relative to the waist** (the paper's section 2.1, ``buyofu.features``): the point
+   minus the waist origin, gaps bridged by :func:`buyofu.features.fill_missing`. For the
+   legs the waist's *horizontal* position at the primitive's start is subtracted instead,
+   so a step keeps its travel.
+2. **Heading**: turned by the inverse of the waist's heading (its twist about the
+   vertical, :func:`buyofu.features.heading_quaternions`), averaged over the primitive.
+   The same figure facing another wall gives the same numbers. A capture whose waist has
+   no orientation keeps the world heading (``PrimitiveShape.notes`` says so).
+3. **Size**: divided by the performer's size (:func:`body_scale`: the length of an arm,
+   shoulder to elbow to hand, medians over the take; else the torso, waist to head, or a
+   leg; else the part's own reach), so a tall and a small performer's reach compare.
+4. **Duration**: resampled to :data:`N_SAMPLES` samples equally spaced along the path's
+   arc length (:data:`PARAMETRISATION` ``"arc"``) or along time (``"time"``). Arc length
+   makes the shape independent of the speed profile within the primitive, so a slower or
+   jerkier performance of the same path compares equal; ``docs/symbols.md`` compares the
+   two.
+5. **Rotation** (where the point has an orientation): the angle (radians) of the
+   point's rotation relative to the waist since the primitive's first frame, at the same
+   samples; a relative angle, so it does not depend on how a format defines rest frames.
+
+The resulting ``series`` ``(N_SAMPLES, 4 * n_roles)`` holds ``x, y, z`` (body sizes) and
+the weighted rotation per role; ``vector`` is its flattening (float32, fixed length per
+part) for an approximate nearest-neighbour index, and the exact distance
+(:mod:`buyofu.symbols.similar`) is the Euclidean distance between vectors with rotation
+channels a primitive lacks left out.
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from buyofu.body import PART_ROLES, WAIST_ROLE, PartMap, auto_part_map
+from buyofu.errors import ParameterError
+from buyofu.features import (
+    PartUnavailable,
+    fill_missing,
+    fill_quaternions,
+    heading_quaternions,
+    quat_apply_inverse,
+    quat_inv,
+    quat_mul,
+)
+from buyofu.motion import Motion
+
+N_SAMPLES = 16
+PARAMETRISATION = "arc"
+ROTATION_WEIGHT = 0.25  # body sizes per radian: a half turn of the hand ~ 0.8 arm lengths
+CHANNELS_PER_ROLE = 4  # x, y, z, rotation
+MAGIC = b"BFS1"
+
+
+@dataclass
+class PrimitiveShape:
+    """The normalised features of one primitive (``series``) and their fixed-length vector.
+
+    ``series``: ``(n_samples, 4 * n_roles)`` float32; ``has_rotation``: per role, whether
+    its rotation channel is real (False: zeros, left out of distances); ``duration_s``,
+    ``scale`` (metres per body size) and ``notes`` say what was done.
+    """
+
+    part: str
+    start: int
+    end: int
+    fps: float
+    series: np.ndarray
+    has_rotation: tuple[bool, ...]
+    duration_s: float
+    scale: float
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def vector(self) -> np.ndarray:
+        """``series`` flattened: float32 ``(n_samples * 4 * n_roles,)``."""
+        return np.ascontiguousarray(self.series, dtype=np.float32).reshape(-1)
+
+    @property
+    def n_roles(self) -> int:
+        return len(self.has_rotation)
+
+    def channel_mask(self) -> np.ndarray:
+        """Which of the ``4 * n_roles`` channels hold data."""
+        mask = np.ones(CHANNELS_PER_ROLE * self.n_roles, dtype=bool)
+        for r, has in enumerate(self.has_rotation):
+            mask[CHANNELS_PER_ROLE * r + 3] = has
+        return mask
+
+    def to_bytes(self) -> bytes:
+        """A compact, self-describing encoding: ``BFS1``, a JSON header's length (uint32
+        little endian), the header, then ``series`` as little-endian float32."""
+        header = {
+            "part": self.part,
+            "start": int(self.start),
+            "end": int(self.end),
+            "fps": float(self.fps),
+            "shape": list(self.series.shape),
+            "has_rotation": [bool(h) for h in self.has_rotation],
+            "duration_s": float(self.duration_s),
+            "scale": float(self.scale),
+            "notes": list(self.notes),
+        }
+        head = json.dumps(header, separators=(",", ":")).encode("utf-8")
+        body = np.ascontiguousarray(self.series, dtype="<f4").tobytes()
+        return MAGIC + struct.pack("<I", len(head)) + head + body
+
+    @classmethod
+    def from_bytes(cls, data: bytes) -> PrimitiveShape:
+        """The inverse of :meth:`to_bytes`; ``ValueError`` for anything else."""
+        data = bytes(data)
+        if len(data) < 8 or data[:4] != MAGIC:
+            raise ValueError("not a primitive shape (BFS1) record")
+        (n,) = struct.unpack("<I", data[4:8])
+        try:
+            h = json.loads(data[8 : 8 + n].decode("utf-8"))
+            shape = tuple(int(x) for x in h["shape"])
+            series = np.frombuffer(data[8 + n :], dtype="<f4").reshape(shape).astype(np.float32)
+        except (ValueError, KeyError, TypeError, UnicodeDecodeError) as exc:
+            raise ValueError(f"corrupt primitive shape record: {exc}") from None
+        return cls(
+            part=h["part"],
+            start=h["start"],
+            end=h["end"],
+            fps=h["fps"],
+            series=series,
+            has_rotation=tuple(bool(x) for x in h["has_rotation"]),
+            duration_s=h["duration_s"],
+            scale=h["scale"],
+            notes=list(h.get("notes", [])),
+        )
+
+
+def _median_distance(motion: Motion, a: str, b: str) -> float:
+    pa = motion.positions[:, motion.index(a), :].astype(np.float64)
+    pb = motion.positions[:, motion.index(b), :].astype(np.float64)
+    d = np.linalg.norm(pa - pb, axis=1)
+    d = d[np.isfinite(d)]
+    return float(np.median(d)) if d.size else float("nan")
+
+
+SCALE_CHAINS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("right arm", ("right_shoulder", "right_elbow", "right_hand")),
+    ("left arm", ("left_shoulder", "left_elbow", "left_hand")),
+    ("torso", (WAIST_ROLE, "head")),
+    ("right leg", ("right_hip", "right_knee", "right_foot")),
+    ("left leg", ("left_hip", "left_knee", "left_foot")),
+)
+
+
+def body_scale(motion: Motion, part_map: PartMap, part: str) -> tuple[float, str]:
+    """The performer's size in metres and what it was measured on.
+
+    The first chain of :data:`SCALE_CHAINS` whose points are all mapped: the sum of the
+    median lengths of its links over the take (a bone length, which the movement does
+    not change). Without any: the 90th percentile distance of the part's points from the
+    waist. Never below 1 cm.
+    """
+    for name, chain in SCALE_CHAINS:
+        if all(r in part_map.roles for r in chain):
+            pts = [part_map.roles[r] for r in chain]
+            if len(set(pts)) < len(pts):
+                continue
+            total = sum(_median_distance(motion, a, b) for a, b in zip(pts, pts[1:], strict=False))
+            if np.isfinite(total) and total > 0.01:
+                return float(total), name
+    waist = part_map.roles.get(WAIST_ROLE)
+    dists = []
+    for role in PART_ROLES[part]:
+        if role in part_map.roles and waist is not None:
+            p = motion.positions[:, motion.index(part_map.roles[role]), :].astype(np.float64)
+            w = motion.positions[:, motion.index(waist), :].astype(np.float64)
+            d = np.linalg.norm(p - w, axis=1)
+            dists.append(d[np.isfinite(d)])
+    d = np.concatenate(dists) if dists else np.zeros(0)
+    if d.size and np.percentile(d, 90) > 0.01:
+        return float(np.percentile(d, 90)), "the part's reach"
+    return 1.0, "none (1 m)"
+
+
+def _resample(values: np.ndarray, at: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    return np.stack([np.interp(at, grid, values[:, k]) for k in range(values.shape[1])], axis=1)
+
+
+def _sample_points(path: np.ndarray, n: int, parametrisation: str) -> np.ndarray:
+    """Fractional frame positions (0 .. len-1) of ``n`` samples along ``path`` ``(m, 3)``."""
+    m = len(path)
+    if m == 1:
+        return np.zeros(n)
+    frames = np.arange(m, dtype=np.float64)
+    if parametrisation == "arc":
+        steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(steps)])
+        if arc[-1] > 1e-9:
+            # a little time mixed in keeps the parametrisation strictly increasing at rests
+            arc = arc / arc[-1] + 1e-3 * frames / (m - 1)
+            return np.interp(np.linspace(arc[0], arc[-1], n), arc, frames)
+    return np.linspace(0.0, m - 1.0, n)
+
+
+def _heading_of(q: np.ndarray) -> np.ndarray:
+    """The mean heading (a unit quaternion about Y) of ``(m, 4)`` waist orientations."""
+    tw = heading_quaternions(q)
+    ok = np.isfinite(tw[:, 3])
+    if not ok.any():
+        return np.array([0.0, 0.0, 0.0, 1.0])
+    tw = tw[ok]
+    tw = np.where((tw @ tw[0])[:, None] < 0, -tw, tw)
+    mean = tw.mean(axis=0)
+    norm = np.linalg.norm(mean)
+    return mean / norm if norm > 1e-9 else tw[0]
+
+
+def describe(
+    motion: Motion,
+    part: str,
+    spans: list[tuple[int, int]] | list[list[int]],
+    part_map: PartMap | None = None,
+    *,
+    n_samples: int = N_SAMPLES,
+    parametrisation: str = PARAMETRISATION,
+    rotation_weight: float = ROTATION_WEIGHT,
+) -> list[PrimitiveShape]:
+    """The shapes of ``spans`` (``[start, end)`` frames at ``motion.fps``) of one part.
+
+    Raises :class:`buyofu.features.PartUnavailable` when the part's points (or all their
+    samples) are missing, and :class:`buyofu.errors.ParameterError` for an unknown part
+    or a span outside the take.
+    """
+    if part not in PART_ROLES:
+        raise ParameterError(f"unknown part {part!r}; parts are {', '.join(PART_ROLES)}")
+    if parametrisation not in ("arc", "time"):
+        raise ParameterError("parametrisation must be 'arc' or 'time'")
+    pm = part_map if part_map is not None else auto_part_map(motion)
+    roles = PART_ROLES[part]
+    present = [r for r in roles if r in pm.roles]
+    if not present:
+        raise PartUnavailable(f"no joint or marker is mapped to {' or '.join(roles)}")
+    n = motion.n_frames
+    for s, e in spans:
+        if not (0 <= s < e <= n):
+            raise ParameterError(f"span [{s}, {e}) is outside the take's {n} frames")
+    notes: list[str] = []
+    scale, scale_what = body_scale(motion, pm, part)
+    notes.append(f"size: {scale_what}, {scale:.3f} m")
+    waist = pm.roles.get(WAIST_ROLE)
+    if waist is not None:
+        wi = motion.index(waist)
+        waist_pos = fill_missing(motion.positions[:, wi, :]).values
+        waist_q = None
+        if motion.orientations is not None and np.isfinite(motion.orientations[:, wi, 3]).any():
+            waist_q = fill_quaternions(motion.orientations[:, wi, :]).values
+    else:
+        waist_pos = np.zeros((n, 3))
+        waist_q = None
+        notes.append("no waist point: positions in the world frame")
+    if waist_q is None:
+        notes.append("the waist has no orientation: heading not normalised")
+    points: list[tuple[np.ndarray, np.ndarray | None] | None] = []
+    for role in roles:
+        if role not in pm.roles:
+            points.append(None)
+            continue
+        pi = motion.index(pm.roles[role])
+        try:
+            pos = fill_missing(motion.positions[:, pi, :]).values
+        except PartUnavailable:
+            raise PartUnavailable(f"{pm.roles[role]} ({role}) has no valid sample") from None
+        q = None
+        if motion.orientations is not None and np.isfinite(motion.orientations[:, pi, 3]).any():
+            q = fill_quaternions(motion.orientations[:, pi, :]).values
+        points.append((pos, q))
+    out = []
+    for s, e in spans:
+        s, e = int(s), int(e)
+        heading = _heading_of(waist_q[s:e]) if waist_q is not None else None
+        chans: list[np.ndarray] = []
+        has_rot: list[bool] = []
+        for role, pt in zip(roles, points, strict=True):
+            if pt is None:
+                chans.append(np.zeros((n_samples, CHANNELS_PER_ROLE)))
+                has_rot.append(False)
+                continue
+            pos, q = pt
+            seg = pos[s:e].astype(np.float64)
+            if part == "LG":
+                origin = waist_pos[s].copy()
+                origin[1] = 0.0
+                rel = seg - origin[None, :]
+            else:
+                rel = seg - waist_pos[s:e]
+            if heading is not None and np.isfinite(heading).all():
+                rel = quat_apply_inverse(np.tile(heading, (len(rel), 1)), rel)
+            rel = _interp_nan(rel) / scale
+            at = _sample_points(rel, n_samples, parametrisation)
+            grid = np.arange(len(rel), dtype=np.float64)
+            xyz = _resample(rel, at, grid)
+            rot = np.zeros(n_samples)
+            real = False
+            if q is not None and waist_q is not None:
+                angle = _relative_angle(waist_q[s:e], q[s:e])
+                if np.isfinite(angle).any():
+                    angle = _interp_nan(angle[:, None])[:, 0]
+                    rot = np.interp(at, grid, angle) * rotation_weight
+                    real = True
+            chans.append(np.column_stack([xyz, rot]))
+            has_rot.append(real)
+            del role
+        series = np.concatenate(chans, axis=1).astype(np.float32)
+        out.append(
+            PrimitiveShape(
+                part=part,
+                start=s,
+                end=e,
+                fps=float(motion.fps),
+                series=series,
+                has_rotation=tuple(has_rot),
+                duration_s=(e - s) / float(motion.fps),
+                scale=scale,
+                notes=list(notes),
+            )
+        )
+    return out
+
+
+def _interp_nan(x: np.ndarray) -> np.ndarray:
+    """NaN rows of ``(m, k)`` filled linearly (held at the ends); all-NaN → zeros."""
+    x = np.array(x, dtype=np.float64)
+    ok = np.isfinite(x).all(axis=1)
+    if ok.all():
+        return x
+    if not ok.any():
+        return np.zeros_like(x)
+    idx = np.arange(len(x))
+    for k in range(x.shape[1]):
+        x[~ok, k] = np.interp(idx[~ok], idx[ok], x[ok, k])
+    return x
+
+
+def _relative_angle(q_waist: np.ndarray, q_point: np.ndarray) -> np.ndarray:
+    """Angle (radians) of the point's rotation relative to the waist since the first frame."""
+    rel = quat_mul(quat_inv(q_waist), q_point)
+    ok = np.isfinite(rel[:, 3])
+    if not ok.any():
+        return np.full(len(rel), np.nan)
+    ref = rel[int(np.argmax(ok))]
+    dot = np.abs(rel @ ref)
+    return 2.0 * np.arccos(np.clip(dot, 0.0, 1.0))
+
+
+def shape_params() -> dict[str, Any]:
+    """The feature parameters, as stored with a suggestion."""
+    return {
+        "n_samples": N_SAMPLES,
+        "parametrisation": PARAMETRISATION,
+        "rotation_weight": ROTATION_WEIGHT,
+    }
