@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup test lint services frontend browser nginx accuracy bench bench-service load fuzz run clean
+.PHONY: setup test lint services frontend browser nginx accuracy bench bench-transcribe bench-service load fuzz run clean
 
 # The suite's real services (PostgreSQL, Redis); a throw-away media folder per run.
 TEST_ENV = DATABASE_URL=postgres://$${PGUSER:-postgres}@127.0.0.1:5432/buyofu_ci \
@@ -73,6 +73,10 @@ accuracy: setup
 # ../shared/data and the synthetic takes; results go to docs/reliability.md by hand.
 fuzz: setup
 	$(BIN)/python -m tests.fuzz.run --examples 10000
+
+# Transcription on the DFKI takes, leave-one-run-out: the table in docs/scores.md.
+bench-transcribe: setup
+	$(BIN)/python bench/transcribe_dfki.py --data ../shared/data --markdown docs/scores.md
 
 # Speed benchmarks (not part of make test); results go to docs/benchmarks.md by hand.
 # `make bench BENCH_ARGS=--whole-process-only` runs only buyofu against the naive peer.

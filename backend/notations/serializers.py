@@ -31,7 +31,17 @@ class NotationItemSerializer(serializers.ModelSerializer):
 
     class Meta:
         model = NotationItem
-        fields = ["id", "part", "start", "length", "symbol", "primitive", "unknown", "distance", "example"]
+        fields = [
+            "id",
+            "part",
+            "start",
+            "length",
+            "symbol",
+            "primitive",
+            "unknown",
+            "distance",
+            "example",
+        ]
         read_only_fields = fields
 
     def get_symbol(self, obj: NotationItem) -> ItemSymbolSerializer | None:
@@ -58,7 +68,9 @@ class NotationItemSerializer(serializers.ModelSerializer):
 class NotationSerializer(serializers.ModelSerializer):
     owner = serializers.CharField(source="owner.username", read_only=True)
     n_items = serializers.IntegerField(read_only=True)
-    source_capture = serializers.UUIDField(source="source_capture_id", read_only=True, allow_null=True)
+    source_capture = serializers.UUIDField(
+        source="source_capture_id", read_only=True, allow_null=True
+    )
 
     class Meta:
         model = Notation
@@ -119,3 +131,16 @@ class TranscribeInputSerializer(serializers.Serializer):
         required=False, min_value=0, help_text="distance beyond which a primitive is unknown"
     )
     title = serializers.CharField(required=False, max_length=255)
+
+
+class PaletteItemSerializer(serializers.Serializer):
+    id = serializers.UUIDField()
+    code = serializers.CharField()
+    part = serializers.CharField()
+    title_en = serializers.CharField()
+    title_ja = serializers.CharField()
+    n_members = serializers.IntegerField()
+    example = ItemExampleSerializer(allow_null=True)
+    length = serializers.IntegerField(allow_null=True, help_text="the example's length at 30 fps")
+    usable = serializers.BooleanField()
+    refusal = serializers.CharField(allow_null=True)

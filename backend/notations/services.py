@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 from django.db import transaction
-from django.db.models import Q
+from django.db.models import Count, Q
 
 from archive.errors import InvalidInput
 from archive.listing import visible_captures
@@ -101,15 +101,17 @@ def _clean_items(user: Any, items: Any, fps: float) -> list[dict[str, Any]]:
             raise InvalidInput(f"{f}.length", f"a notation ends by frame {MAX_FRAMES}")
         unknown = bool(item.get("unknown", False))
         sym_id, prim_id = item.get("symbol"), item.get("primitive")
-        if (sym_id is None) == (prim_id is None) and not (unknown and sym_id is None):
-            raise InvalidInput(f, "exactly one of symbol or primitive")
+        if sym_id is None and prim_id is None:
+            raise InvalidInput(f, "a symbol or a primitive (an unknown item: its primitive)")
         row: dict[str, Any] = {"part": part, "start": start, "length": length}
         row["unknown"] = unknown and sym_id is None
         row["distance"] = item.get("distance") if isinstance(item.get("distance"), float) else None
         if sym_id is not None:
             sym = _by_id(symbols, sym_id, f"{f}.symbol", "no such symbol")
             if sym.part != part:
-                raise InvalidInput(f"{f}.symbol", f"symbol {sym.code} is a {sym.part} symbol, not {part}")
+                raise InvalidInput(
+                    f"{f}.symbol", f"symbol {sym.code} is a {sym.part} symbol, not {part}"
+                )
             ex = example_of(sym)
             if ex is None:
                 raise InvalidInput(f"{f}.symbol", f"symbol {sym.code} has no example primitive")
@@ -123,8 +125,10 @@ def _clean_items(user: Any, items: Any, fps: float) -> list[dict[str, Any]]:
                 "no such primitive",
             )
             if prim.part != part:
-                raise InvalidInput(f"{f}.primitive", f"the primitive is a {prim.part} primitive, not {part}")
-            if not row["unknown"]:
+                raise InvalidInput(
+                    f"{f}.primitive", f"the primitive is a {prim.part} primitive, not {part}"
+                )
+            if not row["unknown"] and sym_id is None:  # with a symbol: provenance only
                 refuse_without_rotations(prim.capture, "the primitive", f"{f}.primitive")
             row["primitive"] = prim
         rows.append(row)
@@ -301,3 +305,189 @@ def base_capture(notation: Notation) -> Capture | None:
         if prim is not None:
             return prim.capture
     return None
+
+
+# --- transcribing -------------------------------------------------------------------
+
+
+def _shapes(capture: Capture, part: str, prims: list[Primitive]) -> list[Any]:
+    from buyofu.symbols import describe
+
+    m = _capture_motion(capture)
+    pm = PartMap.from_dict(capture.part_map) if capture.part_map else None
+    spans = [(p.start_frame, min(p.end_frame, m.n_frames)) for p in prims]
+    return describe(m, part, spans, pm)
+
+
+@transaction.atomic
+def transcribe_capture(user: Any, data: dict[str, Any]) -> Notation:
+    """A draft notation of a capture: each primitive of its run placed as the nearest
+    confirmed symbol the user may see (buyofu.notation.transcribe), unknown beyond the
+    threshold. Symbols from marker-only captures take part (transcribing needs no joint
+    rotations); the draft's unknown items keep their primitive."""
+    from archive.current import current_run
+    from buyofu.features import PartUnavailable
+    from buyofu.notation.transcribe import (
+        DEFAULT_THRESHOLD,
+        SymbolShapes,
+        to_notation_frames,
+        transcribe,
+    )
+
+    capture = _by_id(visible_captures(user), data.get("capture"), "capture", "no such capture")
+    if data.get("run") is not None:
+        run = _by_id(capture.runs.all(), data["run"], "run", "no such run of this capture")
+    else:
+        run = current_run(capture)
+        if run is None:
+            raise InvalidInput("run", "the capture has no succeeded automatic run yet; give one")
+    if run.status != "succeeded":
+        raise InvalidInput("run", f"run {run.id} is {run.status}; transcribe a succeeded run")
+    threshold = data.get("threshold", DEFAULT_THRESHOLD)
+    if not isinstance(threshold, int | float) or isinstance(threshold, bool) or threshold < 0:
+        raise InvalidInput("threshold", "a distance >= 0")
+    title = data.get("title") or f"{capture.title or capture.original_name} (draft)"
+    fields = _check_fields({"title": str(title)[:255]}, creating=True)
+    prims = list(run.primitives.order_by("part", "index"))
+    symbols = list(
+        visible_symbols(user)
+        .prefetch_related("members__primitive__capture")
+        .order_by("part", "code")
+    )
+    rows: list[dict[str, Any]] = []
+    counts = {"placed": 0, "unknown": 0, "parts_unavailable": []}
+    notation_fps = 30.0
+    skipped: set[str] = set()
+    for part in PARTS:
+        mine = [p for p in prims if p.part == part]
+        if not mine:
+            continue
+        try:
+            shapes = _shapes(capture, part, mine)
+        except PartUnavailable:
+            counts["parts_unavailable"].append(part)  # type: ignore[union-attr]
+            continue
+        cands: list[SymbolShapes] = []
+        for sym in symbols:
+            if sym.part != part:
+                continue
+            ex_prim = example_of(sym)
+            if ex_prim is None or ex_prim.capture.format not in ROTATION_FORMATS:
+                # it could not be generated from: a notation refuses it (docs/scores.md)
+                skipped.add(str(sym.id))
+                continue
+            members = [m.primitive for m in sym.members.all()]
+            by_capture: dict[Any, list[Primitive]] = {}
+            for p in members:
+                by_capture.setdefault(p.capture_id, []).append(p)
+            sh: list[Any] = []
+            ex = 0
+            for prs in by_capture.values():
+                try:
+                    got = _shapes(prs[0].capture, part, prs)
+                except PartUnavailable:
+                    continue
+                for p, s in zip(prs, got, strict=True):
+                    if p.id == sym.exemplar_id:
+                        ex = len(sh)
+                    sh.append(s)
+            if sh:
+                cands.append(SymbolShapes(sym.id, part, sh, ex))
+        by_id = {s.id: s for s in symbols}
+        for p, t in zip(mine, transcribe(shapes, cands, threshold=float(threshold)), strict=True):
+            start, length = to_notation_frames(
+                p.start_frame, p.end_frame, capture.fps, notation_fps
+            )
+            sym = by_id.get(t.symbol) if t.symbol is not None else None
+            dist = None if not np.isfinite(t.distance) else float(t.distance)
+            rows.append(
+                {
+                    "part": part,
+                    "start": start,
+                    "length": length,
+                    "symbol": sym,
+                    "primitive": p,
+                    "unknown": sym is None,
+                    "distance": dist,
+                }
+            )
+            counts["placed" if sym else "unknown"] += 1  # type: ignore[operator]
+    n = Notation.objects.create(
+        owner=user,
+        fps=notation_fps,
+        transcribed_from=run,
+        source_capture=capture,
+        transcription={
+            "run": str(run.id),
+            "threshold": float(threshold),
+            "rule": "member",
+            **counts,
+            "symbols_without_rotations": len(skipped),
+        },
+        **fields,
+    )
+    # a placed item keeps its primitive for provenance; the symbol drives generation
+    _store_items(n, rows)
+    return n
+
+
+def bvh_document(notation: Notation) -> str:
+    """The generated motion as BVH text (``buyofu.writers.bvh``, centimetres, ZXY)."""
+    from buyofu.writers.bvh import bvh_text
+
+    g = generated(notation)
+    try:
+        return bvh_text(g.motion, units="cm", order="ZXY")
+    except ValueError as exc:
+        raise InvalidInput("items", str(exc)) from None
+
+
+def bvh_filename(notation: Notation) -> str:
+    import re
+
+    stem = re.sub(r"[^\w.-]+", "_", notation.title, flags=re.UNICODE).strip("._") or "notation"
+    return f"{stem[:80]}.bvh"
+
+
+def palette(user: Any, part: str | None = None, q: str | None = None) -> list[dict[str, Any]]:
+    """The symbols an editor may place: every symbol ``user`` sees, with its example and,
+    for one whose example has no joint rotations, why it cannot be placed."""
+    qs = visible_symbols(user).select_related("exemplar__capture").order_by("part", "code")
+    if part:
+        qs = qs.filter(part=part)
+    if q:
+        qs = qs.filter(Q(code__icontains=q) | Q(title_en__icontains=q) | Q(title_ja__icontains=q))
+    out: list[dict[str, Any]] = []
+    for sym in qs.annotate(n_members=Count("members"))[:500]:
+        ex = example_of(sym)
+        refusal = None
+        if ex is None:
+            refusal = "it has no example primitive"
+        elif ex.capture.format not in ROTATION_FORMATS:
+            kind = (
+                "a marker-only capture (C3D)" if ex.capture.format == "c3d" else "a sensor capture"
+            )
+            refusal = f"its example comes from {kind}, which has no joint rotations"
+        out.append(
+            {
+                "id": sym.id,
+                "code": sym.code,
+                "part": sym.part,
+                "title_en": sym.title_en,
+                "title_ja": sym.title_ja,
+                "n_members": sym.n_members,
+                "example": None
+                if ex is None
+                else {
+                    "primitive": ex.id,
+                    "capture": ex.capture_id,
+                    "start_frame": ex.start_frame,
+                    "end_frame": ex.end_frame,
+                    "fps": ex.capture.fps,
+                },
+                "length": None if ex is None else max(1, round(ex.duration_s * 30.0)),
+                "usable": refusal is None,
+                "refusal": refusal,
+            }
+        )
+    return out

@@ -6,6 +6,7 @@ from typing import Any
 
 from django.db.models import Count
 from django.http import HttpResponse
+from django.utils.http import content_disposition_header
 from drf_spectacular.types import OpenApiTypes
 from drf_spectacular.utils import OpenApiParameter, extend_schema
 from rest_framework import mixins, permissions, status
@@ -13,6 +14,7 @@ from rest_framework.decorators import action
 from rest_framework.request import Request
 from rest_framework.response import Response
 
+from archive.errors import InvalidInput
 from archive.permissions import OwnerOrStaffWrites
 from archive.serializers import ErrorSerializer
 from archive.views import ApiViewSet
@@ -21,6 +23,7 @@ from notations.serializers import (
     NotationDetailSerializer,
     NotationInputSerializer,
     NotationSerializer,
+    PaletteItemSerializer,
     TranscribeInputSerializer,
 )
 
@@ -37,7 +40,11 @@ class NotationViewSet(
     search_fields = ["title", "description"]
 
     def get_queryset(self) -> Any:
-        qs = services.visible_notations(self.request.user).select_related("owner")
+        qs = (
+            services.visible_notations(self.request.user)
+            .select_related("owner")
+            .order_by("-updated_at", "id")
+        )
         if self.action == "list":
             mine = self.request.query_params.get("mine")
             if mine == "true" and self.request.user.is_authenticated:
@@ -60,7 +67,9 @@ class NotationViewSet(
     def list(self, request: Request, *args: Any, **kwargs: Any) -> Response:
         return super().list(request, *args, **kwargs)
 
-    @extend_schema(request=NotationInputSerializer, responses={201: NotationDetailSerializer, 400: ERROR})
+    @extend_schema(
+        request=NotationInputSerializer, responses={201: NotationDetailSerializer, 400: ERROR}
+    )
     def create(self, request: Request, *args: Any, **kwargs: Any) -> Response:
         data = request.data if isinstance(request.data, dict) else {}
         n = services.create_notation(request.user, data)
@@ -90,12 +99,50 @@ class NotationViewSet(
     @action(detail=True, methods=["get"])
     def motion(self, request: Request, pk: str | None = None, **kwargs: Any) -> HttpResponse:
         g = services.generated(self.get_object())
-        resp = HttpResponse(services.motion_bytes(g.motion), content_type="application/octet-stream")
+        resp = HttpResponse(
+            services.motion_bytes(g.motion), content_type="application/octet-stream"
+        )
         resp["X-Buyofu-Frames"] = str(g.motion.n_frames)
         resp["X-Buyofu-Points"] = str(g.motion.n_points)
         resp["X-Buyofu-Fps"] = repr(float(g.motion.fps))
         resp["Cache-Control"] = "private, no-cache"
         return resp
+
+    @extend_schema(
+        responses={(200, "text/plain"): OpenApiTypes.BINARY, 400: ERROR, 404: ERROR},
+        description=(
+            "The generated motion as a BVH file (centimetres, Y up, channels Zrotation"
+            " Xrotation Yrotation), as an attachment named after the title."
+        ),
+    )
+    @action(detail=True, methods=["get"])
+    def bvh(self, request: Request, pk: str | None = None, **kwargs: Any) -> HttpResponse:
+        n = self.get_object()
+        resp = HttpResponse(
+            services.bvh_document(n).encode("ascii"), content_type="text/plain; charset=ascii"
+        )
+        resp["Content-Disposition"] = content_disposition_header(True, services.bvh_filename(n))
+        return resp
+
+    @extend_schema(
+        parameters=[
+            OpenApiParameter("part", OpenApiTypes.STR, enum=["HD", "BD", "RAM", "LAM", "LG"]),
+            OpenApiParameter("q", OpenApiTypes.STR, description="in the code or a title"),
+        ],
+        responses={200: PaletteItemSerializer(many=True)},
+        description=(
+            "The symbols the requester may place on a lane (every symbol they see, at most"
+            " 500), with their example and length at 30 fps; `usable` false with `refusal`"
+            " for a symbol whose example has no joint rotations (a marker-only C3D capture)."
+        ),
+    )
+    @action(detail=False, methods=["get"])
+    def palette(self, request: Request, *args: Any, **kwargs: Any) -> Response:
+        part = request.query_params.get("part") or None
+        if part is not None and part not in ("HD", "BD", "RAM", "LAM", "LG"):
+            raise InvalidInput("part", "one of HD, BD, RAM, LAM, LG")
+        items = services.palette(request.user, part, request.query_params.get("q") or None)
+        return Response(PaletteItemSerializer(items, many=True).data)
 
     @extend_schema(
         request=TranscribeInputSerializer,

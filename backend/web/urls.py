@@ -7,6 +7,7 @@ urlpatterns = [
     path("", views.library, name="library"),
     path("upload/", views.upload, name="upload"),
     path("captures/<uuid:capture_id>/", views.capture, name="capture"),
+    path("notations/<uuid:notation_id>/", views.notation, name="notation"),
     # set_language: the language switch, kept in the django_language cookie (URLs unchanged)
     path("i18n/", include("django.conf.urls.i18n")),
     # The single-machine default serves its own static files (runserver without DEBUG);

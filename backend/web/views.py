@@ -43,3 +43,12 @@ def capture(request: HttpRequest, capture_id: uuid.UUID) -> HttpResponse:
         "web/capture.html",
         _context(request, "capture", capture_id=str(capture_id), methods=METHODS),
     )
+
+
+def notation(request: HttpRequest, notation_id: uuid.UUID) -> HttpResponse:
+    """The notation (舞踊譜) editor: a shell, as the capture page is."""
+    return render(
+        request,
+        "web/notation.html",
+        _context(request, "notation", notation_id=str(notation_id), parts=PARTS),
+    )

@@ -37,6 +37,8 @@ pytestmark = pytest.mark.django_db
 #   list      a list of records (filters must not reveal private ones)
 #   map       a named marker map's own URL ({pk} = the map)
 #   map list  the list of named marker maps
+#   notation  a notation's own URL ({pk} = the notation, 舞踊譜)
+#   notation list  the list of notations, and drafting one from a capture
 #   page      an HTML page of the site (a shell: the scripts fetch the API)
 #   none      serves no archive record (schema, docs, sign-in, static files, languages)
 # Patterns under admin/ are Django's admin (staff only) and are checked by one rule.
@@ -74,6 +76,19 @@ ROUTES: dict[str, str] = {
     "api/marker-maps/{pk}.{format}": "map",
     "api/marker-maps/{pk}/download/": "map",
     "api/marker-maps/{pk}/download.{format}": "map",
+    "api/notations/": "notation list",
+    "api/notations.{format}": "notation list",
+    "api/notations/transcribe/": "notation list",
+    "api/notations/palette/": "notation list",
+    "api/notations/palette.{format}": "notation list",
+    "api/notations/transcribe.{format}": "notation list",
+    "api/notations/{pk}/": "notation",
+    "api/notations/{pk}.{format}": "notation",
+    "api/notations/{pk}/motion/": "notation",
+    "api/notations/{pk}/motion.{format}": "notation",
+    "api/notations/{pk}/bvh/": "notation",
+    "api/notations/{pk}/bvh.{format}": "notation",
+    "notations/{notation_id}/": "page",
     "": "page",
     "upload/": "page",
     "captures/{capture_id}/": "page",
@@ -365,3 +380,51 @@ def test_a_private_marker_map_answers_others_as_if_it_did_not_exist(owner, other
         assert str(secret.id) in mine.get(url_for(template)).content.decode(), template
     secret.refresh_from_db()
     assert secret.description == SECRET_TITLE and secret.visibility == "private"
+
+
+def test_a_private_notation_answers_others_as_if_it_did_not_exist(world, owner, other):
+    from notations.models import Notation, NotationItem
+    from symbols.models import Symbol, SymbolMember
+
+    prim = Primitive.objects.filter(capture=world["public"], part="LG").first()
+    sym = Symbol.objects.create(owner=owner, part="LG", code="LG-x", exemplar=prim)
+    SymbolMember.objects.create(symbol=sym, primitive=prim)
+    secret = Notation.objects.create(owner=owner, title=SECRET_TITLE, visibility="private")
+    NotationItem.objects.create(notation=secret, part="LG", start=0, length=30, symbol=sym)
+    mine, theirs, anon = client_for(owner), client_for(other), client_for()
+    checked = 0
+    for template, kind in ROUTES.items():
+        if kind != "notation":
+            continue
+        (pattern,) = patterns()[template]
+        url, missing = url_for(template, pk=str(secret.id)), url_for(template, pk=str(uuid.uuid4()))
+        for method in methods_of(pattern):
+            for who, client in (("other", theirs), ("anonymous", anon)):
+                seen = answer(_send(client, method, url))
+                blank = answer(_send(client, method, missing))
+                assert seen == blank, (who, method.upper(), url, seen, blank)
+                want = {404} if who == "other" else {401, 404}
+                assert seen[0] in want, (who, method.upper(), url, seen)
+                checked += 1
+        assert mine.get(url).status_code == 200, url  # it does exist
+    assert checked >= 10
+    assert Notation.objects.get(pk=secret.pk).title == SECRET_TITLE
+    for template, kind in ROUTES.items():
+        if kind != "notation list" or "transcribe" in template or "palette" in template:
+            continue
+        for query in ("", "?search=Secret", "?mine=true", "?ordering=title"):
+            for client in (theirs, anon):
+                text = client.get(url_for(template) + query).content.decode()
+                assert str(secret.id) not in text and SECRET_TITLE not in text, query
+        assert str(secret.id) in mine.get(url_for(template)).content.decode()
+    # drafting from a private capture: the same answer as from a missing one
+    for client in (theirs,):
+        seen = answer(
+            client.post(
+                "/api/notations/transcribe/", {"capture": str(world["secret"].id)}, format="json"
+            )
+        )
+        blank = answer(
+            client.post("/api/notations/transcribe/", {"capture": str(uuid.uuid4())}, format="json")
+        )
+        assert seen == blank and seen[0] == 400
