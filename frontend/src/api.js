@@ -195,3 +195,46 @@ export function uploadCapture(formData, onProgress) {
     xhr.send(formData);
   });
 }
+
+// --- notations (舞踊譜) ----------------------------------------------------------
+
+export function listNotations(params = new URLSearchParams()) {
+  return json("GET", `/api/notations/?${params}`);
+}
+
+export function getNotation(id) {
+  return json("GET", `/api/notations/${id}/`);
+}
+
+export function createNotation(body) {
+  return json("POST", "/api/notations/", { json: body });
+}
+
+export function updateNotation(id, body) {
+  return json("PATCH", `/api/notations/${id}/`, { json: body });
+}
+
+/** The symbols one may place: [{id, code, part, titles, example, length, usable, refusal}]. */
+export function notationPalette(params = new URLSearchParams()) {
+  return json("GET", `/api/notations/palette/?${params}`);
+}
+
+/** The generated motion, in the capture motion endpoint's format. */
+export async function getNotationMotion(id) {
+  const resp = await binaryGet(`/api/notations/${id}/motion/`);
+  return {
+    nFrames: parseInt(resp.headers.get("X-Buyofu-Frames"), 10),
+    nPoints: parseInt(resp.headers.get("X-Buyofu-Points"), 10),
+    fps: parseFloat(resp.headers.get("X-Buyofu-Fps")),
+    buffer: await resp.arrayBuffer(),
+  };
+}
+
+/** Where the browser downloads the BVH of a notation's generated motion. */
+export function notationBvhUrl(id) {
+  return `/api/notations/${id}/bvh/`;
+}
+
+export function transcribeCapture(body) {
+  return json("POST", "/api/notations/transcribe/", { json: body });
+}

@@ -40,6 +40,9 @@ export const SIGNAL_NAMES = [
   "markers", // the raw marker cloud of a C3D capture {nFrames, nMarkers, labels, positions}
   "markerMap", // the marker assignment being edited {role: [labels]}
   "markerRole", // the role a click in the marker cloud assigns to
+  "notation", // the notation (舞踊譜) record being edited
+  "lanes", // the notation editor's {items, selected}
+  "palette", // the symbols the editor may place
 ];
 
 export function createHub() {

@@ -53,3 +53,11 @@ test("the payload is what the API stores", () => {
   });
   assert.deepEqual(toPayload(items), [{ part: "LG", start: 0, length: 9, symbol: "s1", primitive: "p1" }]);
 });
+
+test("a drop near the previous item's end snaps to it (a join)", () => {
+  let items = place([], "LG", 0, 30, { symbol: sym });
+  items = place(items, "LG", 32, 30, { symbol: sym }, 3);
+  assert.equal(items[1].start, 30);
+  items = place(items, "LG", 70, 30, { symbol: sym }, 3);
+  assert.equal(items[2].start, 70);
+});

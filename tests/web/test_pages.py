@@ -112,3 +112,12 @@ def test_the_compiled_catalogue_matches_the_po_file_and_is_complete():
     with translation.override("en"):
         english = [str(v) for v in MESSAGES.values()]
     assert not [m for m in english if m not in po], "run makemessages: new script messages"
+
+
+@pytest.mark.django_db
+def test_a_notation_page_is_a_shell_whatever_the_notation():
+    r = Client().get("/notations/00000000-0000-0000-0000-000000000000/")
+    assert r.status_code == 200
+    assert b'data-notation-id="00000000-0000-0000-0000-000000000000"' in r.content
+    assert b"web/js/pages/notation.js" in r.content and b"web/css/notation.css" in r.content
+    assert Client().get("/notations/not-a-uuid/").status_code == 404

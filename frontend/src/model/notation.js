@@ -61,11 +61,13 @@ export function freeSpan(items, part, at, exceptKey = null) {
   return [lo, hi];
 }
 
-/** Place a new item at `start` (clamped into the free span there; shortened to fit). */
-export function place(items, part, start, length, fields) {
-  const at = Math.max(0, Math.round(start));
+/** Place a new item at `start` (clamped into the free span there; shortened to fit).
+ * Within `snap` frames of the previous item's end it starts right there (a join). */
+export function place(items, part, start, length, fields, snap = 0) {
+  let at = Math.max(0, Math.round(start));
   const span = freeSpan(items, part, at);
   if (!span) return items;
+  if (at - span[0] <= snap) at = span[0];
   const len = Math.max(MIN_LENGTH, Math.min(Math.round(length), span[1] - at));
   return [...items, { key: newKey(), part, start: at, length: len, unknown: false, ...fields }];
 }

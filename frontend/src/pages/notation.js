@@ -1,0 +1,272 @@
+/**
+ * The notation (舞踊譜) editor: the symbol library, one lane per part, the generated
+ * motion in the capture page's player with the lanes under it, BVH export. Wires the
+ * hub, the api and the panels; panels never call each other.
+ */
+
+import * as api from "../api.js";
+import { createHub } from "../hub.js";
+import { decodeMotion } from "../model/motion.js";
+import { createHistory, fromDetail, remove, toPayload } from "../model/notation.js";
+import { t } from "../i18n.js";
+import { createPlayer } from "../player.js";
+import { SYMBOL_TYPE, createLanes } from "../notation-lanes.js";
+
+const $ = (id) => document.getElementById(id);
+const root = $("notation");
+const notationId = root.dataset.notationId;
+const hub = createHub();
+const history = createHistory([]);
+let saved = null; // the payload last saved, to know whether there are changes
+let canEdit = false;
+window.buyofu = { hub, history };
+
+function showError(message, withLogin = false) {
+  const el = $("n-error");
+  el.hidden = false;
+  el.textContent = message + " ";
+  if (withLogin) {
+    const a = document.createElement("a");
+    a.href = `/accounts/login/?next=${encodeURIComponent(location.pathname)}`;
+    a.textContent = t("capture.signIn");
+    el.appendChild(a);
+  }
+}
+
+const player = createPlayer(
+  {
+    play: $("play"),
+    stepBack: $("step-back"),
+    stepFwd: $("step-fwd"),
+    speed: $("speed"),
+    scrub: $("scrub"),
+    frameLabel: $("frame-label"),
+    loop: $("loop"),
+    loopIn: $("loop-in"),
+    loopOut: $("loop-out"),
+    loopClear: $("loop-clear"),
+    loopLabel: $("loop-label"),
+  },
+  hub,
+);
+
+const dirty = () => JSON.stringify(toPayload(history.present)) !== saved;
+
+function refreshButtons() {
+  $("n-undo").disabled = !canEdit || !history.canUndo;
+  $("n-redo").disabled = !canEdit || !history.canRedo;
+  $("n-delete").disabled = !canEdit || !(hub.state.lanes && hub.state.lanes.selected);
+  $("n-save").disabled = !canEdit || !dirty();
+  $("n-status").textContent = canEdit && dirty() ? t("notation.unsaved") : "";
+}
+
+function show(items, selected = hub.state.lanes ? hub.state.lanes.selected : null) {
+  const keep = items.some((i) => i.key === selected) ? selected : null;
+  hub.set("lanes", { items, selected: keep });
+  refreshButtons();
+}
+
+const lanes = createLanes($("n-lanes"), $("n-item-info"), hub, {
+  edit(items) {
+    if (!canEdit) return;
+    if (history.push(items)) show(items);
+  },
+  select(key) {
+    show(history.present, key);
+    const item = history.present.find((i) => i.key === key);
+    $("n-item-info").textContent = item
+      ? `${item.part} · ${item.symbol ? item.symbol.code : t("notation.unknown")} · ${t("notation.itemSpan", {
+          start: item.start,
+          length: item.length,
+          seconds: (item.length / hub.state.notation.fps).toFixed(2),
+        })}`
+      : "";
+  },
+});
+
+function undo() {
+  show(history.undo());
+}
+function redo() {
+  show(history.redo());
+}
+function deleteSelected() {
+  const sel = hub.state.lanes && hub.state.lanes.selected;
+  if (!sel || !canEdit) return;
+  history.push(remove(history.present, sel));
+  show(history.present, null);
+}
+
+$("n-undo").addEventListener("click", undo);
+$("n-redo").addEventListener("click", redo);
+$("n-delete").addEventListener("click", deleteSelected);
+document.addEventListener("keydown", (ev) => {
+  const tag = (ev.target && ev.target.tagName) || "";
+  if (["INPUT", "SELECT", "TEXTAREA"].includes(tag)) return;
+  if ((ev.ctrlKey || ev.metaKey) && (ev.key === "z" || ev.key === "Z") && !ev.shiftKey) {
+    ev.preventDefault();
+    undo();
+  } else if ((ev.ctrlKey || ev.metaKey) && (ev.key === "y" || ((ev.key === "z" || ev.key === "Z") && ev.shiftKey))) {
+    ev.preventDefault();
+    redo();
+  } else if (ev.key === "Delete" || ev.key === "Backspace") {
+    if (hub.state.lanes && hub.state.lanes.selected) {
+      ev.preventDefault();
+      deleteSelected();
+    }
+  }
+});
+$("n-zoom").addEventListener("input", () => lanes.setScale(parseFloat($("n-zoom").value)));
+
+async function save() {
+  const body = { items: toPayload(history.present) };
+  const title = $("n-title").value.trim();
+  if (title && title !== hub.state.notation.title) body.title = title;
+  if ($("n-visibility").value !== hub.state.notation.visibility) body.visibility = $("n-visibility").value;
+  const detail = await api.updateNotation(notationId, body);
+  hub.set("notation", detail);
+  saved = JSON.stringify(toPayload(history.present));
+  refreshButtons();
+  return detail;
+}
+
+$("n-save").addEventListener("click", () => {
+  $("n-status").textContent = t("notation.saving");
+  save()
+    .then(() => {
+      $("n-status").textContent = t("notation.saved");
+    })
+    .catch((err) => {
+      $("n-status").textContent = err.message;
+    });
+});
+for (const id of ["n-title", "n-visibility"]) {
+  $(id).addEventListener("change", () => {
+    if (canEdit) $("n-save").disabled = false;
+  });
+}
+
+async function loadViewer() {
+  try {
+    const { createViewer } = await import("../viewer.js");
+    const viewer = createViewer($("viewport"), hub);
+    if (!viewer.ok) throw viewer.error;
+    return viewer;
+  } catch (err) {
+    $("viewport").textContent = `${t("player.noWebgl")} (${err.message})`;
+    return null;
+  }
+}
+
+let viewerStarted = null;
+async function generateAndPlay(autoplay = true) {
+  const status = $("gen-status");
+  status.textContent = t("notation.generating");
+  try {
+    if (canEdit && dirty()) await save();
+    const detail = hub.state.notation;
+    if (!detail.skeleton) throw new Error(t("notation.nothingToPlay"));
+    // the viewer draws bones from the capture's skeleton: the notation's
+    hub.set("capture", { skeleton: detail.skeleton, fps: detail.fps, n_frames: 0 });
+    if (!viewerStarted) viewerStarted = loadViewer();
+    await viewerStarted;
+    const m = await api.getNotationMotion(notationId);
+    hub.set("frame", 0);
+    hub.set("motion", decodeMotion(m.buffer, m.nFrames, m.nPoints, m.fps));
+    status.textContent = t("notation.generated", { frames: m.nFrames, seconds: (m.nFrames / m.fps).toFixed(2) });
+    root.dataset.generated = String(Number(root.dataset.generated || 0) + 1);
+    if (autoplay) player.play(1);
+  } catch (err) {
+    status.textContent = err.message;
+  }
+}
+$("n-generate").addEventListener("click", () => generateAndPlay(true));
+
+// --- the symbol library ----------------------------------------------------------
+
+function chip(sym) {
+  const li = document.createElement("li");
+  li.className = `n-chip part-${sym.part}${sym.usable ? "" : " refused"}`;
+  li.dataset.symbol = sym.id;
+  li.dataset.code = sym.code;
+  li.draggable = canEdit;
+  const code = document.createElement("span");
+  code.className = "code";
+  code.textContent = sym.code;
+  const title = document.createElement("span");
+  title.className = "title";
+  const lang = document.body.dataset.lang;
+  title.textContent = (lang === "ja" ? sym.title_ja || sym.title_en : sym.title_en || sym.title_ja) || t(`part.${sym.part}`);
+  const len = document.createElement("span");
+  len.className = "len";
+  len.textContent = sym.length ? `${(sym.length / 30).toFixed(2)} s` : "";
+  li.append(code, title, len);
+  if (!sym.usable) {
+    const why = document.createElement("span");
+    why.className = "why";
+    why.textContent = t("notation.noRotations");
+    li.title = sym.refusal || "";
+    li.appendChild(why);
+  }
+  li.addEventListener("dragstart", (ev) => {
+    ev.dataTransfer.setData(SYMBOL_TYPE, JSON.stringify(sym));
+    ev.dataTransfer.setData("text/plain", sym.code);
+    ev.dataTransfer.effectAllowed = "copy";
+  });
+  return li;
+}
+
+let paletteTimer = 0;
+async function loadPalette() {
+  const params = new URLSearchParams();
+  if ($("pal-part").value) params.set("part", $("pal-part").value);
+  if ($("pal-q").value.trim()) params.set("q", $("pal-q").value.trim());
+  try {
+    const symbols = await api.notationPalette(params);
+    hub.set("palette", symbols);
+    $("palette").replaceChildren(...symbols.map(chip));
+    $("palette-status").textContent = symbols.length ? t("notation.symbolCount", { n: symbols.length }) : t("notation.noSymbols");
+  } catch (err) {
+    $("palette-status").textContent = err.message;
+  }
+}
+$("pal-part").addEventListener("change", loadPalette);
+$("pal-q").addEventListener("input", () => {
+  clearTimeout(paletteTimer);
+  paletteTimer = setTimeout(loadPalette, 250);
+});
+
+// --- start -------------------------------------------------------------------------
+
+async function main() {
+  let detail;
+  try {
+    detail = await api.getNotation(notationId);
+  } catch (err) {
+    if (err.status === 404) showError(t("notation.notFound"), !document.body.dataset.user);
+    else showError(t("notation.loadError", { error: err.message }));
+    return;
+  }
+  canEdit = Boolean(document.body.dataset.user) && document.body.dataset.user === detail.owner;
+  hub.set("notation", detail);
+  document.title = `${detail.title} · ${document.title.split(" · ").pop()}`;
+  $("n-title").value = detail.title;
+  $("n-title").disabled = !canEdit;
+  $("n-visibility").value = detail.visibility;
+  $("n-visibility").disabled = !canEdit;
+  const meta = [t("notation.by", { owner: detail.owner }), `${detail.fps} fps`, detail.visibility];
+  if (detail.source_capture) meta.push(t("notation.draftOf", { n: detail.transcription.placed || 0, unknown: detail.transcription.unknown || 0 }));
+  if (!canEdit) meta.push(t("notation.readOnly"));
+  $("n-meta").textContent = meta.join(" · ");
+  const bvh = $("n-bvh");
+  bvh.href = api.notationBvhUrl(notationId);
+  const items = fromDetail(detail);
+  history.reset(items);
+  saved = JSON.stringify(toPayload(items));
+  show(items, null);
+  await loadPalette();
+  if (detail.skeleton) await generateAndPlay(false);
+  root.dataset.ready = "true";
+}
+
+main().catch((err) => showError(t("notation.loadError", { error: err.message })));
