@@ -44,7 +44,7 @@ from buyofu.symbols import describe, distance_matrix  # noqa: E402
 
 PART = "RAM"
 GAP = "unlabeled_gap"
-THRESHOLDS = (0.05, 0.08, 0.1, 0.12, 0.15, 0.2, 0.3, float("inf"))
+THRESHOLDS = (0.05, 0.1, 0.15, 0.2, 0.3, 0.5, float("inf"))
 BEGIN, END = "<!-- transcribe-bench:begin -->", "<!-- transcribe-bench:end -->"
 
 

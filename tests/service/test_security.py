@@ -148,6 +148,7 @@ def url_for(template: str, **values: str) -> str:
         "path": "web/no-such-file.js",
         "uidb64": "MQ",
         "token": "x-y",
+        "notation_id": "00000000-0000-0000-0000-000000000000",
     } | values
     return "/" + re.sub(r"\{(\w+)\}", lambda m: values[m[1]], template)
 

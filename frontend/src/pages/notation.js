@@ -254,7 +254,7 @@ async function main() {
   $("n-title").disabled = !canEdit;
   $("n-visibility").value = detail.visibility;
   $("n-visibility").disabled = !canEdit;
-  const meta = [t("notation.by", { owner: detail.owner }), `${detail.fps} fps`, detail.visibility];
+  const meta = [t("notation.by", { owner: detail.owner }), `${detail.fps} fps`, $("n-visibility").selectedOptions[0].textContent];
   if (detail.source_capture) meta.push(t("notation.draftOf", { n: detail.transcription.placed || 0, unknown: detail.transcription.unknown || 0 }));
   if (!canEdit) meta.push(t("notation.readOnly"));
   $("n-meta").textContent = meta.join(" · ");
