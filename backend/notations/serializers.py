@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from drf_spectacular.utils import extend_schema_field
 from rest_framework import serializers
 
 from notations.models import Notation, NotationItem
@@ -44,19 +45,21 @@ class NotationItemSerializer(serializers.ModelSerializer):
         ]
         read_only_fields = fields
 
-    def get_symbol(self, obj: NotationItem) -> ItemSymbolSerializer | None:
+    @extend_schema_field(ItemSymbolSerializer(allow_null=True))
+    def get_symbol(self, obj: NotationItem) -> dict[str, Any] | None:
         s = obj.symbol
         if s is None:
             return None
-        return {"id": s.id, "code": s.code, "title_en": s.title_en, "title_ja": s.title_ja}  # type: ignore[return-value]
+        return {"id": s.id, "code": s.code, "title_en": s.title_en, "title_ja": s.title_ja}
 
-    def get_example(self, obj: NotationItem) -> ItemExampleSerializer | None:
+    @extend_schema_field(ItemExampleSerializer(allow_null=True))
+    def get_example(self, obj: NotationItem) -> dict[str, Any] | None:
         from notations.services import item_example
 
         p = item_example(obj)
         if p is None:
             return None
-        return {  # type: ignore[return-value]
+        return {
             "primitive": p.id,
             "capture": p.capture_id,
             "start_frame": p.start_frame,
@@ -91,13 +94,16 @@ class NotationSerializer(serializers.ModelSerializer):
 
 class NotationDetailSerializer(NotationSerializer):
     items = NotationItemSerializer(many=True, read_only=True)
-    skeleton = serializers.SerializerMethodField()
+    skeleton = serializers.SerializerMethodField(
+        help_text="names, parents, end_sites of the generated motion"
+    )
     transcription = serializers.JSONField(read_only=True)
 
     class Meta(NotationSerializer.Meta):
         fields = [*NotationSerializer.Meta.fields, "transcription", "skeleton", "items"]
         read_only_fields = fields
 
+    @extend_schema_field(serializers.JSONField(allow_null=True))
     def get_skeleton(self, obj: Notation) -> dict[str, Any] | None:
         from notations.services import base_capture
 

@@ -1,10 +1,11 @@
 """Generating a notation's motion (buyofu.notation.generate): docs/scores.md's steps.
 
-Continuity at a join is stated as: the frame-to-frame step across the join is no larger
-than the largest step inside the placed clips plus the blend's share of the difference
-(1.5 · Δ / blend frames, the smoothstep's steepest slope), for the root position (metres)
-and for every joint's local rotation (radians). Without the blend the same joins jump by
-Δ, which the last test checks fails that bound.
+Continuity at a join is stated as (docs/scores.md): over the join and the blend window
+after it, every joint's local-rotation step is at most the largest step inside the placed
+clips plus 1.5 · π / B radians (B: the blend in frames; the smoothstep's steepest slope
+times the largest possible difference), the root's step at most the largest inside the
+clips plus 1.5 · 0.5 m / B; and the step at the join itself under 0.25 rad and 5 cm. A
+one-frame blend on a join jumps (the test after it), so the bound is not vacuous.
 """
 
 from __future__ import annotations
