@@ -334,3 +334,16 @@ def test_the_palette_lists_visible_symbols_and_says_why_a_c3d_one_cannot_be_plac
     assert [s["code"] for s in theirs] == ["RAM-c3d"]
     assert str(hidden.id) not in str(theirs) and c3d.part == "RAM"
     assert client_for(owner).get("/api/notations/palette/?part=XX").status_code == 400
+
+
+def test_transcription_proposes_no_symbol_a_notation_would_refuse(owner, take):
+    capture, run = take
+    c3d = c3d_capture(owner)
+    make_symbol(owner, list(Primitive.objects.filter(capture=c3d)), "RAM-c3d")
+    r = client_for(owner).post(
+        "/api/notations/transcribe/", {"capture": str(capture.id), "threshold": 1e9}, format="json"
+    )
+    assert r.status_code == 201
+    d = r.json()
+    assert d["transcription"]["symbols_without_rotations"] == 1
+    assert all(i["unknown"] and i["symbol"] is None for i in d["items"])
