@@ -162,3 +162,35 @@ def test_it_refuses_overlapping_clips_on_a_lane(take):
         generate(
             [Placement("RAM", 0, 60, c), Placement("RAM", 30, 60, Clip(take, 0, 60, "b"))], FPS
         )
+
+
+def test_two_real_takes_compose_and_the_bvh_reads_back_to_the_same_joints(tmp_path):
+    """CMU 86_01 lends the legs, 13_29 the right arm (their skeletons share names, not
+    bone lengths: the legs take's offsets are used); the BVH of the result reads back
+    with the project's reader (and bvhio, when installed) to the generated positions."""
+    from buyofu.readers.bvh import parse_bvh, read_bvh
+    from buyofu.writers.bvh import bvh_text
+    from tests.core.conftest import needs_shared
+
+    a = read_bvh(needs_shared("cmu", "86_01.bvh")).frames(0, None, 4)  # 30 fps
+    b = read_bvh(needs_shared("cmu", "13_29.bvh")).frames(0, None, 4)
+    pl = [
+        Placement("LG", 0, 60, Clip(a, 30, 90, "86_01 legs")),
+        Placement("LG", 60, 45, Clip(a, 300, 360, "86_01 legs, later")),  # stretched 60 → 45
+        Placement("RAM", 10, 80, Clip(b, 100, 160, "13_29 arm")),  # stretched 60 → 80
+    ]
+    g = generate(pl, FPS)
+    assert g.motion.n_frames == 105 and g.joins == [("LG", 60)]
+    text = bvh_text(g.motion, units="cm")
+    back = parse_bvh(text.encode("ascii"), "composed.bvh", units="cm")
+    assert np.abs(back.positions - g.motion.positions).max() < 1e-4
+    bvhio = pytest.importorskip("bvhio")
+    path = tmp_path / "composed.bvh"
+    path.write_text(text)
+    root = bvhio.readAsHierarchy(str(path))
+    for f in (0, 60, 104):
+        root.loadPose(f)
+        for joint, _, _ in root.layout():
+            k = g.motion.index(joint.Name)
+            theirs = np.array(joint.PositionWorld, dtype=np.float64) / 100.0
+            assert np.abs(theirs - g.motion.positions[f, k]).max() < 1e-4, (f, joint.Name)
