@@ -347,3 +347,25 @@ def test_transcription_proposes_no_symbol_a_notation_would_refuse(owner, take):
     d = r.json()
     assert d["transcription"]["symbols_without_rotations"] == 1
     assert all(i["unknown"] and i["symbol"] is None for i in d["items"])
+
+
+def test_the_list_and_the_detail_take_a_fixed_number_of_queries(
+    owner, take, django_assert_max_num_queries
+):
+    _, run = take
+    syms = [make_symbol(owner, [p], f"LG-{i}") for i, p in enumerate(prims_of(run, "LG")[:4])]
+    c = client_for(owner)
+    ids = [
+        c.post(
+            "/api/notations/", notation_body([(s, 20) for s in syms], title=f"n{i}"), format="json"
+        ).json()["id"]
+        for i in range(5)
+    ]
+    with django_assert_max_num_queries(6):
+        r = c.get("/api/notations/?page_size=50")
+    assert r.status_code == 200 and len(r.json()["results"]) == 5
+    with django_assert_max_num_queries(10):
+        r = c.get(f"/api/notations/{ids[0]}/")
+    assert len(r.json()["items"]) == 4
+    with django_assert_max_num_queries(6):
+        assert len(c.get("/api/notations/palette/").json()) == 4
