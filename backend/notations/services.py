@@ -105,7 +105,9 @@ def _clean_items(user: Any, items: Any, fps: float) -> list[dict[str, Any]]:
             raise InvalidInput(f, "a symbol or a primitive (an unknown item: its primitive)")
         row: dict[str, Any] = {"part": part, "start": start, "length": length}
         row["unknown"] = unknown and sym_id is None
-        row["distance"] = item.get("distance") if isinstance(item.get("distance"), float) else None
+        dist = item.get("distance")
+        ok = isinstance(dist, int | float) and not isinstance(dist, bool) and dist >= 0
+        row["distance"] = float(dist) if ok else None  # a draft's, kept as provenance
         if sym_id is not None:
             sym = _by_id(symbols, sym_id, f"{f}.symbol", "no such symbol")
             if sym.part != part:

@@ -49,9 +49,15 @@ test("undo and redo walk the edits back and forth", () => {
 
 test("the payload is what the API stores", () => {
   const items = fromDetail({
-    items: [{ id: "i1", part: "LG", start: 0, length: 9, symbol: sym, primitive: "p1", unknown: false }],
+    items: [
+      { id: "i1", part: "LG", start: 0, length: 9, symbol: sym, primitive: "p1", unknown: false, distance: null },
+      { id: "i2", part: "LG", start: 9, length: 5, symbol: null, primitive: "p2", unknown: true, distance: 0.4 },
+    ],
   });
-  assert.deepEqual(toPayload(items), [{ part: "LG", start: 0, length: 9, symbol: "s1", primitive: "p1" }]);
+  assert.deepEqual(toPayload(items), [
+    { part: "LG", start: 0, length: 9, symbol: "s1", primitive: "p1" },
+    { part: "LG", start: 9, length: 5, primitive: "p2", unknown: true, distance: 0.4 },
+  ]);
 });
 
 test("a drop near the previous item's end snaps to it (a join)", () => {

@@ -296,10 +296,19 @@ def test_a_capture_is_transcribed_into_a_draft_of_its_nearest_symbols(owner, tak
             "symbol": i["symbol"]["id"] if i["symbol"] else None,
             "primitive": i["primitive"],
             "unknown": i["unknown"],
+            "distance": i["distance"],
         }
         for i in d["items"]
     ]
-    assert c.patch(f"/api/notations/{d['id']}/", {"items": items}, format="json").status_code == 200
+    r = c.patch(f"/api/notations/{d['id']}/", {"items": items}, format="json")
+    assert r.status_code == 200
+    # unchanged, distances kept
+    key = lambda i: (i["part"], i["start"])  # noqa: E731
+    again = sorted(r.json()["items"], key=key)
+    first = sorted(d["items"], key=key)
+    assert [(i["symbol"], i["unknown"], i["distance"]) for i in again] == [
+        (i["symbol"], i["unknown"], i["distance"]) for i in first
+    ]
 
 
 def test_transcribing_needs_a_visible_capture(owner, other, take):

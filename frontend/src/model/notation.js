@@ -27,6 +27,7 @@ export function fromDetail(detail) {
     symbol: i.symbol,
     primitive: i.primitive,
     unknown: Boolean(i.unknown),
+    distance: typeof i.distance === "number" ? i.distance : null,
   }));
 }
 
@@ -37,6 +38,7 @@ export function toPayload(items) {
     if (i.symbol) out.symbol = i.symbol.id;
     if (i.primitive) out.primitive = i.primitive;
     if (i.unknown) out.unknown = true;
+    if (typeof i.distance === "number") out.distance = i.distance; // a draft's, kept
     return out;
   });
 }
