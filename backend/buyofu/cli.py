@@ -101,6 +101,41 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--json", action="store_true")
 
     sub.add_parser("methods", help="list the segmentation methods, one a line, name first")
+
+    g = sub.add_parser(
+        "suggest",
+        help="suggest Buyo-fu symbols: cluster one part's primitives across captures",
+        description=(
+            "Cut each FILE into primitives of one part (with --method, or from"
+            " <stem>.truth.json beside it), describe them (normalised for duration, the"
+            " performer's size and heading) and cluster them into suggested symbols; the"
+            " number of symbols is chosen by the clustering unless --symbols gives it."
+        ),
+    )
+    g.add_argument("files", nargs="+", metavar="FILE")
+    g.add_argument("--markers", help="marker map JSON for the C3D files")
+    g.add_argument("--asf", help="ASF skeleton for the AMC files")
+    g.add_argument("--part", required=True, help="HD, BD, RAM, LAM or LG")
+    g.add_argument(
+        "--method",
+        default=DEFAULT_METHOD,
+        choices=names,
+        help=f"segmentation method (default {DEFAULT_METHOD})",
+    )
+    g.add_argument(
+        "--boundaries-from",
+        choices=["truth"],
+        help="take each file's primitives from <file stem>.truth.json beside it"
+        " (only boundaries, fps and n_frames are read)",
+    )
+    g.add_argument(
+        "--symbols", type=int, metavar="N", help="force N symbols (default: chosen by the method)"
+    )
+    g.add_argument(
+        "--cluster",
+        help="clustering method (hdbscan, agglomerative, threshold; default: the library's)",
+    )
+    g.add_argument("--json", action="store_true", help="print one JSON document")
     return p
 
 
@@ -345,7 +380,170 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _truth_spans(path: Path, motion: Any) -> list[tuple[int, int]]:
+    """The primitives ``<stem>.truth.json`` gives a capture: each segment between
+    consecutive boundaries, the file's ends included, at the capture's own rate. Only
+    ``boundaries``, ``fps`` and ``n_frames`` are read."""
+    name = path.name
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise MotionFormatError(
+            name, "", "truth file not found (--boundaries-from truth)"
+        ) from None
+    except OSError as exc:
+        raise MotionFormatError(name, "", f"cannot read truth file ({exc.strerror})") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise MotionFormatError(name, "", f"not a JSON truth file ({exc})") from None
+    if not isinstance(data, dict):
+        raise MotionFormatError(name, "", "a truth file is a JSON object")
+    fps, n_frames, bounds = data.get("fps"), data.get("n_frames"), data.get("boundaries")
+    if (
+        isinstance(fps, bool)
+        or not isinstance(fps, int | float)
+        or not math.isfinite(fps)
+        or fps <= 0
+    ):
+        raise MotionFormatError(name, "fps", "expected a positive number")
+    if isinstance(n_frames, bool) or not isinstance(n_frames, int) or n_frames < 1:
+        raise MotionFormatError(name, "n_frames", "expected a positive integer")
+    if not isinstance(bounds, list) or not all(
+        isinstance(b, int) and not isinstance(b, bool) for b in bounds
+    ):
+        raise MotionFormatError(name, "boundaries", "expected a list of integer frames")
+    if any(not 0 < b < n_frames for b in bounds) or any(
+        b1 <= b0 for b0, b1 in zip(bounds, bounds[1:], strict=False)
+    ):
+        raise MotionFormatError(
+            name, "boundaries", f"expected strictly increasing frames in 1 .. {n_frames - 1}"
+        )
+    ratio = motion.fps / float(fps)
+    if abs(n_frames * ratio - motion.n_frames) > max(1.0, ratio):
+        raise MotionFormatError(
+            name,
+            "n_frames",
+            f"{n_frames} frames at {fps:g} fps, but the capture has {motion.n_frames}"
+            f" at {motion.fps:g} fps",
+        )
+    cuts = sorted({min(max(int(round(b * ratio)), 1), motion.n_frames - 1) for b in bounds})
+    edges = [0, *cuts, motion.n_frames]
+    return [(a, b) for a, b in zip(edges, edges[1:], strict=False) if b > a]
+
+
+def _suggest_read(path: str, args: argparse.Namespace) -> Any:
+    from buyofu.readers import detect_format, read_motion
+
+    fmt = detect_format(path)
+    markers = None
+    if args.markers and fmt == "c3d":
+        from buyofu.readers.marker_maps import load_marker_map
+
+        markers = load_marker_map(args.markers)
+    return read_motion(path, asf=args.asf if fmt == "asf_amc" else None, markers=markers)
+
+
+def cmd_suggest(args: argparse.Namespace) -> int:
+    from buyofu.body import PARTS, auto_part_map
+    from buyofu.features import PartUnavailable
+    from buyofu.symbols import CLUSTER_METHODS, describe, distance_matrix, nearest, suggest
+
+    if args.part not in PARTS:
+        raise UsageError(f"--part {args.part}: expected one of {', '.join(PARTS)}")
+    if args.symbols is not None and args.symbols < 1:
+        raise UsageError(f"--symbols {args.symbols}: expected a number of symbols >= 1")
+    if args.cluster is not None and args.cluster not in CLUSTER_METHODS:
+        raise UsageError(f"--cluster {args.cluster}: expected one of {', '.join(CLUSTER_METHODS)}")
+    shapes: list[Any] = []
+    files: list[str] = []
+    lacking: list[str] = []
+    for path in args.files:
+        motion = _suggest_read(path, args)
+        if args.boundaries_from == "truth":
+            p = Path(path)
+            stem = p.name.split(".")[0] if "." in p.name else p.name
+            spans = _truth_spans(p.with_name(f"{stem}.truth.json"), motion)
+        else:
+            from buyofu.segment import segment
+
+            result = segment(motion, method=args.method, parts=[args.part])
+            pr = result.parts[args.part]
+            if not pr.available:
+                lacking.append(f"{path}: part {args.part}: {pr.reason}")
+                continue
+            spans = [(int(a), int(b)) for a, b in pr.primitives]
+        try:
+            got = describe(motion, args.part, spans, auto_part_map(motion))
+        except PartUnavailable as exc:
+            lacking.append(f"{path}: part {args.part}: {exc}")
+            continue
+        shapes += got
+        files += [path] * len(got)
+    if not shapes:
+        if lacking:
+            raise UsageError("; ".join(lacking) + " (no file has this part)")
+        raise UsageError(f"{args.files[0]}: no primitive of part {args.part}")
+    for line in lacking:
+        print(f"buyofu: note: {line}: skipped", file=sys.stderr)
+    d = distance_matrix(shapes)
+    sug = suggest(shapes, n_symbols=args.symbols, method=args.cluster, matrix=d)
+    neigh = nearest(shapes, k=50, matrix=d)
+    labels = [int(x) for x in sug.labels]
+    doc = {
+        "part": args.part,
+        "method": "truth" if args.boundaries_from == "truth" else args.method,
+        "n_symbols": sug.n_symbols,
+        "symbols": [
+            {
+                "symbol": k,
+                "exemplar": ex,
+                "members": [i for i, lab in enumerate(labels) if lab == k],
+            }
+            for k, ex in enumerate(sug.exemplars)
+        ],
+        "primitives": [
+            {
+                "file": f,
+                "start": sh.start,
+                "end": sh.end,
+                "symbol": None if lab < 0 else lab,
+                "neighbours": nb,
+            }
+            for f, sh, lab, nb in zip(files, shapes, labels, neigh, strict=True)
+        ],
+    }
+    if args.json:
+        write_json(doc, sys.stdout)
+        return 0
+    sys.stdout.write(format_suggestion(doc, sug.method))
+    return 0
+
+
+def format_suggestion(doc: dict[str, Any], cluster_method: str) -> str:
+    """The readable table of ``suggest``: the symbols, then one row per primitive."""
+    prims = doc["primitives"]
+    n_free = sum(p["symbol"] is None for p in prims)
+    lines = [
+        f"part {doc['part']}, primitives from {doc['method']}: {len(prims)} primitives,"
+        f" {doc['n_symbols']} suggested symbols ({cluster_method}), {n_free} in none",
+        "",
+        f"{'symbol':>6}  {'members':>7}  exemplar",
+    ]
+    for s in doc["symbols"]:
+        ex = prims[s["exemplar"]]
+        lines.append(
+            f"{s['symbol']:>6}  {len(s['members']):>7}  #{s['exemplar']} {ex['file']}"
+            f" [{ex['start']}, {ex['end']})"
+        )
+    lines += ["", f"{'#':>4}  {'symbol':>6}  {'start':>6}  {'end':>6}  file  (nearest)"]
+    for i, p in enumerate(prims):
+        sym = "-" if p["symbol"] is None else str(p["symbol"])
+        near = ", ".join(f"#{j}" for j in p["neighbours"][:3])
+        lines.append(f"{i:>4}  {sym:>6}  {p['start']:>6}  {p['end']:>6}  {p['file']}  ({near})")
+    return "\n".join(lines) + "\n"
+
+
 COMMANDS = {
+    "suggest": cmd_suggest,
     "segment": cmd_segment,
     "inspect": cmd_inspect,
     "evaluate": cmd_evaluate,
