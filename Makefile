@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup test lint services frontend browser nginx accuracy bench bench-service load fuzz run clean
+.PHONY: setup test lint services frontend browser nginx accuracy symbols bench bench-service load fuzz run clean
 
 # The suite's real services (PostgreSQL, Redis); a throw-away media folder per run.
 TEST_ENV = DATABASE_URL=postgres://$${PGUSER:-postgres}@127.0.0.1:5432/buyofu_ci \
@@ -68,6 +68,11 @@ run: setup frontend/node_modules/.installed
 accuracy: setup
 	$(BIN)/python bench/accuracy.py --data ../shared/data --out docs/accuracy.md
 	$(BIN)/python bench/tune_speedvalley2026.py --data ../shared/data --markdown docs/accuracy.md
+
+# Regenerates the figures of docs/symbols.md (suggested symbols on the DFKI takes, chosen
+# by leave-one-run-out) from ../shared/data.
+symbols: setup
+	$(BIN)/python bench/symbols.py --data ../shared/data --out docs/symbols.md
 
 # The long fuzz job (make test runs a short one): 10,000 inputs per format from
 # ../shared/data and the synthetic takes; results go to docs/reliability.md by hand.

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import io
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -178,8 +179,9 @@ def generate(
     return SyntheticTake(float(fps), channels, bounds)
 
 
-def bvh_text(take: SyntheticTake, decimals: int = 4) -> bytes:
-    """The take as a BVH file (bytes)."""
+def bvh_text(take: SyntheticTake, decimals: int = 4, scale: float = 1.0) -> bytes:
+    """The take as a BVH file (bytes); ``scale`` multiplies every length (a larger or
+    smaller performer: bone offsets and the root's position)."""
     lines = ["HIERARCHY"]
     children: dict[str | None, list[int]] = {}
     for i, (_, parent, _) in enumerate(SKELETON):
@@ -190,7 +192,9 @@ def bvh_text(take: SyntheticTake, decimals: int = 4) -> bytes:
         pad = "  " * depth
         lines.append(f"{pad}{'ROOT' if parent is None else 'JOINT'} {name}")
         lines.append(pad + "{")
-        lines.append(f"{pad}  OFFSET {off[0]:.6f} {off[1]:.6f} {off[2]:.6f}")
+        lines.append(
+            f"{pad}  OFFSET {off[0] * scale:.6f} {off[1] * scale:.6f} {off[2] * scale:.6f}"
+        )
         if parent is None:
             lines.append(
                 f"{pad}  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation"
@@ -213,7 +217,11 @@ def bvh_text(take: SyntheticTake, decimals: int = 4) -> bytes:
     lines.append(f"Frame Time: {1.0 / take.fps:.8f}")
     buf = io.StringIO()
     buf.write("\n".join(lines) + "\n")
-    np.savetxt(buf, take.channels, fmt=f"%.{decimals}f", delimiter=" ")
+    channels = take.channels
+    if scale != 1.0:
+        channels = channels.copy()
+        channels[:, :3] *= scale
+    np.savetxt(buf, channels, fmt=f"%.{decimals}f", delimiter=" ")
     return buf.getvalue().encode("ascii")
 
 
@@ -229,3 +237,65 @@ def demo_motion(
     """A synthetic :class:`Motion` and its planted boundaries per part."""
     take = generate(seconds, fps, seed, moving=moving)
     return to_motion(take), take.boundaries
+
+
+# Right-arm figures for repeated-motion takes: (Z, Y, X) degrees added to the right
+# humerus (and the elbow's X) at the height of a go-and-return movement.
+FIGURES: dict[str, tuple[tuple[float, float, float], float]] = {
+    "raise_side": ((-75.0, 0.0, 0.0), 0.0),
+    "raise_front": ((0.0, 0.0, -85.0), -30.0),
+    "sweep_up": ((-40.0, 60.0, -45.0), -60.0),
+}
+
+
+def repeated_take(sequence: list[str], **kw: Any) -> tuple[Motion, list[tuple[int, int]]]:
+    """:func:`repeated_bvh` read back: the :class:`Motion` and the figures' spans."""
+    from buyofu.readers.bvh import parse_bvh
+
+    text, spans = repeated_bvh(sequence, **kw)
+    return parse_bvh(text, "repeated.bvh", units="cm"), spans
+
+
+def repeated_bvh(
+    sequence: list[str],
+    *,
+    fps: float = 60.0,
+    seed: int = 0,
+    heading_deg: float = 0.0,
+    offset_cm: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    scale: float = 1.0,
+    stretch: float = 1.0,
+    amplitude_jitter: float = 0.08,
+) -> tuple[bytes, list[tuple[int, int]]]:
+    """A BVH take whose right arm performs the :data:`FIGURES` named in ``sequence``, one
+    go-and-return movement each (about 1 s, times ``stretch``), with rests between them;
+    returns the file's text and each figure's ``[start, end)`` frames.
+
+    The whole performer can face another way (``heading_deg``, about the vertical), stand
+    elsewhere (``offset_cm``), be larger (``scale``: every length) and move slower
+    (``stretch``): the same figures, for testing what symbols must not depend on.
+    """
+    rng = np.random.default_rng(seed)
+    plan = []
+    t = 0.6
+    for name in sequence:
+        dur = rng.uniform(0.85, 1.15) * stretch
+        plan.append((name, t, t + dur, 1.0 + rng.uniform(-amplitude_jitter, amplitude_jitter)))
+        t += dur + rng.uniform(0.4, 0.7)
+    n = int(round((t + 0.4) * fps))
+    time = np.arange(n) / fps
+    angles = np.zeros((n, len(SKELETON), 3))
+    angles[:, JOINT_INDEX["rhumerus"], 0] = 70.0
+    angles[:, JOINT_INDEX["lhumerus"], 0] = -70.0
+    angles[:, 0, 1] = heading_deg
+    spans = []
+    for name, start, end, amp in plan:
+        delta, elbow = FIGURES[name]
+        tau = (time - start) / (end - start)
+        hump = np.where(tau < 0.5, min_jerk(2 * tau), min_jerk(2 - 2 * tau)) * (tau > 0) * (tau < 1)
+        angles[:, JOINT_INDEX["rhumerus"], :] += amp * hump[:, None] * np.array(delta)[None, :]
+        angles[:, JOINT_INDEX["rradius"], 2] += amp * hump * elbow
+        spans.append((int(round(start * fps)), int(round(end * fps))))
+    root = np.tile(np.array([0.0, 92.0, 0.0]) + np.array(offset_cm), (n, 1))
+    channels = np.concatenate([root, angles.reshape(n, -1)], axis=1)
+    return bvh_text(SyntheticTake(float(fps), channels, {}), scale=scale), spans

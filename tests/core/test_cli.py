@@ -95,10 +95,14 @@ def test_methods_prints_one_method_a_line_name_first_with_its_own_summary():
         assert METHODS[name].summary in line  # the registry's summary is the method's
 
 
-@pytest.mark.parametrize("args", [["--help"], ["methods"], ["segment", "--help"]])
+@pytest.mark.parametrize(
+    "args", [["--help"], ["methods"], ["segment", "--help"], ["suggest", "--help"]]
+)
 def test_commands_without_a_capture_import_no_numerics(args):
     heavy = {
-        m for m in imported_by(*args) if m.split(".")[0] in {"numpy", "scipy", "pywt", "polars"}
+        m
+        for m in imported_by(*args)
+        if m.split(".")[0] in {"numpy", "scipy", "pywt", "polars", "sklearn", "dtaidistance"}
     }
     assert heavy == set()
 

@@ -30,7 +30,7 @@ from buyofu.symbols.similar import DEFAULT_METRIC, distance_matrix
 VERSION_BASE = "1"
 MAX_K = 40
 MIN_CLUSTER_SIZE = 3
-THRESHOLD = 0.25
+THRESHOLD = 0.4
 Progress = Callable[[float], None] | None
 
 
@@ -136,7 +136,7 @@ CLUSTER_METHODS: dict[str, ClusterFn] = {
     "agglomerative": cluster_agglomerative,
     "threshold": cluster_threshold,
 }
-DEFAULT_CLUSTER_METHOD = "hdbscan"
+DEFAULT_CLUSTER_METHOD = "threshold"
 VERSION = f"{VERSION_BASE}:{DEFAULT_METRIC}"
 
 

@@ -54,7 +54,7 @@ from buyofu.features import (
 from buyofu.motion import Motion
 
 N_SAMPLES = 16
-PARAMETRISATION = "arc"
+PARAMETRISATION = "time"
 ROTATION_WEIGHT = 0.25  # body sizes per radian: a half turn of the hand ~ 0.8 arm lengths
 CHANNELS_PER_ROLE = 4  # x, y, z, rotation
 MAGIC = b"BFS1"

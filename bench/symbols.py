@@ -1,0 +1,338 @@
+"""Suggested symbols on the shared DFKI takes: the figures of ``docs/symbols.md``.
+
+    .venv/bin/python bench/symbols.py --data ../shared/data --out docs/symbols.md
+
+(``make symbols``) rewrites the block between ``<!-- symbols:begin -->`` and
+``<!-- symbols:end -->`` of ``docs/symbols.md``; the prose around it is written by hand.
+
+Scoring (issue 11): a primitive is scored when it overlaps a segment carrying one of the
+six task labels with IoU >= 0.5 (the DFKI truth files' ``segments``, which list each whole
+movement as well as its ``*_part`` pieces); it then carries that label. Segments labelled
+``*_part``, ``idle`` or ``unlabeled_gap`` are clustered but not scored. The adjusted Rand
+index (scikit-learn) compares the suggested symbols of the scored primitives with their
+labels; every primitive that joins no symbol counts in one group of its own ("null").
+"First similar": for each scored primitive, whether its nearest primitive from another
+run (by the exact distance) has the same label.
+
+Parameters are chosen by leave-one-run-out: for each of the nine runs, each clustering
+method's parameter is picked on the other eight runs alone (the best ARI there), and the
+nine runs are clustered together with that pick; the figure reported is the ARI over all
+scored primitives, the mean (and the lowest) over the nine folds, with the number of
+symbols the method chose. The library's defaults are the pick most folds made.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from accuracy import read_recording, shared_recordings  # noqa: E402
+
+from buyofu.segment import segment  # noqa: E402
+from buyofu.segment.result import primitives_from  # noqa: E402
+from buyofu.symbols import describe, distance_matrix  # noqa: E402
+from buyofu.symbols.cluster import (  # noqa: E402
+    cluster_agglomerative,
+    cluster_hdbscan,
+    cluster_threshold,
+)
+
+TASKS = (
+    "approach_forward",
+    "move_obj_table",
+    "move_to_rest_right",
+    "approach_right",
+    "move_obj_shelf",
+    "move_to_rest_down",
+)
+PART = "RAM"
+# Each method's one parameter and its grid (the pick is made on eight runs).
+GRIDS: dict[str, tuple[str, list[Any]]] = {
+    "hdbscan": ("min_cluster_size", [2, 3, 4, 5, 6]),
+    "threshold": ("threshold", [0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5]),
+    "agglomerative": ("max_k", [40]),
+}
+FNS = {
+    "hdbscan": cluster_hdbscan,
+    "threshold": cluster_threshold,
+    "agglomerative": cluster_agglomerative,
+}
+
+
+def task_label(span: tuple[int, int], segments: list[dict[str, Any]]) -> str | None:
+    """The task label of a primitive: a segment with one of the six labels it overlaps
+    with IoU >= 0.5 (at most one can), else None (clustered, not scored)."""
+    s, e = span
+    for g in segments:
+        if g["label"] not in TASKS:
+            continue
+        inter = max(0, min(e, g["end"]) - max(s, g["start"]))
+        union = max(e, g["end"]) - min(s, g["start"])
+        if union > 0 and inter / union >= 0.5:
+            return str(g["label"])
+    return None
+
+
+def ari(labels: np.ndarray, pred: np.ndarray, mask: np.ndarray) -> float:
+    from sklearn.metrics import adjusted_rand_score
+
+    return float(adjusted_rand_score(labels[mask], pred[mask]))
+
+
+class Set:
+    """The primitives of one source (truth, a method) on the nine runs."""
+
+    def __init__(self, name: str, spans: dict[str, list[tuple[int, int]]], recs: list[Any]):
+        self.name = name
+        self.spans = spans
+        self.recs = recs
+        labels, runs = [], []
+        for r in recs:
+            for sp in spans[r.name]:
+                labels.append(task_label(sp, r.truth.extra["segments"]) or "")
+                runs.append(r.name)
+        self.labels = np.array(labels)
+        self.runs = np.array(runs)
+        self.scored = self.labels != ""
+
+    def shapes(self, motions: dict[str, Any], **kw: Any) -> list[Any]:
+        out: list[Any] = []
+        for r in self.recs:
+            out += describe(motions[r.name], PART, self.spans[r.name], **kw)
+        return out
+
+
+def first_similar(d: np.ndarray, s: Set) -> float:
+    ok = []
+    for i in np.flatnonzero(s.scored):
+        row = np.where(s.runs != s.runs[i], d[i], np.inf)
+        ok.append(s.labels[int(np.argmin(row))] == s.labels[i])
+    return float(np.mean(ok))
+
+
+def cluster(method: str, d: np.ndarray, value: Any) -> np.ndarray:
+    name, _ = GRIDS[method]
+    labels, _ = FNS[method](d, **{name: value})
+    return np.asarray(labels)
+
+
+def loo(method: str, d: np.ndarray, s: Set) -> dict[str, Any]:
+    """Leave-one-run-out for one method on one distance matrix."""
+    name, grid = GRIDS[method]
+    runs = sorted(set(s.runs), key=lambda r: int(re.sub(r"\D", "", r) or 0))
+    full = {v: cluster(method, d, v) for v in grid}
+    figures, picks, ks = [], [], []
+    for held in runs:
+        train = np.flatnonzero(s.runs != held)
+        sub = d[np.ix_(train, train)]
+        best = max(
+            grid,
+            key=lambda v: (
+                ari(s.labels[train], cluster(method, sub, v), s.scored[train]),
+                -grid.index(v),
+            ),
+        )
+        pred = full[best]
+        figures.append(ari(s.labels, pred, s.scored))
+        picks.append(best)
+        ks.append(len(set(pred[pred >= 0].tolist())))
+    default = Counter(picks).most_common(1)[0][0]
+    pred = full[default]
+    return {
+        "method": method,
+        "param": name,
+        "mean": float(np.mean(figures)),
+        "min": float(np.min(figures)),
+        "picks": Counter(picks),
+        "k": (min(ks), max(ks)),
+        "default": default,
+        "default_ari": ari(s.labels, pred, s.scored),
+        "default_k": len(set(pred[pred >= 0].tolist())),
+        "default_null": int((pred[s.scored] < 0).sum()),
+    }
+
+
+def anchor(motions: dict[str, Any], s: Set) -> dict[str, float]:
+    """The issue's anchors: the hand path relative to the back, 16 samples in time,
+    Euclidean, no size, heading or rotation: Ward k=6, Ward with silhouette-k, HDBSCAN."""
+    from sklearn.cluster import HDBSCAN, AgglomerativeClustering
+    from sklearn.metrics import silhouette_score
+
+    from buyofu.body import auto_part_map
+
+    xs = []
+    for r in s.recs:
+        m = motions[r.name]
+        pm = auto_part_map(m)
+        hand = m.positions[:, m.index(pm.roles["right_hand"]), :].astype(float)
+        back = m.positions[:, m.index(pm.roles["root"]), :].astype(float)
+        rel = hand - back
+        for a, b in s.spans[r.name]:
+            t = np.linspace(a, b - 1, 16)
+            xs.append(
+                np.concatenate([np.interp(t, np.arange(a, b), rel[a:b, k]) for k in range(3)])
+            )
+    x = np.nan_to_num(np.array(xs))
+    ward6 = AgglomerativeClustering(n_clusters=6, linkage="ward").fit_predict(x)
+    best = max(
+        range(2, 20),
+        key=lambda k: silhouette_score(
+            x, AgglomerativeClustering(n_clusters=k, linkage="ward").fit_predict(x)
+        ),
+    )
+    wardk = AgglomerativeClustering(n_clusters=best, linkage="ward").fit_predict(x)
+    hdb = HDBSCAN(min_cluster_size=5, copy=True).fit_predict(x)
+    d = np.linalg.norm(x[:, None] - x[None], axis=2)
+    return {
+        "ward6": ari(s.labels, ward6, s.scored),
+        "wardk": ari(s.labels, wardk, s.scored),
+        "wardk_k": best,
+        "hdbscan": ari(s.labels, hdb, s.scored),
+        "first": first_similar(d, s),
+    }
+
+
+def method_spans(
+    recs: list[Any], motions: dict[str, Any], method: str
+) -> dict[str, list[tuple[int, int]]]:
+    out = {}
+    for r in recs:
+        res = segment(motions[r.name], method=method, parts=[PART])
+        out[r.name] = [(int(a), int(b)) for a, b in res.parts[PART].primitives]
+    return out
+
+
+def run(data: Path) -> tuple[list[str], dict[str, Any]]:
+    t0 = time.perf_counter()
+    recs = [r for r in shared_recordings(data) if r.dataset == "dfki"]
+    motions = {r.name: read_recording(r) for r in recs}
+    truth = Set(
+        "truth",
+        {
+            r.name: [
+                tuple(p) for p in primitives_from(r.truth.boundaries, motions[r.name].n_frames)
+            ]
+            for r in recs
+        },  # type: ignore[misc]
+        recs,
+    )
+    lines: list[str] = []
+    summary: dict[str, Any] = {}
+    anc = anchor(motions, truth)
+    lines += [
+        "### Anchors, reproduced",
+        "",
+        "The issue's baseline (hand path relative to the back, 16 samples in time, Euclidean)"
+        " scored here the same way:",
+        f"Ward k=6 ARI {anc['ward6']:.2f}, Ward with the silhouette's k ({anc['wardk_k']})"
+        f" {anc['wardk']:.2f}, HDBSCAN (min_cluster_size 5) {anc['hdbscan']:.2f};"
+        f" first similar from another run {anc['first']:.1%}"
+        " (the issue: 0.57, 0.66, 0.83, 90 %).",
+        "",
+        "### Truth segments (`--boundaries-from truth`): features, distances, clusterings",
+        "",
+        f"{len(truth.labels)} primitives on the nine runs, {int(truth.scored.sum())} scored."
+        " Held-out ARI: mean (lowest) over the nine leave-one-run-out folds; k: the number of"
+        " symbols chosen over the folds; default: the pick most folds made, and its ARI on"
+        " all nine runs.",
+        "",
+        "| features | distance | first similar | clustering | held-out ARI | k | picks | default | ARI | null |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    best_row: tuple[float, str, str, str] | None = None
+    matrices: dict[tuple[str, str], np.ndarray] = {}
+    for param in ("arc", "time"):
+        shapes = truth.shapes(motions, parametrisation=param)
+        for metric in ("euclidean", "dtw"):
+            d = distance_matrix(shapes, metric=metric)
+            matrices[(param, metric)] = d
+            fs = first_similar(d, truth)
+            for method in GRIDS:
+                res = loo(method, d, truth)
+                picks = ", ".join(f"{v}×{c}" for v, c in sorted(res["picks"].items()))
+                lines.append(
+                    f"| {param} | {metric} | {fs:.1%} | {method} | {res['mean']:.3f} ({res['min']:.3f})"
+                    f" | {res['k'][0]}–{res['k'][1]} | {res['param']} {picks} | {res['default']}"
+                    f" | {res['default_ari']:.3f} | {res['default_null']} |"
+                )
+                key = (res["mean"], param, metric, method)
+                if best_row is None or key[0] > best_row[0]:
+                    best_row = key
+                summary[f"truth/{param}/{metric}/{method}"] = res | {"first": fs}
+    lines.append("")
+    assert best_row is not None
+    lines.append(
+        f"Best held-out: features {best_row[1]}, distance {best_row[2]}, clustering"
+        f" {best_row[3]} (ARI {best_row[0]:.3f})."
+    )
+    lines.append("")
+    # the library's default configuration on every source
+    from buyofu.symbols.cluster import DEFAULT_CLUSTER_METHOD
+    from buyofu.symbols.shape import PARAMETRISATION
+    from buyofu.symbols.similar import DEFAULT_METRIC
+
+    lines += [
+        f"### The default ({PARAMETRISATION} features, {DEFAULT_METRIC}, {DEFAULT_CLUSTER_METHOD})"
+        " on each source of primitives",
+        "",
+        "| primitives | n | scored | first similar | held-out ARI | k | default param | ARI | k |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    sources = [truth] + [
+        Set(m, method_spans(recs, motions, m), recs) for m in ("speedvalley2026", "yukawa2004")
+    ]
+    for s in sources:
+        d = (
+            matrices[(PARAMETRISATION, DEFAULT_METRIC)]
+            if s is truth
+            else distance_matrix(s.shapes(motions), metric=DEFAULT_METRIC)
+        )
+        res = loo(DEFAULT_CLUSTER_METHOD, d, s)
+        fs = first_similar(d, s)
+        lines.append(
+            f"| {s.name} | {len(s.labels)} | {int(s.scored.sum())} | {fs:.1%} | {res['mean']:.3f}"
+            f" ({res['min']:.3f}) | {res['k'][0]}–{res['k'][1]} | {res['param']} {res['default']}"
+            f" | {res['default_ari']:.3f} | {res['default_k']} |"
+        )
+        summary[f"default/{s.name}"] = res | {"first": fs}
+    lines += ["", f"Computed in {time.perf_counter() - t0:.0f} s by `make symbols`.", ""]
+    return lines, summary
+
+
+def write(out: Path, lines: list[str]) -> None:
+    begin, end = "<!-- symbols:begin -->", "<!-- symbols:end -->"
+    text = out.read_text(encoding="utf-8") if out.exists() else f"# Symbols\n\n{begin}\n{end}\n"
+    if begin not in text or end not in text:
+        text += f"\n{begin}\n{end}\n"
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    block = "\n".join(["", "_Generated by `make symbols`; do not edit by hand._", "", *lines])
+    out.write_text(head + begin + block + end + tail, encoding="utf-8")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--data", default="../shared/data")
+    ap.add_argument("--out", default="docs/symbols.md")
+    args = ap.parse_args(argv)
+    data = Path(args.data)
+    if not (data / "dfki").is_dir():
+        print(f"bench/symbols.py: {data / 'dfki'}: no DFKI takes there", file=sys.stderr)
+        return 2
+    lines, _ = run(data)
+    write(Path(args.out), lines)
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
