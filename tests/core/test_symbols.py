@@ -264,3 +264,25 @@ def test_suggest_a_part_no_file_has_exits_2(tmp_path):
     path = tmp_path / "armonly.bvh"
     path.write_text(bvh)
     _one_line_error(run("suggest", str(path), "--part", "HD"), "armonly.bvh", "part HD")
+
+
+def test_a_rotation_channel_one_shape_lacks_is_left_out(shapes):
+    import dataclasses
+
+    from buyofu.symbols.similar import condensed_distances
+
+    bare = []
+    for s in shapes[:5]:
+        series = s.series.copy()
+        series[:, 3] = 0.0
+        bare.append(dataclasses.replace(s, series=series, has_rotation=(False,)))
+    mixed = shapes[:6] + bare
+    d = distance_matrix(mixed)
+    for i in range(len(mixed)):
+        for j in range(len(mixed)):
+            assert d[i, j] == pytest.approx(distance(mixed[i], mixed[j]), abs=1e-6)
+    # without its rotation a shape is at the distance of its positions alone
+    pos = np.sqrt(((shapes[0].series[:, :3] - shapes[1].series[:, :3]) ** 2).sum() / 16)
+    assert d[6, 1] == pytest.approx(pos, abs=1e-6)
+    assert d[0, 1] > pos  # the rotation adds to it when both have it
+    assert len(condensed_distances(mixed)) == len(mixed) * (len(mixed) - 1) // 2

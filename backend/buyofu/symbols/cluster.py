@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from buyofu.symbols.shape import PrimitiveShape, shape_params
-from buyofu.symbols.similar import DEFAULT_METRIC, distance_matrix
+from buyofu.symbols.similar import DEFAULT_METRIC, condensed_distances
 
 VERSION_BASE = "1"
 MAX_K = 40
@@ -48,27 +48,63 @@ class Suggested:
     version: str = ""
 
 
-def _relabel(raw: np.ndarray, d: np.ndarray, min_size: int = 1) -> tuple[np.ndarray, list[int]]:
+def _n_of(d: np.ndarray) -> int:
+    if d.ndim == 2:
+        return int(d.shape[0])
+    return int(round((1 + np.sqrt(1 + 8 * len(d))) / 2)) if len(d) else 0
+
+
+def _as_condensed(d: np.ndarray) -> np.ndarray:
+    from scipy.spatial.distance import squareform
+
+    return squareform(d, checks=False) if d.ndim == 2 else d
+
+
+def _as_square(d: np.ndarray) -> np.ndarray:
+    from scipy.spatial.distance import squareform
+
+    return squareform(d) if d.ndim == 1 else d
+
+
+def _block(d: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """``d[rows][:, cols]`` of a square or condensed matrix."""
+    if d.ndim == 2:
+        return d[np.ix_(rows, cols)]
+    n = _n_of(d)
+    i = rows[:, None]
+    j = cols[None, :]
+    lo, hi = np.minimum(i, j), np.maximum(i, j)
+    idx = n * lo - lo * (lo + 1) // 2 + (hi - lo - 1)
+    out = d[np.where(lo == hi, 0, idx)]
+    return np.where(lo == hi, 0.0, out)
+
+
+def _medoid(d: np.ndarray, members: np.ndarray) -> int:
+    totals = np.concatenate(
+        [_block(d, members[k : k + 512], members).sum(axis=1) for k in range(0, len(members), 512)]
+    )
+    return int(members[int(np.argmin(totals))])
+
+
+def _relabel(raw: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, list[int]]:
     raw = np.asarray(raw, dtype=int)
-    ids, counts = np.unique(raw[raw >= 0], return_counts=True)
-    keep = [(int(c), int(i)) for i, c in zip(ids, counts, strict=True) if c >= min_size]
-    # by decreasing size, then by the first member's index (deterministic)
-    keep.sort(key=lambda ci: (-ci[0], int(np.flatnonzero(raw == ci[1])[0])))
+    ids, first = np.unique(raw, return_index=True)
+    counts = np.bincount(raw[raw >= 0]) if (raw >= 0).any() else np.zeros(0, dtype=int)
+    keep = [(int(counts[i]), int(f), int(i)) for i, f in zip(ids, first, strict=True) if i >= 0]
+    keep.sort(key=lambda c: (-c[0], c[1]))  # by decreasing size, then first member
     labels = np.full(len(raw), -1, dtype=int)
     exemplars = []
-    for new, (_, old) in enumerate(keep):
+    for new, (_, _, old) in enumerate(keep):
         members = np.flatnonzero(raw == old)
         labels[members] = new
-        sub = d[np.ix_(members, members)]
-        exemplars.append(int(members[int(np.argmin(sub.sum(axis=1)))]))
+        exemplars.append(_medoid(d, members))
     return labels, exemplars
 
 
 def _average_linkage(d: np.ndarray) -> np.ndarray:
     from scipy.cluster.hierarchy import linkage
-    from scipy.spatial.distance import squareform
 
-    return linkage(squareform(d, checks=False), method="average")
+    return linkage(_as_condensed(d), method="average")
 
 
 def _cut_k(z: np.ndarray, k: int) -> np.ndarray:
@@ -80,34 +116,34 @@ def _cut_k(z: np.ndarray, k: int) -> np.ndarray:
 def cluster_hdbscan(
     d: np.ndarray, min_cluster_size: int = MIN_CLUSTER_SIZE, min_samples: int | None = None
 ) -> tuple[np.ndarray, dict[str, Any]]:
+    """HDBSCAN on the precomputed distances (square or condensed)."""
     from sklearn.cluster import HDBSCAN
 
-    n = len(d)
+    n = _n_of(d)
+    params = {"min_cluster_size": min_cluster_size, "min_samples": min_samples}
     if n < max(2, min_cluster_size):
-        return np.full(n, -1), {"min_cluster_size": min_cluster_size}
+        return np.full(n, -1), params
     model = HDBSCAN(
-        metric="precomputed",
-        min_cluster_size=min_cluster_size,
-        min_samples=min_samples,
-        copy=True,
+        metric="precomputed", min_cluster_size=min_cluster_size, min_samples=min_samples, copy=True
     )
-    labels = model.fit_predict(d)
-    return labels, {"min_cluster_size": min_cluster_size, "min_samples": min_samples}
+    return model.fit_predict(_as_square(d)), params
 
 
 def cluster_agglomerative(d: np.ndarray, max_k: int = MAX_K) -> tuple[np.ndarray, dict[str, Any]]:
+    """Average linkage, the number of clusters with the best silhouette (2 .. max_k)."""
     from sklearn.metrics import silhouette_score
 
-    n = len(d)
+    n = _n_of(d)
     if n < 3:
         return np.zeros(n, dtype=int), {"k": 1, "silhouette": None}
     z = _average_linkage(d)
+    square = _as_square(d)
     best: tuple[float, int, np.ndarray] | None = None
     for k in range(2, min(max_k, n - 1) + 1):
         labels = _cut_k(z, k)
         if len(np.unique(labels)) < 2:
             continue
-        s = float(silhouette_score(d, labels, metric="precomputed"))
+        s = float(silhouette_score(square, labels, metric="precomputed"))
         if best is None or s > best[0] + 1e-12:
             best = (s, k, labels)
     if best is None:
@@ -118,15 +154,15 @@ def cluster_agglomerative(d: np.ndarray, max_k: int = MAX_K) -> tuple[np.ndarray
 def cluster_threshold(
     d: np.ndarray, threshold: float = THRESHOLD
 ) -> tuple[np.ndarray, dict[str, Any]]:
+    """Average linkage cut at ``threshold`` (body sizes); clusters of one are left out."""
     from scipy.cluster.hierarchy import fcluster
 
-    n = len(d)
+    n = _n_of(d)
     if n < 2:
         return np.full(n, -1), {"threshold": threshold}
-    z = _average_linkage(d)
-    labels = fcluster(z, t=threshold, criterion="distance") - 1
-    ids, counts = np.unique(labels, return_counts=True)
-    labels = np.where(np.isin(labels, ids[counts < 2]), -1, labels)
+    labels = fcluster(_average_linkage(d), t=threshold, criterion="distance") - 1
+    counts = np.bincount(labels)
+    labels = np.where(counts[labels] < 2, -1, labels)
     return labels, {"threshold": threshold, "linkage": "average"}
 
 
@@ -153,7 +189,8 @@ def suggest(
 
     ``method``: a name of :data:`CLUSTER_METHODS` (default :data:`DEFAULT_CLUSTER_METHOD`);
     ``n_symbols``: force that many symbols (average linkage); ``progress``: called with a
-    fraction in [0, 1] now and then; ``matrix``: a precomputed :func:`distance_matrix`;
+    fraction in [0, 1] now and then; ``matrix``: precomputed distances, square
+    (:func:`~buyofu.symbols.similar.distance_matrix`) or condensed;
     other keyword arguments go to the method (e.g. ``min_cluster_size``).
     """
     name = method or DEFAULT_CLUSTER_METHOD
@@ -173,9 +210,10 @@ def suggest(
 
     report(0.0)
     if matrix is None:
-        d = distance_matrix(shapes, progress=lambda x: report(0.8 * x))
+        d = condensed_distances(shapes, progress=lambda x: report(0.6 * x))
     else:
         d = np.asarray(matrix, dtype=np.float64)
+    report(0.6)
     report(0.8)
     params: dict[str, Any] = {"metric": DEFAULT_METRIC, **shape_params()}
     if n == 0:

@@ -53,43 +53,77 @@ def _stack(shapes: Sequence[PrimitiveShape]) -> tuple[np.ndarray, np.ndarray]:
     return series, masks
 
 
-def distance_matrix(
+def condensed_distances(
     shapes: Sequence[PrimitiveShape],
     metric: str = DEFAULT_METRIC,
     progress: Callable[[float], None] | None = None,
 ) -> np.ndarray:
-    """``(n, n)`` float64 of :func:`distance` between every pair (zero diagonal)."""
+    """The upper triangle of :func:`distance_matrix`, row by row (SciPy's condensed
+    form, ``n (n - 1) / 2`` float64): half the memory, what average linkage takes."""
+    from scipy.spatial.distance import pdist, squareform
+
     n = len(shapes)
-    if n == 0:
-        return np.zeros((0, 0))
+    if n < 2:
+        return np.zeros(0)
     if len({s.series.shape for s in shapes}) > 1:
         raise ValueError("shapes of different layouts (parts) cannot be compared")
     series, masks = _stack(shapes)
     t = series.shape[1]
     if metric == "euclidean":
-        if masks.all():
-            flat = series.reshape(n, -1)
-            sq = (flat**2).sum(axis=1)
-            d2 = sq[:, None] + sq[None, :] - 2.0 * flat @ flat.T
-            out = np.sqrt(np.maximum(d2, 0.0) / t)
-        else:
-            out = np.zeros((n, n))
-            for i in range(n):
-                both = masks[i][None, :] & masks  # (n, c)
-                diff = (series[i][None] - series) ** 2  # (n, t, c)
-                out[i] = np.sqrt((diff * both[:, None, :]).sum(axis=(1, 2)) / t)
-                if progress is not None and i % 256 == 0:
-                    progress(i / n)
-        np.fill_diagonal(out, 0.0)
-        return (out + out.T) / 2.0
+        if (masks == masks[0]).all():
+            flat = series[:, :, masks[0]].reshape(n, -1)
+            out = pdist(flat, "sqeuclidean")
+            out /= t
+            return np.sqrt(out, out=out)
+        # Channels one of a pair lacks are left out: with those channels zero in the
+        # series, |x_i - x_j|^2 over the common channels is the full one less the energy
+        # of each in the channels the other lacks.
+        series = np.where(masks[:, None, :], series, 0.0)
+        flat = series.reshape(n, -1)
+        energy = (series**2).sum(axis=1)  # (n, c)
+        lack = (~masks).astype(np.float64)
+        sq = (flat**2).sum(axis=1)
+        out = np.empty(n * (n - 1) // 2)
+        pos = 0
+        for i in range(n - 1):
+            rest = slice(i + 1, n)
+            d2 = sq[i] + sq[rest] - 2.0 * flat[rest] @ flat[i]
+            d2 -= lack[rest] @ energy[i] + energy[rest] @ lack[i]
+            out[pos : pos + n - 1 - i] = np.sqrt(np.maximum(d2, 0.0) / t)
+            pos += n - 1 - i
+            if progress is not None and i % 512 == 0:
+                progress(i / n)
+        return out
+    if metric == "dtw":
+        return squareform(distance_matrix(shapes, metric, progress), checks=False)
+    raise ValueError(f"unknown metric {metric!r}; metrics are {', '.join(METRICS)}")
+
+
+def distance_matrix(
+    shapes: Sequence[PrimitiveShape],
+    metric: str = DEFAULT_METRIC,
+    progress: Callable[[float], None] | None = None,
+) -> np.ndarray:
+    """``(n, n)`` float64 of :func:`distance` between every pair (zero diagonal, exactly
+    symmetric)."""
+    from scipy.spatial.distance import squareform
+
+    n = len(shapes)
+    if n == 0:
+        return np.zeros((0, 0))
+    if n == 1:
+        return np.zeros((1, 1))
+    if metric == "euclidean":
+        return squareform(condensed_distances(shapes, metric, progress))
+    if len({s.series.shape for s in shapes}) > 1:
+        raise ValueError("shapes of different layouts (parts) cannot be compared")
+    series, masks = _stack(shapes)
+    t = series.shape[1]
     if metric == "dtw":
         from dtaidistance import dtw_ndim
 
         window = max(1, t // 4)
         out = np.zeros((n, n))
-        groups: dict[bytes, list[int]] = {}
-        for i in range(n):
-            groups.setdefault(masks[i].tobytes(), []).append(i)
         for i in range(n):
             for j in range(i + 1, n):
                 m = masks[i] & masks[j]
