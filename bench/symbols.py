@@ -111,10 +111,13 @@ class Set:
         return out
 
 
-def first_similar(d: np.ndarray, s: Set) -> float:
+def first_similar(d: np.ndarray, s: Set, groups: np.ndarray | None = None) -> float:
+    """The share of scored primitives whose nearest primitive from another run (another
+    of ``groups``, e.g. performers, when given) has the same label."""
+    g = s.runs if groups is None else groups
     ok = []
     for i in np.flatnonzero(s.scored):
-        row = np.where(s.runs != s.runs[i], d[i], np.inf)
+        row = np.where(g != g[i], d[i], np.inf)
         ok.append(s.labels[int(np.argmin(row))] == s.labels[i])
     return float(np.mean(ok))
 
@@ -159,6 +162,57 @@ def loo(method: str, d: np.ndarray, s: Set) -> dict[str, Any]:
         "default_k": len(set(pred[pred >= 0].tolist())),
         "default_null": int((pred[s.scored] < 0).sum()),
     }
+
+
+def nested(matrices: dict[tuple[str, str], np.ndarray], s: Set) -> dict[str, Any]:
+    """Leave-one-run-out over everything: for each run, the features, the distance, the
+    clustering method and its parameter are all picked on the other eight runs; the
+    nine runs are then clustered with that pick."""
+    runs = sorted(set(s.runs), key=lambda r: int(re.sub(r"\D", "", r) or 0))
+    combos = [(key, method, v) for key in matrices for method in GRIDS for v in GRIDS[method][1]]
+    full = {c: cluster(c[1], matrices[c[0]], c[2]) for c in combos}
+    figures, picks = [], []
+    for held in runs:
+        train = np.flatnonzero(s.runs != held)
+
+        def score(c: tuple[Any, ...], train: np.ndarray = train) -> float:
+            sub = matrices[c[0]][np.ix_(train, train)]
+            return ari(s.labels[train], cluster(c[1], sub, c[2]), s.scored[train])
+
+        best = max(combos, key=lambda c: (score(c), -combos.index(c)))
+        figures.append(ari(s.labels, full[best], s.scored))
+        picks.append(f"{best[0][0]}/{best[0][1]}/{best[1]} {best[2]}")
+    return {"mean": float(np.mean(figures)), "min": float(np.min(figures)), "picks": Counter(picks)}
+
+
+def other_performer(motion: Any, heading_deg: float, scale: float, speed: float) -> Any:
+    """The same take as if by another performer: turned about the vertical (the whole
+    scene, so facing another wall), every length times ``scale``, played ``speed`` times
+    as fast (the frame rate changes, the frames do not)."""
+    import dataclasses
+
+    from scipy.spatial.transform import Rotation
+
+    turn = Rotation.from_euler("y", heading_deg, degrees=True)
+    pos = motion.positions.astype(np.float64)
+    flat = pos.reshape(-1, 3)
+    ok = np.isfinite(flat).all(axis=1)
+    out = np.full_like(flat, np.nan)
+    out[ok] = turn.apply(flat[ok]) * scale
+    ori = motion.orientations
+    if ori is not None:
+        q = ori.astype(np.float64).reshape(-1, 4)
+        good = np.isfinite(q).all(axis=1)
+        qo = np.full_like(q, np.nan)
+        qo[good] = (turn * Rotation.from_quat(q[good])).as_quat()
+        ori = qo.reshape(ori.shape)
+    return dataclasses.replace(
+        motion, positions=out.reshape(pos.shape), orientations=ori, fps=motion.fps * speed
+    )
+
+
+# runs 2, 4, 6, 8 and 3, 5, 7, 9 as two other performers: (heading, size, speed)
+PERFORMERS = {0: (0.0, 1.0, 1.0), 1: (90.0, 1.2, 0.75), 2: (-135.0, 0.85, 1.3)}
 
 
 def anchor(motions: dict[str, Any], s: Set) -> dict[str, float]:
@@ -269,6 +323,16 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
                     best_row = key
                 summary[f"truth/{param}/{metric}/{method}"] = res | {"first": fs}
     lines.append("")
+    nest = nested(matrices, truth)
+    picks = ", ".join(f"{k}×{c}" for k, c in nest["picks"].most_common())
+    lines += [
+        "Choosing the features, the distance and the clustering among these twelve rows on"
+        " the nine runs is itself a choice made on them; picking all of it inside each"
+        f" fold (nested leave-one-run-out) gives held-out ARI **{nest['mean']:.3f}**"
+        f" (lowest {nest['min']:.3f}); picks: {picks}.",
+        "",
+    ]
+    summary["nested"] = nest
     assert best_row is not None
     lines.append(
         f"Best held-out: features {best_row[1]}, distance {best_row[2]}, clustering"
@@ -304,6 +368,34 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
             f" | {res['default_ari']:.3f} | {res['default_k']} |"
         )
         summary[f"default/{s.name}"] = res | {"first": fs}
+    # the same nine runs as three performers
+    from buyofu.symbols.cluster import THRESHOLD, suggest
+
+    others = {
+        r.name: other_performer(motions[r.name], *PERFORMERS[k % 3]) for k, r in enumerate(recs)
+    }
+    base = truth.shapes(motions)
+    moved = truth.shapes(others)
+    d0, d1 = distance_matrix(base), distance_matrix(moved)
+    p0 = suggest(base, matrix=d0).labels
+    p1 = suggest(moved, matrix=d1).labels
+    index = {r.name: k % 3 for k, r in enumerate(recs)}
+    performer = np.array([index[r] for r in truth.runs])
+    lines += [
+        "",
+        "### The same runs as three performers",
+        "",
+        "Runs 2, 5, 8 turned by 90° about the vertical, 1.2 times larger and 0.75 times as"
+        " fast; runs 3, 6, 9 turned by −135°, 0.85 times the size, 1.3 times as fast (the"
+        " whole scene is transformed, as if each performer faced another wall):"
+        f" truth-segment ARI with the default ({DEFAULT_CLUSTER_METHOD} {THRESHOLD})"
+        f" {ari(truth.labels, p0, truth.scored):.3f} as recorded,"
+        f" {ari(truth.labels, p1, truth.scored):.3f} transformed; first similar"
+        f" {first_similar(d0, truth):.1%} and {first_similar(d1, truth):.1%} (from another"
+        f" performer: {first_similar(d1, truth, performer):.1%}); the largest"
+        f" change of any distance {np.abs(d1 - d0).max():.2g} body sizes"
+        f" (median distance {np.median(d0):.2f}).",
+    ]
     lines += ["", f"Computed in {time.perf_counter() - t0:.0f} s by `make symbols`.", ""]
     return lines, summary
 
