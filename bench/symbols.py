@@ -45,6 +45,8 @@ from buyofu.symbols.cluster import (  # noqa: E402
     cluster_hdbscan,
     cluster_threshold,
 )
+from buyofu.symbols.shape import WINDOWS  # noqa: E402
+from buyofu.symbols.similar import PENALTY  # noqa: E402
 
 TASKS = (
     "approach_forward",
@@ -55,6 +57,7 @@ TASKS = (
     "move_to_rest_down",
 )
 PART = "RAM"
+PENALTIES = (1.2, 1.3, 1.4, 1.5, 1.6)
 # Each method's one parameter and its grid (the pick is made on eight runs).
 GRIDS: dict[str, tuple[str, list[Any]]] = {
     "hdbscan": ("min_cluster_size", [2, 3, 4, 5, 6]),
@@ -164,7 +167,9 @@ def loo(method: str, d: np.ndarray, s: Set) -> dict[str, Any]:
     }
 
 
-def nested(matrices: dict[tuple[str, str], np.ndarray], s: Set) -> dict[str, Any]:
+def nested(
+    matrices: dict[tuple[str, str], np.ndarray], s: Set, methods: tuple[str, ...] = tuple(GRIDS)
+) -> dict[str, Any]:
     """Leave-one-run-out over everything: for each run, the features, the distance, the
     clustering method and its parameter are all picked on the other eight runs; the
     nine runs are then clustered with that pick."""
@@ -306,7 +311,7 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
     matrices: dict[tuple[str, str], np.ndarray] = {}
     for param in ("arc", "time"):
         shapes = truth.shapes(motions, parametrisation=param)
-        for metric in ("euclidean", "dtw"):
+        for metric in ("euclidean", "partial", "dtw"):
             d = distance_matrix(shapes, metric=metric)
             matrices[(param, metric)] = d
             fs = first_similar(d, truth)
@@ -322,11 +327,40 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
                 if best_row is None or key[0] > best_row[0]:
                     best_row = key
                 summary[f"truth/{param}/{metric}/{method}"] = res | {"first": fs}
+    lines += [
+        "",
+        "`partial` is the Euclidean distance that also compares each primitive with the"
+        f" pieces of the other ({', '.join(f'{a:.2g}–{b:.2g}' for a, b in WINDOWS)} of its"
+        f" frames), a piece's distance counted {PENALTY} times. Its penalty, picked inside"
+        " the folds as well (time features, threshold clustering):",
+        "",
+        "| penalty | first similar | held-out ARI | picks |",
+        "|---|---|---|---|",
+    ]
+    time_shapes = truth.shapes(motions, parametrisation="time")
+    pen_mats = {}
+    for pen in PENALTIES:
+        d = distance_matrix(time_shapes, metric="partial", penalty=pen)
+        pen_mats[("time", f"partial {pen}")] = d
+        res = loo("threshold", d, truth)
+        picks = ", ".join(f"{v}×{c}" for v, c in sorted(res["picks"].items()))
+        lines.append(
+            f"| {pen} | {first_similar(d, truth):.1%} | {res['mean']:.3f} ({res['min']:.3f})"
+            f" | threshold {picks} |"
+        )
     lines.append("")
-    nest = nested(matrices, truth)
+    nest_p = nested({k: v for k, v in pen_mats.items()}, truth, methods=("threshold",))
+    lines += [
+        f"Penalty and threshold picked together in each fold: held-out ARI"
+        f" **{nest_p['mean']:.3f}** (lowest {nest_p['min']:.3f}); picks:"
+        f" {', '.join(f'{k}×{c}' for k, c in nest_p['picks'].most_common())}.",
+        "",
+    ]
+    summary["nested_penalty"] = nest_p
+    nest = nested(matrices | pen_mats, truth)
     picks = ", ".join(f"{k}×{c}" for k, c in nest["picks"].most_common())
     lines += [
-        "Choosing the features, the distance and the clustering among these twelve rows on"
+        "Choosing the features, the distance and the clustering among these rows on"
         " the nine runs is itself a choice made on them; picking all of it inside each"
         f" fold (nested leave-one-run-out) gives held-out ARI **{nest['mean']:.3f}**"
         f" (lowest {nest['min']:.3f}); picks: {picks}.",

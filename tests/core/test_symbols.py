@@ -50,7 +50,7 @@ def test_clustering_recovers_the_planted_figures_across_performers(shapes):
             assert got.labels[ex] == k
     default = suggest(shapes)
     assert default.method == DEFAULT_CLUSTER_METHOD and default.version == VERSION
-    assert default.params["metric"] == "euclidean"
+    assert default.params["metric"] == "partial" and default.params["penalty"] > 1
 
 
 def test_a_turned_moved_larger_slower_copy_is_nearer_than_any_other_figure(shapes):
@@ -93,6 +93,19 @@ def test_nearest_excludes_itself_orders_and_respects_allowed(shapes):
     assert len(lists[0]) == 2 and 0 not in lists[0]
 
 
+def test_a_piece_of_a_figure_is_near_the_whole_figure():
+    motion, spans = repeated_take(SEQUENCE[:3], seed=3)
+    # the second half of each figure, as a segmenter that cut it in two would give it
+    halves = [(a + (b - a) // 2, b) for a, b in spans]
+    whole = describe(motion, "RAM", spans)
+    half = describe(motion, "RAM", halves)
+    for k in range(3):
+        to_own = distance(half[k], whole[k])
+        to_others = min(distance(half[k], whole[j]) for j in range(3) if j != k)
+        assert to_own < 0.5 * to_others
+        assert to_own < distance(half[k], whole[k], metric="euclidean")  # the piece matched
+
+
 def test_a_shape_survives_its_bytes(shapes):
     s = shapes[4]
     back = PrimitiveShape.from_bytes(s.to_bytes())
@@ -105,6 +118,8 @@ def test_a_shape_survives_its_bytes(shapes):
         s.has_rotation,
     )
     assert distance(back, s) == 0.0
+    assert back.windows is not None and np.array_equal(back.windows, s.windows)
+    assert back.window_vectors.shape == (4, s.vector.size)
     with pytest.raises(ValueError):
         PrimitiveShape.from_bytes(b"not a shape")
 
@@ -277,12 +292,14 @@ def test_a_rotation_channel_one_shape_lacks_is_left_out(shapes):
         series[:, 3] = 0.0
         bare.append(dataclasses.replace(s, series=series, has_rotation=(False,)))
     mixed = shapes[:6] + bare
-    d = distance_matrix(mixed)
-    for i in range(len(mixed)):
-        for j in range(len(mixed)):
-            assert d[i, j] == pytest.approx(distance(mixed[i], mixed[j]), abs=1e-6)
+    for metric in ("partial", "euclidean"):
+        d = distance_matrix(mixed, metric=metric)
+        for i in range(len(mixed)):
+            for j in range(len(mixed)):
+                want = distance(mixed[i], mixed[j], metric=metric)
+                assert d[i, j] == pytest.approx(want, abs=1e-6)
     # without its rotation a shape is at the distance of its positions alone
     pos = np.sqrt(((shapes[0].series[:, :3] - shapes[1].series[:, :3]) ** 2).sum() / 16)
-    assert d[6, 1] == pytest.approx(pos, abs=1e-6)
+    assert d[6, 1] == pytest.approx(pos, abs=1e-6)  # d: the Euclidean matrix
     assert d[0, 1] > pos  # the rotation adds to it when both have it
     assert len(condensed_distances(mixed)) == len(mixed) * (len(mixed) - 1) // 2

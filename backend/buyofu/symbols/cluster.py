@@ -25,9 +25,9 @@ from typing import Any
 import numpy as np
 
 from buyofu.symbols.shape import PrimitiveShape, shape_params
-from buyofu.symbols.similar import DEFAULT_METRIC, condensed_distances
+from buyofu.symbols.similar import DEFAULT_METRIC, PENALTY, condensed_distances
 
-VERSION_BASE = "1"
+VERSION_BASE = "2"
 MAX_K = 40
 MIN_CLUSTER_SIZE = 3
 THRESHOLD = 0.4
@@ -215,7 +215,7 @@ def suggest(
         d = np.asarray(matrix, dtype=np.float64)
     report(0.6)
     report(0.8)
-    params: dict[str, Any] = {"metric": DEFAULT_METRIC, **shape_params()}
+    params: dict[str, Any] = {"metric": DEFAULT_METRIC, "penalty": PENALTY, **shape_params()}
     if n == 0:
         raw = np.zeros(0, dtype=int)
     elif n_symbols is not None:

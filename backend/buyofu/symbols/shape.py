@@ -57,6 +57,9 @@ N_SAMPLES = 16
 PARAMETRISATION = "time"
 ROTATION_WEIGHT = 0.25  # body sizes per radian: a half turn of the hand ~ 0.8 arm lengths
 CHANNELS_PER_ROLE = 4  # x, y, z, rotation
+# Pieces of a primitive described as well (shares of its frames): a segmenter or an
+# annotator may cut one movement in two, and a piece should still be near the whole.
+WINDOWS: tuple[tuple[float, float], ...] = ((0.0, 0.5), (0.0, 2 / 3), (1 / 3, 1.0), (0.5, 1.0))
 MAGIC = b"BFS1"
 
 
@@ -78,11 +81,20 @@ class PrimitiveShape:
     duration_s: float
     scale: float
     notes: list[str] = field(default_factory=list)
+    windows: np.ndarray | None = None  # (len(WINDOWS), n_samples, 4 * n_roles) float32
 
     @property
     def vector(self) -> np.ndarray:
         """``series`` flattened: float32 ``(n_samples * 4 * n_roles,)``."""
         return np.ascontiguousarray(self.series, dtype=np.float32).reshape(-1)
+
+    @property
+    def window_vectors(self) -> np.ndarray:
+        """``vector`` of each of the :data:`WINDOWS` pieces, ``(n_windows, D)`` float32
+        (none: ``(0, D)``); with ``vector``, what a partial match compares."""
+        if self.windows is None:
+            return np.zeros((0, self.series.size), dtype=np.float32)
+        return np.ascontiguousarray(self.windows, dtype=np.float32).reshape(len(self.windows), -1)
 
     @property
     def n_roles(self) -> int:
@@ -108,9 +120,12 @@ class PrimitiveShape:
             "duration_s": float(self.duration_s),
             "scale": float(self.scale),
             "notes": list(self.notes),
+            "windows": 0 if self.windows is None else len(self.windows),
         }
         head = json.dumps(header, separators=(",", ":")).encode("utf-8")
         body = np.ascontiguousarray(self.series, dtype="<f4").tobytes()
+        if self.windows is not None:
+            body += np.ascontiguousarray(self.windows, dtype="<f4").tobytes()
         return MAGIC + struct.pack("<I", len(head)) + head + body
 
     @classmethod
@@ -123,7 +138,13 @@ class PrimitiveShape:
         try:
             h = json.loads(data[8 : 8 + n].decode("utf-8"))
             shape = tuple(int(x) for x in h["shape"])
-            series = np.frombuffer(data[8 + n :], dtype="<f4").reshape(shape).astype(np.float32)
+            values = np.frombuffer(data[8 + n :], dtype="<f4").astype(np.float32)
+            size = int(np.prod(shape))
+            n_win = int(h.get("windows", 0))
+            if len(values) != size * (1 + n_win):
+                raise ValueError(f"{len(values)} values for {1 + n_win} series of {shape}")
+            series = values[:size].reshape(shape)
+            windows = values[size:].reshape((n_win, *shape)) if n_win else None
         except (ValueError, KeyError, TypeError, UnicodeDecodeError) as exc:
             raise ValueError(f"corrupt primitive shape record: {exc}") from None
         return cls(
@@ -136,6 +157,7 @@ class PrimitiveShape:
             duration_s=h["duration_s"],
             scale=h["scale"],
             notes=list(h.get("notes", [])),
+            windows=windows,
         )
 
 
@@ -228,6 +250,7 @@ def describe(
     n_samples: int = N_SAMPLES,
     parametrisation: str = PARAMETRISATION,
     rotation_weight: float = ROTATION_WEIGHT,
+    window_by: str = "time",
 ) -> list[PrimitiveShape]:
     """The shapes of ``spans`` (``[start, end)`` frames at ``motion.fps``) of one part.
 
@@ -278,13 +301,12 @@ def describe(
         if motion.orientations is not None and np.isfinite(motion.orientations[:, pi, 3]).any():
             q = fill_quaternions(motion.orientations[:, pi, :]).values
         points.append((pos, q))
-    out = []
-    for s, e in spans:
-        s, e = int(s), int(e)
+
+    def series_of(s: int, e: int) -> tuple[np.ndarray, tuple[bool, ...]]:
         heading = _heading_of(waist_q[s:e]) if waist_q is not None else None
         chans: list[np.ndarray] = []
         has_rot: list[bool] = []
-        for role, pt in zip(roles, points, strict=True):
+        for pt in points:
             if pt is None:
                 chans.append(np.zeros((n_samples, CHANNELS_PER_ROLE)))
                 has_rot.append(False)
@@ -313,8 +335,20 @@ def describe(
                     real = True
             chans.append(np.column_stack([xyz, rot]))
             has_rot.append(real)
-            del role
-        series = np.concatenate(chans, axis=1).astype(np.float32)
+        return np.concatenate(chans, axis=1).astype(np.float32), tuple(has_rot)
+
+    out = []
+    for s, e in spans:
+        s, e = int(s), int(e)
+        series, has_rot = series_of(s, e)
+        wins = []
+        path = None
+        if window_by == "arc":
+            first = next(pt for pt in points if pt is not None)
+            rel = first[0][s:e].astype(np.float64) - (waist_pos[s:e] if part != "LG" else 0.0)
+            path = _interp_nan(rel)
+        for a, b in window_spans(s, e, path):
+            wins.append(series_of(a, b)[0])
         out.append(
             PrimitiveShape(
                 part=part,
@@ -322,12 +356,37 @@ def describe(
                 end=e,
                 fps=float(motion.fps),
                 series=series,
-                has_rotation=tuple(has_rot),
+                has_rotation=has_rot,
                 duration_s=(e - s) / float(motion.fps),
                 scale=scale,
                 notes=list(notes),
+                windows=np.stack(wins).astype(np.float32),
             )
         )
+    return out
+
+
+def window_spans(start: int, end: int, path: np.ndarray | None = None) -> list[tuple[int, int]]:
+    """The ``[start, end)`` frames of the :data:`WINDOWS` of a primitive (at least two
+    frames each): shares of its frames, or with ``path`` (its ``(n, 3)`` positions) of
+    its path's length."""
+    n = end - start
+    out = []
+    cum = None
+    if path is not None and n >= 2:
+        steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+        cum = np.concatenate([[0.0], np.cumsum(steps)])
+        cum = cum / cum[-1] if cum[-1] > 1e-9 else None
+    for f0, f1 in WINDOWS:
+        if cum is not None:
+            a = start + int(np.searchsorted(cum, f0, side="right")) - (1 if f0 > 0 else 0)
+            b = start + int(np.searchsorted(cum, f1, side="left")) + 1
+        else:
+            a = start + int(round(f0 * n))
+            b = start + int(round(f1 * n))
+        a = min(a, end - 2) if n >= 2 else start
+        b = max(b, a + 2) if n >= 2 else end
+        out.append((max(start, a), min(end, b)))
     return out
 
 
@@ -362,4 +421,5 @@ def shape_params() -> dict[str, Any]:
         "n_samples": N_SAMPLES,
         "parametrisation": PARAMETRISATION,
         "rotation_weight": ROTATION_WEIGHT,
+        "windows": [list(w) for w in WINDOWS],
     }

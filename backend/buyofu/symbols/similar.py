@@ -20,8 +20,10 @@ import numpy as np
 
 from buyofu.symbols.shape import PrimitiveShape
 
-DEFAULT_METRIC = "euclidean"
-METRICS = ("euclidean", "dtw")
+DEFAULT_METRIC = "partial"
+METRICS = ("partial", "euclidean", "dtw")
+PENALTY = 1.4
+BLOCK = 256
 
 
 def _common(a: PrimitiveShape, b: PrimitiveShape) -> tuple[np.ndarray, np.ndarray]:
@@ -33,11 +35,24 @@ def _common(a: PrimitiveShape, b: PrimitiveShape) -> tuple[np.ndarray, np.ndarra
     return a.series[:, mask].astype(np.float64), b.series[:, mask].astype(np.float64)
 
 
-def distance(a: PrimitiveShape, b: PrimitiveShape, metric: str = DEFAULT_METRIC) -> float:
+def _windows(s: PrimitiveShape) -> np.ndarray:
+    return s.series[None] if s.windows is None else s.windows
+
+
+def distance(
+    a: PrimitiveShape, b: PrimitiveShape, metric: str = DEFAULT_METRIC, penalty: float = PENALTY
+) -> float:
     """The exact distance between two shapes of one part (symmetric, >= 0, 0 for equal)."""
     x, y = _common(a, b)
-    if metric == "euclidean":
-        return float(np.sqrt(((x - y) ** 2).sum() / len(x)))
+    if metric in ("euclidean", "partial"):
+        best = float(np.sqrt(((x - y) ** 2).sum() / len(x)))
+        if metric == "partial":
+            mask = a.channel_mask() & b.channel_mask()
+            for w in _windows(b):
+                best = min(best, penalty * float(np.sqrt(((x - w[:, mask]) ** 2).sum() / len(x))))
+            for w in _windows(a):
+                best = min(best, penalty * float(np.sqrt(((w[:, mask] - y) ** 2).sum() / len(x))))
+        return best
     if metric == "dtw":
         from dtaidistance import dtw_ndim
 
@@ -53,10 +68,69 @@ def _stack(shapes: Sequence[PrimitiveShape]) -> tuple[np.ndarray, np.ndarray]:
     return series, masks
 
 
+def _partial_condensed(
+    series: np.ndarray,
+    masks: np.ndarray,
+    windows: list[np.ndarray],
+    penalty: float,
+    progress: Callable[[float], None] | None,
+) -> np.ndarray:
+    """Condensed :func:`distance` ``"partial"``, by blocks of rows: each block's squared
+    distances full-to-full, full-to-window and window-to-full as matrix products, less
+    the energy of the channels one of a pair lacks (zero in the other's series)."""
+    n, t, c = series.shape
+    n_win = max(len(w) for w in windows)
+    wins = np.stack(
+        [
+            np.concatenate([w, np.repeat(s[None], n_win - len(w), axis=0)])
+            for w, s in zip(windows, series, strict=True)
+        ]
+    ).astype(np.float64)  # (n, n_win, t, c); missing windows repeat the whole
+    keep = masks[:, None, :].astype(np.float64)
+    full = series * keep
+    wins = wins * keep[:, None]
+    lack = 1.0 - masks.astype(np.float64)  # (n, c)
+    f_flat = full.reshape(n, -1)
+    f_sq = (f_flat**2).sum(axis=1)
+    f_en = (full**2).sum(axis=1)  # (n, c)
+    w_flat = wins.reshape(n, n_win, -1)
+    w_sq = (w_flat**2).sum(axis=2)  # (n, n_win)
+    w_en = (wins**2).sum(axis=2)  # (n, n_win, c)
+    mixed = not masks.all()
+    out = np.empty(n * (n - 1) // 2)
+    pos = 0
+    for i0 in range(0, n - 1, BLOCK):
+        i1 = min(n, i0 + BLOCK)
+        r = slice(i0, i1)
+        d2 = f_sq[r, None] + f_sq[None, :] - 2.0 * f_flat[r] @ f_flat.T
+        if mixed:
+            d2 -= f_en[r] @ lack.T + lack[r] @ f_en.T
+        best = np.maximum(d2, 0.0)
+        p2 = penalty * penalty
+        for k in range(n_win):
+            # the block's whole shapes against every shape's window k, and back
+            fw = f_sq[r, None] + w_sq[None, :, k] - 2.0 * f_flat[r] @ w_flat[:, k].T
+            wf = w_sq[r, k, None] + f_sq[None, :] - 2.0 * w_flat[r, k] @ f_flat.T
+            if mixed:
+                fw -= f_en[r] @ lack.T + lack[r] @ w_en[:, k].T
+                wf -= w_en[r, k] @ lack.T + lack[r] @ f_en.T
+            np.minimum(best, p2 * np.maximum(fw, 0.0), out=best)
+            np.minimum(best, p2 * np.maximum(wf, 0.0), out=best)
+        best = np.sqrt(best / t)
+        for i in range(i0, i1):
+            if i < n - 1:
+                out[pos : pos + n - 1 - i] = best[i - i0, i + 1 :]
+                pos += n - 1 - i
+        if progress is not None:
+            progress(i1 / n)
+    return out
+
+
 def condensed_distances(
     shapes: Sequence[PrimitiveShape],
     metric: str = DEFAULT_METRIC,
     progress: Callable[[float], None] | None = None,
+    penalty: float = PENALTY,
 ) -> np.ndarray:
     """The upper triangle of :func:`distance_matrix`, row by row (SciPy's condensed
     form, ``n (n - 1) / 2`` float64): half the memory, what average linkage takes."""
@@ -94,6 +168,8 @@ def condensed_distances(
             if progress is not None and i % 512 == 0:
                 progress(i / n)
         return out
+    if metric == "partial":
+        return _partial_condensed(series, masks, [_windows(s) for s in shapes], penalty, progress)
     if metric == "dtw":
         return squareform(distance_matrix(shapes, metric, progress), checks=False)
     raise ValueError(f"unknown metric {metric!r}; metrics are {', '.join(METRICS)}")
@@ -103,6 +179,7 @@ def distance_matrix(
     shapes: Sequence[PrimitiveShape],
     metric: str = DEFAULT_METRIC,
     progress: Callable[[float], None] | None = None,
+    penalty: float = PENALTY,
 ) -> np.ndarray:
     """``(n, n)`` float64 of :func:`distance` between every pair (zero diagonal, exactly
     symmetric)."""
@@ -113,8 +190,8 @@ def distance_matrix(
         return np.zeros((0, 0))
     if n == 1:
         return np.zeros((1, 1))
-    if metric == "euclidean":
-        return squareform(condensed_distances(shapes, metric, progress))
+    if metric in ("euclidean", "partial"):
+        return squareform(condensed_distances(shapes, metric, progress, penalty))
     if len({s.series.shape for s in shapes}) > 1:
         raise ValueError("shapes of different layouts (parts) cannot be compared")
     series, masks = _stack(shapes)
