@@ -15,6 +15,7 @@ of the samples) is kept for the comparison in ``docs/symbols.md``.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -24,6 +25,7 @@ DEFAULT_METRIC = "partial"
 METRICS = ("partial", "euclidean", "dtw")
 PENALTY = 1.4
 BLOCK = 256
+FLOAT32_FROM = 2048
 
 
 def _common(a: PrimitiveShape, b: PrimitiveShape) -> tuple[np.ndarray, np.ndarray]:
@@ -97,30 +99,55 @@ def _partial_condensed(
     w_sq = (w_flat**2).sum(axis=2)  # (n, n_win)
     w_en = (wins**2).sum(axis=2)  # (n, n_win, c)
     mixed = not masks.all()
+    # Above FLOAT32_FROM shapes the products and sums are float32 (twice as fast, half
+    # the memory; distances good to about 1e-3 body sizes near zero, far finer than the
+    # clusters); each window is its own contiguous (n, D) matrix, so that every pass runs
+    # over contiguous memory.
+    dt: Any = np.float32 if n > FLOAT32_FROM else np.float64
+    f32 = f_flat.astype(dt)
+    fsq32 = f_sq.astype(dt)
+    w32 = [np.ascontiguousarray(w_flat[:, k], dtype=dt) for k in range(n_win)]
+    wsq32 = [np.ascontiguousarray(w_sq[:, k], dtype=dt) for k in range(n_win)]
+    p2 = dt(penalty * penalty)
     out = np.empty(n * (n - 1) // 2)
     pos = 0
     for i0 in range(0, n - 1, BLOCK):
         i1 = min(n, i0 + BLOCK)
         r = slice(i0, i1)
-        d2 = f_sq[r, None] + f_sq[None, :] - 2.0 * f_flat[r] @ f_flat.T
+        best = f32[r] @ f32.T
+        best *= -2.0
+        best += fsq32[r, None]
+        best += fsq32[None, :]
         if mixed:
-            d2 -= f_en[r] @ lack.T + lack[r] @ f_en.T
-        best = np.maximum(d2, 0.0)
-        p2 = penalty * penalty
+            best -= (f_en[r] @ lack.T + lack[r] @ f_en.T).astype(dt)
+        piece: np.ndarray | None = None
         for k in range(n_win):
             # the block's whole shapes against every shape's window k, and back
-            fw = f_sq[r, None] + w_sq[None, :, k] - 2.0 * f_flat[r] @ w_flat[:, k].T
-            wf = w_sq[r, k, None] + f_sq[None, :] - 2.0 * w_flat[r, k] @ f_flat.T
-            if mixed:
-                fw -= f_en[r] @ lack.T + lack[r] @ w_en[:, k].T
-                wf -= w_en[r, k] @ lack.T + lack[r] @ f_en.T
-            np.minimum(best, p2 * np.maximum(fw, 0.0), out=best)
-            np.minimum(best, p2 * np.maximum(wf, 0.0), out=best)
-        best = np.sqrt(best / t)
-        for i in range(i0, i1):
-            if i < n - 1:
-                out[pos : pos + n - 1 - i] = best[i - i0, i + 1 :]
-                pos += n - 1 - i
+            for g, row_sq, col_sq, corr in (
+                (f32[r] @ w32[k].T, None, wsq32[k], (f_en[r], w_en[:, k])),
+                (w32[k][r] @ f32.T, wsq32[k][r], None, (w_en[r, k], f_en)),
+            ):
+                g *= -2.0
+                if row_sq is not None:
+                    g += row_sq[:, None]
+                else:
+                    g += fsq32[r, None]
+                if col_sq is not None:
+                    g += col_sq[None, :]
+                else:
+                    g += fsq32[None, :]
+                if mixed:
+                    g -= (corr[0] @ lack.T + lack[r] @ corr[1].T).astype(dt)
+                piece = g if piece is None else np.minimum(piece, g, out=piece)
+        if piece is not None:
+            piece *= p2
+            np.minimum(best, piece, out=best)
+        np.maximum(best, 0.0, out=best)
+        best /= dt(t)
+        np.sqrt(best, out=best)
+        for i in range(i0, min(i1, n - 1)):
+            out[pos : pos + n - 1 - i] = best[i - i0, i + 1 :]
+            pos += n - 1 - i
         if progress is not None:
             progress(i1 / n)
     return out
