@@ -85,6 +85,16 @@ def task_label(span: tuple[int, int], segments: list[dict[str, Any]]) -> str | N
     return None
 
 
+def piece_label(span: tuple[int, int], segments: list[dict[str, Any]]) -> str | None:
+    """The task of the labelled segment that holds at least half of a primitive's frames
+    (the primitive is a piece of that movement), else None."""
+    s, e = span
+    for g in segments:
+        if g["label"] in TASKS and min(e, g["end"]) - max(s, g["start"]) >= (e - s) / 2:
+            return str(g["label"])
+    return None
+
+
 def ari(labels: np.ndarray, pred: np.ndarray, mask: np.ndarray) -> float:
     from sklearn.metrics import adjusted_rand_score
 
@@ -98,12 +108,14 @@ class Set:
         self.name = name
         self.spans = spans
         self.recs = recs
-        labels, runs = [], []
+        labels, runs, pieces = [], [], []
         for r in recs:
             for sp in spans[r.name]:
                 labels.append(task_label(sp, r.truth.extra["segments"]) or "")
+                pieces.append(piece_label(sp, r.truth.extra["segments"]) or "")
                 runs.append(r.name)
         self.labels = np.array(labels)
+        self.pieces = np.array(pieces)
         self.runs = np.array(runs)
         self.scored = self.labels != ""
 
@@ -114,14 +126,18 @@ class Set:
         return out
 
 
-def first_similar(d: np.ndarray, s: Set, groups: np.ndarray | None = None) -> float:
+def first_similar(
+    d: np.ndarray, s: Set, groups: np.ndarray | None = None, pieces: bool = False
+) -> float:
     """The share of scored primitives whose nearest primitive from another run (another
-    of ``groups``, e.g. performers, when given) has the same label."""
+    of ``groups``, e.g. performers, when given) has the same label; with ``pieces``, a
+    nearest primitive that is a piece of a movement with that label counts too."""
     g = s.runs if groups is None else groups
     ok = []
     for i in np.flatnonzero(s.scored):
         row = np.where(g != g[i], d[i], np.inf)
-        ok.append(s.labels[int(np.argmin(row))] == s.labels[i])
+        j = int(np.argmin(row))
+        ok.append(s.labels[j] == s.labels[i] or (pieces and s.pieces[j] == s.labels[i]))
     return float(np.mean(ok))
 
 
@@ -382,8 +398,8 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
         f"### The default ({PARAMETRISATION} features, {DEFAULT_METRIC}, {DEFAULT_CLUSTER_METHOD})"
         " on each source of primitives",
         "",
-        "| primitives | n | scored | first similar | held-out ARI | k | default param | ARI | k |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| primitives | n | scored | first similar | (a piece counts) | held-out ARI | k | default param | ARI | k |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     sources = [truth] + [
         Set(m, method_spans(recs, motions, m), recs) for m in ("speedvalley2026", "yukawa2004")
@@ -396,12 +412,13 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
         )
         res = loo(DEFAULT_CLUSTER_METHOD, d, s)
         fs = first_similar(d, s)
+        fsp = first_similar(d, s, pieces=True)
         lines.append(
-            f"| {s.name} | {len(s.labels)} | {int(s.scored.sum())} | {fs:.1%} | {res['mean']:.3f}"
+            f"| {s.name} | {len(s.labels)} | {int(s.scored.sum())} | {fs:.1%} | {fsp:.1%} | {res['mean']:.3f}"
             f" ({res['min']:.3f}) | {res['k'][0]}–{res['k'][1]} | {res['param']} {res['default']}"
             f" | {res['default_ari']:.3f} | {res['default_k']} |"
         )
-        summary[f"default/{s.name}"] = res | {"first": fs}
+        summary[f"default/{s.name}"] = res | {"first": fs, "first_pieces": fsp}
     # the same nine runs as three performers
     from buyofu.symbols.cluster import THRESHOLD, suggest
 
