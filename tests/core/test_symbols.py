@@ -130,6 +130,16 @@ def test_the_number_of_symbols_can_be_given(shapes):
     assert set(got.labels.tolist()) == set(range(5))
 
 
+def test_none_or_one_shape_makes_no_symbol(shapes):
+    assert suggest([]).n_symbols == 0
+    one = suggest(shapes[:1])
+    assert one.labels.tolist() == [-1] and one.n_symbols == 0
+    assert suggest(shapes[:1], n_symbols=1).labels.tolist() == [0]
+    assert nearest(shapes[:1]) == [[]]
+    with pytest.raises(ValueError, match="matrix"):
+        suggest(shapes[:3], matrix=np.zeros((2, 2)))
+
+
 def test_progress_is_reported_from_0_to_1(shapes):
     seen: list[float] = []
     suggest(shapes, progress=seen.append)

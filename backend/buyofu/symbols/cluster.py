@@ -213,7 +213,11 @@ def suggest(
         d = condensed_distances(shapes, progress=lambda x: report(0.6 * x))
     else:
         d = np.asarray(matrix, dtype=np.float64)
+        if n >= 2 and (d.ndim not in (1, 2) or _n_of(d) != n or (d.ndim == 2 and d.shape[1] != n)):
+            raise ValueError(f"matrix: distances of {n} shapes expected, got shape {d.shape}")
     report(0.6)
+    if n < 2:
+        d = np.zeros((n, n))  # a condensed array cannot tell one shape from none
     report(0.8)
     params: dict[str, Any] = {"metric": DEFAULT_METRIC, "penalty": PENALTY, **shape_params()}
     if n == 0:
