@@ -41,6 +41,9 @@ from buyofu.segment import segment  # noqa: E402
 from buyofu.segment.result import primitives_from  # noqa: E402
 from buyofu.symbols import describe, distance_matrix  # noqa: E402
 from buyofu.symbols.cluster import (  # noqa: E402
+    MAX_K,
+    MIN_CLUSTER_SIZE,
+    THRESHOLD,
     cluster_agglomerative,
     cluster_hdbscan,
     cluster_threshold,
@@ -57,11 +60,11 @@ TASKS = (
     "move_to_rest_down",
 )
 PART = "RAM"
-PENALTIES = (1.2, 1.3, 1.4, 1.5, 1.6)
+PENALTIES = (1.3, 1.4, 1.5, 1.6)
 # Each method's one parameter and its grid (the pick is made on eight runs).
 GRIDS: dict[str, tuple[str, list[Any]]] = {
     "hdbscan": ("min_cluster_size", [2, 3, 4, 5, 6]),
-    "threshold": ("threshold", [0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5]),
+    "threshold": ("threshold", [0.2, 0.25, 0.3, 0.325, 0.35, 0.375, 0.4, 0.425, 0.45, 0.5]),
     "agglomerative": ("max_k", [40]),
 }
 FNS = {
@@ -69,6 +72,9 @@ FNS = {
     "threshold": cluster_threshold,
     "agglomerative": cluster_agglomerative,
 }
+
+
+LIBRARY_DEFAULTS = {"hdbscan": MIN_CLUSTER_SIZE, "threshold": THRESHOLD, "agglomerative": MAX_K}
 
 
 def task_label(span: tuple[int, int], segments: list[dict[str, Any]]) -> str | None:
@@ -204,6 +210,40 @@ def nested(
         figures.append(ari(s.labels, full[best], s.scored))
         picks.append(f"{best[0][0]}/{best[0][1]}/{best[1]} {best[2]}")
     return {"mean": float(np.mean(figures)), "min": float(np.min(figures)), "picks": Counter(picks)}
+
+
+def joint(sets: list[Set], motions: dict[str, Any]) -> dict[str, Any]:
+    """The library's one default for every source of primitives: for each run, the
+    penalty and the threshold that give the best mean ARI over the sources on the other
+    eight runs; each source's nine runs clustered with that pick."""
+    thresholds = GRIDS["threshold"][1]
+    mats = {
+        (k, p): distance_matrix(s.shapes(motions), penalty=p)
+        for k, s in enumerate(sets)
+        for p in PENALTIES
+    }
+    grid = [(p, t) for p in PENALTIES for t in thresholds]
+    full = {
+        (k, p, t): cluster("threshold", mats[(k, p)], t) for k in range(len(sets)) for p, t in grid
+    }
+    runs = sorted(set(sets[0].runs), key=lambda r: int(re.sub(r"\D", "", r) or 0))
+    figures: list[list[float]] = [[] for _ in sets]
+    picks = []
+    for held in runs:
+
+        def score(c: tuple[float, float], held: str = held) -> float:
+            tot = 0.0
+            for k, s in enumerate(sets):
+                tr = np.flatnonzero(s.runs != held)
+                sub = mats[(k, c[0])][np.ix_(tr, tr)]
+                tot += ari(s.labels[tr], cluster("threshold", sub, c[1]), s.scored[tr])
+            return tot / len(sets)
+
+        best = max(grid, key=lambda c: (score(c), -grid.index(c)))
+        picks.append(best)
+        for k, s in enumerate(sets):
+            figures[k].append(ari(s.labels, full[(k, *best)], s.scored))
+    return {"figures": figures, "picks": Counter(picks)}
 
 
 def other_performer(motion: Any, heading_deg: float, scale: float, speed: float) -> Any:
@@ -398,8 +438,9 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
         f"### The default ({PARAMETRISATION} features, {DEFAULT_METRIC}, {DEFAULT_CLUSTER_METHOD})"
         " on each source of primitives",
         "",
-        "| primitives | n | scored | first similar | (a piece counts) | held-out ARI | k | default param | ARI | k |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| primitives | n | scored | first similar | (a piece counts) | held-out ARI | k"
+        " | most folds' pick | its ARI | k | ARI with the library's defaults | k |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     sources = [truth] + [
         Set(m, method_spans(recs, motions, m), recs) for m in ("speedvalley2026", "yukawa2004")
@@ -413,14 +454,34 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
         res = loo(DEFAULT_CLUSTER_METHOD, d, s)
         fs = first_similar(d, s)
         fsp = first_similar(d, s, pieces=True)
+        lib_pred = cluster(DEFAULT_CLUSTER_METHOD, d, LIBRARY_DEFAULTS[DEFAULT_CLUSTER_METHOD])
+        lib_ari = ari(s.labels, lib_pred, s.scored)
+        lib_k = len(set(lib_pred[lib_pred >= 0].tolist()))
         lines.append(
             f"| {s.name} | {len(s.labels)} | {int(s.scored.sum())} | {fs:.1%} | {fsp:.1%} | {res['mean']:.3f}"
             f" ({res['min']:.3f}) | {res['k'][0]}–{res['k'][1]} | {res['param']} {res['default']}"
-            f" | {res['default_ari']:.3f} | {res['default_k']} |"
+            f" | {res['default_ari']:.3f} | {res['default_k']} | {lib_ari:.3f} | {lib_k} |"
         )
         summary[f"default/{s.name}"] = res | {"first": fs, "first_pieces": fsp}
+    jt = joint(sources[:2], motions)
+    lines += [
+        "",
+        "### One default for both: penalty and threshold picked on truth and speedvalley2026 together",
+        "",
+        "For each run, the penalty and the threshold with the best mean ARI over the two"
+        " sources on the other eight runs; picks: "
+        + ", ".join(f"{p}/{t}×{c}" for (p, t), c in jt["picks"].most_common())
+        + f". The library's defaults are the pick most folds made: penalty {PENALTY},"
+        f" threshold {THRESHOLD}.",
+        "",
+        "| primitives | held-out ARI (lowest) |",
+        "|---|---|",
+    ]
+    for s, figs in zip(sources[:2], jt["figures"], strict=True):
+        lines.append(f"| {s.name} | {np.mean(figs):.3f} ({np.min(figs):.3f}) |")
+    summary["joint"] = jt
     # the same nine runs as three performers
-    from buyofu.symbols.cluster import THRESHOLD, suggest
+    from buyofu.symbols.cluster import suggest
 
     others = {
         r.name: other_performer(motions[r.name], *PERFORMERS[k % 3]) for k, r in enumerate(recs)

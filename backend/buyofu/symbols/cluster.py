@@ -30,7 +30,7 @@ from buyofu.symbols.similar import DEFAULT_METRIC, PENALTY, condensed_distances
 VERSION_BASE = "2"
 MAX_K = 40
 MIN_CLUSTER_SIZE = 3
-THRESHOLD = 0.4
+THRESHOLD = 0.375
 Progress = Callable[[float], None] | None
 
 

@@ -23,7 +23,7 @@ from buyofu.symbols.shape import PrimitiveShape
 
 DEFAULT_METRIC = "partial"
 METRICS = ("partial", "euclidean", "dtw")
-PENALTY = 1.4
+PENALTY = 1.5
 BLOCK = 256
 FLOAT32_FROM = 2048
 
