@@ -7,6 +7,9 @@ urlpatterns = [
     path("", views.library, name="library"),
     path("upload/", views.upload, name="upload"),
     path("captures/<uuid:capture_id>/", views.capture, name="capture"),
+    path("primitives/", views.primitives, name="primitives"),
+    path("symbols/suggest/", views.suggestions, name="suggestions"),
+    path("symbols/<uuid:symbol_id>/", views.symbol, name="symbol"),
     # set_language: the language switch, kept in the django_language cookie (URLs unchanged)
     path("i18n/", include("django.conf.urls.i18n")),
     # The single-machine default serves its own static files (runserver without DEBUG);

@@ -37,6 +37,24 @@ def upload(request: HttpRequest) -> HttpResponse:
     return render(request, "web/upload.html", _context(request, "upload"))
 
 
+def primitives(request: HttpRequest) -> HttpResponse:
+    """The primitive library: primitives and symbols across captures (filters in the URL)."""
+    return render(request, "web/symbols/primitives.html", _context(request, "primitives"))
+
+
+@login_required
+def suggestions(request: HttpRequest) -> HttpResponse:
+    """The suggestion gallery: ask for suggested symbols, confirm and edit them."""
+    return render(request, "web/symbols/suggestions.html", _context(request, "suggestions"))
+
+
+def symbol(request: HttpRequest, symbol_id: uuid.UUID) -> HttpResponse:
+    """A symbol's page; as for captures, the API decides who sees it (404 otherwise)."""
+    return render(
+        request, "web/symbols/symbol.html", _context(request, "symbol", symbol_id=str(symbol_id))
+    )
+
+
 def capture(request: HttpRequest, capture_id: uuid.UUID) -> HttpResponse:
     return render(
         request,

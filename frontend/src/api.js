@@ -195,3 +195,115 @@ export function uploadCapture(formData, onProgress) {
     xhr.send(formData);
   });
 }
+
+// --- Buyo-fu symbols, suggestions, the primitive library (SYMBOLS-CONTRACT.md, "API") ---
+
+/** Every page of a paginated list (follows `next`), or the list itself when unpaginated. */
+async function allPages(url) {
+  const out = [];
+  while (url) {
+    const page = await json("GET", url);
+    if (Array.isArray(page)) return page;
+    out.push(...page.results);
+    url = page.next;
+  }
+  return out;
+}
+
+/** Primitives (one page): part, capture, run, symbol, genre, performer, min/max duration, current. */
+export function listPrimitives(params) {
+  return json("GET", `/api/primitives/?${params.toString()}`);
+}
+
+/** The most similar primitives of one: [{primitive, distance}], nearest first. */
+export function similarPrimitives(id, k = 20) {
+  return json("GET", `/api/primitives/${id}/similar/?k=${encodeURIComponent(k)}`);
+}
+
+/** Symbols (one page): part, q (code or title), genre, performer, capture, ordering. */
+export function listSymbols(params) {
+  return json("GET", `/api/symbols/?${params.toString()}`);
+}
+
+export function getSymbol(id) {
+  return json("GET", `/api/symbols/${id}/`);
+}
+
+/** A symbol by hand (confirmed): {part, members, exemplar?, code?, title_ja?, ...}. */
+export function createSymbol(body) {
+  return json("POST", "/api/symbols/", { json: body });
+}
+
+/** Change code, titles, descriptions, exemplar or visibility. */
+export function updateSymbol(id, body) {
+  return json("PATCH", `/api/symbols/${id}/`, { json: body });
+}
+
+export function deleteSymbol(id) {
+  return json("DELETE", `/api/symbols/${id}/`);
+}
+
+/** The members a reader may see (all pages). */
+export function symbolMembers(id) {
+  return allPages(`/api/symbols/${id}/members/`);
+}
+
+/** Add and remove members; adding a member of another symbol moves it. */
+export function changeMembers(id, { add = [], remove = [] }) {
+  return json("POST", `/api/symbols/${id}/members/`, { json: { add, remove } });
+}
+
+/** A new symbol of some of the members: 201 the new symbol. */
+export function splitSymbol(id, body) {
+  return json("POST", `/api/symbols/${id}/split/`, { json: body });
+}
+
+/** Move the other symbol's members into this one (the other is deleted): the kept one. */
+export function mergeSymbols(id, otherId) {
+  return json("POST", `/api/symbols/${id}/merge/`, { json: { other: otherId } });
+}
+
+export function symbolHistory(id) {
+  return allPages(`/api/symbols/${id}/history/`);
+}
+
+/** Start clustering: {part, captures, runs?, method?, n_symbols?} → 202 {id, status}. */
+export function startSuggestion(body) {
+  return json("POST", "/api/suggestions/", { json: body });
+}
+
+/** The user's own suggestions, newest first (first page). */
+export async function listSuggestions() {
+  const body = await json("GET", "/api/suggestions/");
+  return Array.isArray(body) ? body : body.results;
+}
+
+export function getSuggestion(id) {
+  return json("GET", `/api/suggestions/${id}/`);
+}
+
+export function cancelSuggestion(id) {
+  return json("POST", `/api/suggestions/${id}/cancel/`, { json: {} });
+}
+
+/** Confirm a suggested cluster as a symbol: {cluster, members?, code?, title_ja?, title_en?}. */
+export function confirmCluster(id, body) {
+  return json("POST", `/api/suggestions/${id}/confirm/`, { json: body });
+}
+
+/** Poll a suggestion until it is finished; onProgress(suggestion) after every answer. */
+export async function waitForSuggestion(id, onProgress, intervalMs = 700, isStopped = () => false) {
+  for (;;) {
+    const s = await getSuggestion(id);
+    if (onProgress) onProgress(s);
+    if (["succeeded", "failed", "canceled"].includes(s.status) || isStopped()) return s;
+    await new Promise((r) => setTimeout(r, intervalMs));
+  }
+}
+
+/** Captures the user may see (all pages, 200 a page): for choosing what to cluster. */
+export function allCaptures(params = new URLSearchParams()) {
+  const q = new URLSearchParams(params);
+  q.set("page_size", "200");
+  return allPages(`/api/captures/?${q}`);
+}

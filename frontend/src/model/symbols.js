@@ -1,0 +1,253 @@
+/**
+ * Pure parts of the symbol pages: the gallery's clusters while a curator works on them,
+ * the primitive library's filters, and the words of a symbol's history. No DOM.
+ *
+ * A suggestion's result (GET /api/suggestions/{id}/) is what the clustering proposed;
+ * nothing is a symbol until a curator confirms it. Until then the gallery holds
+ * *drafts*: a draft starts as one suggested cluster and may be split, merged with
+ * another draft, or given and lose members, in the page only. Confirming a draft sends
+ * its members (POST /api/suggestions/{id}/confirm/ with `cluster`: the suggested
+ * cluster it came from, and `members`). A confirmed cluster is a symbol: from then on
+ * every change goes to the symbol endpoints.
+ */
+
+/** A refusal of a gallery operation: `message` is a key of the message catalogue
+ * (backend/web/messages.py), `vars` its placeholders. */
+export class ModelError extends Error {
+  constructor(key, vars = {}) {
+    super(key);
+    this.key = key;
+    this.vars = vars;
+  }
+}
+
+/** Drafts from a suggestion's result: one per cluster, in the result's order.
+ * @returns {{key: string, cluster: number, members: object[], exemplar: object|null,
+ *   symbol: string|null}[]} `symbol`: the confirmed symbol's id, or null */
+export function draftsFromResult(result) {
+  if (!result || !Array.isArray(result.clusters)) return [];
+  const drafts = result.clusters.map((c) => ({
+    key: `c${c.index}`,
+    cluster: c.index,
+    members: [...c.members],
+    exemplar: c.exemplar || c.members[0] || null,
+    symbol: c.confirmed_symbol || null,
+  }));
+  // the primitives that joined no cluster: always last, may be empty, never confirmed
+  drafts.push({ key: NOISE, cluster: null, members: [...(result.unassigned || [])], exemplar: null, symbol: null, noise: true });
+  return drafts;
+}
+
+/** The key of the draft holding the primitives that join no symbol. */
+export const NOISE = "u";
+
+function isNoise(d) {
+  return Boolean(d && d.noise);
+}
+
+function find(drafts, key) {
+  const d = drafts.find((x) => x.key === key);
+  if (!d) throw new ModelError("gallery.err.noCluster", { key });
+  return d;
+}
+
+function unconfirmed(d) {
+  if (isNoise(d)) throw new ModelError("gallery.err.noise");
+  if (d.symbol) throw new ModelError("gallery.err.confirmed");
+}
+
+/** A fresh key for a draft split off `key`. */
+function childKey(drafts, key) {
+  let i = 1;
+  while (drafts.some((d) => d.key === `${key}.${i}`)) i += 1;
+  return `${key}.${i}`;
+}
+
+/** Split the members `ids` off draft `key` into a new draft placed after it.
+ * Both halves must keep at least one member. @returns new drafts (inputs unchanged) */
+export function splitDraft(drafts, key, ids) {
+  const d = find(drafts, key);
+  unconfirmed(d);
+  const chosen = new Set(ids);
+  const off = d.members.filter((p) => chosen.has(p.id));
+  const kept = d.members.filter((p) => !chosen.has(p.id));
+  if (!off.length) throw new ModelError("gallery.err.chooseSplit");
+  if (!kept.length) throw new ModelError("gallery.err.splitAll");
+  const exemplarKept = kept.some((p) => d.exemplar && p.id === d.exemplar.id);
+  const left = { ...d, members: kept, exemplar: exemplarKept ? d.exemplar : kept[0] };
+  const right = { key: childKey(drafts, key), cluster: d.cluster, members: off, exemplar: off[0], symbol: null };
+  const out = [];
+  for (const x of drafts) {
+    if (x.key === key) out.push(left, right);
+    else out.push(x);
+  }
+  return out;
+}
+
+/** Merge draft `other` into draft `key` (`key` keeps its exemplar and place). */
+export function mergeDrafts(drafts, key, other) {
+  if (key === other) throw new ModelError("gallery.err.mergeSelf");
+  const a = find(drafts, key);
+  const b = find(drafts, other);
+  unconfirmed(a);
+  unconfirmed(b);
+  const merged = { ...a, members: [...a.members, ...b.members] };
+  return drafts.filter((x) => x.key !== other).map((x) => (x.key === key ? merged : x));
+}
+
+/** Move members `ids` from draft `from` to draft `to`; a draft left empty goes away. */
+export function moveMembers(drafts, from, to, ids) {
+  if (from === to) throw new ModelError("gallery.err.moveSelf");
+  const a = find(drafts, from);
+  const b = find(drafts, to);
+  if (!isNoise(a)) unconfirmed(a);
+  if (!isNoise(b)) unconfirmed(b);
+  const chosen = new Set(ids);
+  const moving = a.members.filter((p) => chosen.has(p.id));
+  if (!moving.length) throw new ModelError("gallery.err.chooseMove");
+  const rest = a.members.filter((p) => !chosen.has(p.id));
+  const out = [];
+  for (const x of drafts) {
+    if (x.key === from) {
+      if (rest.length || isNoise(a)) {
+        const keep = rest.some((p) => a.exemplar && p.id === a.exemplar.id);
+        out.push({ ...a, members: rest, exemplar: keep ? a.exemplar : rest[0] || null });
+      }
+    } else if (x.key === to) {
+      out.push({ ...b, members: [...b.members, ...moving] });
+    } else {
+      out.push(x);
+    }
+  }
+  return out;
+}
+
+/** Remove members `ids` from every draft (they joined a symbol elsewhere); empty drafts go. */
+export function withoutMembers(drafts, ids) {
+  const gone = new Set(ids);
+  const out = [];
+  for (const d of drafts) {
+    if (d.symbol) {
+      out.push(d);
+      continue;
+    }
+    const members = d.members.filter((p) => !gone.has(p.id));
+    if (!members.length && !isNoise(d)) continue;
+    const keep = members.some((p) => d.exemplar && p.id === d.exemplar.id);
+    out.push({ ...d, members, exemplar: keep ? d.exemplar : members[0] || null });
+  }
+  return out;
+}
+
+/** The confirm request of a draft: {cluster, members, title_ja?, title_en?, code?}. */
+export function confirmBody(draft, { code = "", titleJa = "", titleEn = "" } = {}) {
+  unconfirmed(draft);
+  const body = { cluster: draft.cluster, members: draft.members.map((p) => p.id) };
+  if (code.trim()) body.code = code.trim();
+  if (titleJa.trim()) body.title_ja = titleJa.trim();
+  if (titleEn.trim()) body.title_en = titleEn.trim();
+  return body;
+}
+
+/** Mark draft `key` confirmed as symbol `symbolId`. */
+export function markConfirmed(drafts, key, symbolId) {
+  return drafts.map((d) => (d.key === key ? { ...d, symbol: symbolId } : d));
+}
+
+/** A cluster's number as the curator reads it: "3" for a suggested cluster, "3.1" for a split. */
+export function draftLabel(draft) {
+  return draft.key.replace(/^c/, "");
+}
+
+// --- the primitive library's filters (live in the page URL) ---
+
+export const LIBRARY_FILTERS = ["part", "symbol", "genre", "performer", "capture", "min_duration", "max_duration"];
+
+/** URL parameters → {filters, page, q}: unknown keys dropped, empty values left out. */
+export function libraryFromParams(search) {
+  const params = new URLSearchParams(search);
+  const filters = {};
+  for (const k of LIBRARY_FILTERS) {
+    const v = (params.get(k) || "").trim();
+    if (v) filters[k] = v;
+  }
+  const page = Math.max(1, parseInt(params.get("page") || "1", 10) || 1);
+  const q = (params.get("q") || "").trim();
+  const primitive = (params.get("primitive") || "").trim();
+  return { filters, page, q, primitive };
+}
+
+/** {filters, page, q, primitive} → URL parameters (empty ones left out, page 1 omitted). */
+export function libraryToParams({ filters = {}, page = 1, q = "", primitive = "" }) {
+  const params = new URLSearchParams();
+  for (const k of LIBRARY_FILTERS) {
+    const v = filters[k] === undefined || filters[k] === null ? "" : String(filters[k]).trim();
+    if (v) params.set(k, v);
+  }
+  if (q && q.trim()) params.set("q", q.trim());
+  if (primitive) params.set("primitive", primitive);
+  if (page > 1) params.set("page", String(page));
+  return params;
+}
+
+/** The /api/primitives/ query of the library's filters: the current runs only, a page. */
+export function primitiveQuery(filters, page, pageSize) {
+  const params = new URLSearchParams();
+  for (const k of LIBRARY_FILTERS) if (filters[k]) params.set(k, filters[k]);
+  params.set("current", "true");
+  params.set("page", String(page));
+  params.set("page_size", String(pageSize));
+  return params;
+}
+
+/** Check a filter set before asking the server: an error {field, key} or null. */
+export function checkLibraryFilters(filters) {
+  for (const k of ["min_duration", "max_duration"]) {
+    if (filters[k] !== undefined && filters[k] !== "" && !(Number(filters[k]) >= 0)) return { field: k, key: "lib.badDuration" };
+  }
+  if (filters.min_duration && filters.max_duration && Number(filters.min_duration) > Number(filters.max_duration)) {
+    return { field: "max_duration", key: "lib.minAboveMax" };
+  }
+  if (filters.genre && !/^\d+(\.\d+)*$/.test(filters.genre)) return { field: "genre", key: "lib.badGenre" };
+  return null;
+}
+
+// --- words ---
+
+/** A symbol's title in the page's language, the other language's as a fallback, else its code. */
+export function symbolTitle(symbol, lang) {
+  const first = lang === "ja" ? symbol.title_ja : symbol.title_en;
+  const second = lang === "ja" ? symbol.title_en : symbol.title_ja;
+  return (first && first.trim()) || (second && second.trim()) || symbol.code;
+}
+
+/** The message key and values of a history entry {kind, actor, at, data}. */
+export function historyMessage(event) {
+  const d = event.data || {};
+  const n = (x) => (Array.isArray(x) ? x.length : 0);
+  const vars = {
+    actor: event.actor && typeof event.actor === "object" ? event.actor.username || "" : event.actor || "",
+    n: n(d.members || d.primitives || d.added || d.removed),
+    old: d.old !== undefined ? fmt(d.old) : "",
+    new: d.new !== undefined ? fmt(d.new) : "",
+    other: d.other_code || d.other || d.into_code || d.into || d.from_code || d.from || "",
+  };
+  const known = ["created", "confirmed", "renamed", "edited", "split", "merged", "member_added", "member_removed", "deleted"];
+  return { key: known.includes(event.kind) ? `history.${event.kind}` : "history.other", vars: { ...vars, kind: event.kind } };
+}
+
+function fmt(v) {
+  if (v && typeof v === "object") {
+    return Object.entries(v)
+      .map(([k, x]) => `${k}: ${x}`)
+      .join(", ");
+  }
+  return String(v);
+}
+
+/** "1.20–2.05 s (0.85 s)" of a primitive. */
+export function spanText(p) {
+  const a = Number(p.start_s);
+  const b = Number(p.end_s);
+  return `${a.toFixed(2)}–${b.toFixed(2)} s (${(b - a).toFixed(2)} s)`;
+}
