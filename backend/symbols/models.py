@@ -111,3 +111,41 @@ class Suggestion(Job):
 
     class Meta(Job.Meta):
         pass
+
+
+class Shape(models.Model):
+    """A primitive's normalised features, ``buyofu.symbols.PrimitiveShape.to_bytes()``,
+    computed by a worker (``symbols.shapes``) so suggestions and similar lists never read
+    a take again. ``vector`` is ``PrimitiveShape.vector`` (little-endian float32), what the
+    similar-primitives index holds; ``version`` is the core's ``VERSION`` it was made
+    with (another version: computed again)."""
+
+    primitive = models.OneToOneField(
+        Primitive, primary_key=True, on_delete=models.CASCADE, related_name="shape"
+    )
+    part = models.CharField(max_length=4)
+    version = models.CharField(max_length=32)
+    data = models.BinaryField()
+    vector = models.BinaryField()
+    indexed = models.BooleanField(default=False)  # in its part's SimilarIndex
+    created_at = models.DateTimeField(auto_now_add=True)
+
+    class Meta:
+        indexes = [models.Index(fields=["part", "indexed"])]
+
+
+class SimilarIndex(models.Model):
+    """One part's approximate nearest-neighbour index over ``Shape.vector`` (faiss HNSW,
+    ``symbols.similar``), serialised into ``blob``; ``primitive_ids`` are its labels in
+    order (16 bytes per id). Built and updated by a worker; ``generation`` grows with each
+    change, so a web process knows when its cached copy is stale."""
+
+    part = models.CharField(max_length=4, primary_key=True)
+    version = models.CharField(max_length=32)  # the shapes' version
+    generation = models.IntegerField(default=0)
+    n_items = models.IntegerField(default=0)
+    blob = models.BinaryField()
+    primitive_ids = models.BinaryField()
+    built_at = models.DateTimeField(null=True, blank=True)
+    updated_at = models.DateTimeField(auto_now=True)
+    timings = models.JSONField(default=dict)
