@@ -13,8 +13,13 @@ from celery.exceptions import SoftTimeLimitExceeded
 from django.conf import settings
 from django.db import InterfaceError, OperationalError
 
-from archive.dispatch import SEGMENT_RUN
+from archive import jobs
+from archive.dispatch import DESCRIBE_RUN, SEGMENT_RUN, SUGGEST_SYMBOLS
 from archive.execution import claim_run, execute_run, fail_run, worker_name
+from buyofu.errors import MotionFormatError
+from symbols.models import Suggestion
+from symbols.similar import index_run
+from symbols.suggestions import execute_suggestion
 
 log = logging.getLogger(__name__)
 
@@ -47,4 +52,62 @@ def segment_run(self, run_id: str) -> str:  # type: ignore[no-untyped-def]
     except Exception as exc:  # unexpected: record it, do not retry
         log.exception("run %s failed", run_id)
         fail_run(run_id, worker, f"internal error ({type(exc).__name__})")
+        return "failed"
+
+
+@shared_task(
+    name=DESCRIBE_RUN,
+    bind=True,
+    acks_late=True,
+    reject_on_worker_lost=True,
+    autoretry_for=(OperationalError, InterfaceError),
+    retry_backoff=2,
+    retry_backoff_max=120,
+    retry_jitter=True,
+    max_retries=8,
+    soft_time_limit=settings.BUYOFU_TASK_SOFT_TIME_LIMIT,
+    time_limit=settings.BUYOFU_TASK_TIME_LIMIT,
+)
+def describe_run(self, run_id: str) -> str:  # type: ignore[no-untyped-def]
+    """A succeeded run's primitive shapes and its parts' similar indexes. Idempotent (a
+    duplicate delivery finds the shapes made); lost, the suggestion worker and the
+    similar endpoint describe what is missing lazily."""
+    try:
+        done = index_run(run_id)
+    except (OperationalError, InterfaceError):
+        raise
+    except MotionFormatError as exc:  # the take no longer reads: nothing to describe
+        log.warning("run %s not described: %s", run_id, exc)
+        return "failed"
+    return f"described {sum(done.values())}"
+
+
+@shared_task(
+    name=SUGGEST_SYMBOLS,
+    bind=True,
+    acks_late=True,
+    reject_on_worker_lost=True,
+    autoretry_for=(OperationalError, InterfaceError),
+    retry_backoff=2,
+    retry_backoff_max=120,
+    retry_jitter=True,
+    max_retries=8,
+    soft_time_limit=settings.BUYOFU_TASK_SOFT_TIME_LIMIT,
+    time_limit=settings.BUYOFU_TASK_TIME_LIMIT,
+)
+def suggest_symbols(self, suggestion_id: str) -> str:  # type: ignore[no-untyped-def]
+    worker = worker_name(self.request.id)
+    if not jobs.claim(Suggestion, suggestion_id, worker):
+        return "skipped"
+    try:
+        return execute_suggestion(suggestion_id, worker)
+    except SoftTimeLimitExceeded:
+        limit = settings.BUYOFU_TASK_SOFT_TIME_LIMIT
+        jobs.fail(Suggestion, suggestion_id, worker, f"time limit of {limit} s exceeded")
+        return "failed"
+    except (OperationalError, InterfaceError):
+        raise
+    except Exception as exc:
+        log.exception("suggestion %s failed", suggestion_id)
+        jobs.fail(Suggestion, suggestion_id, worker, f"internal error ({type(exc).__name__})")
         return "failed"

@@ -38,8 +38,11 @@ log = logging.getLogger(__name__)
 
 # Task names: the worker registers its tasks under these (workers/tasks.py imports them).
 SEGMENT_RUN = "workers.tasks.segment_run"
+# symbols: describe a succeeded run's primitives (shapes, similar index); suggest symbols
+DESCRIBE_RUN = "workers.tasks.describe_run"
+SUGGEST_SYMBOLS = "workers.tasks.suggest_symbols"
 
-TASK_NAMES = (SEGMENT_RUN,)
+TASK_NAMES = (SEGMENT_RUN, DESCRIBE_RUN, SUGGEST_SYMBOLS)
 
 
 @cache

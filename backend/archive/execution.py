@@ -24,7 +24,7 @@ from django.db import transaction
 from django.db.models import F, Q
 from django.utils import timezone
 
-from archive.dispatch import send_run
+from archive.dispatch import DESCRIBE_RUN, send_after_commit, send_run
 from archive.errors import Canceled, ServiceError
 from archive.models import Capture, Primitive, RunStatus, SegmentationRun
 from archive.runs import store_primitives
@@ -214,6 +214,9 @@ def execute_run(run_id: str, worker: str, progress: Callable[[float], None] | No
             Capture.objects.filter(pk=run.capture_id).update(
                 n_parts_available=sum(1 for p in parts_out.values() if p.get("available"))
             )
+            # the symbol layer describes the primitives (shapes, similar index); by name,
+            # archive does not import symbols
+            send_after_commit(DESCRIBE_RUN, str(run_id))
         return RunStatus.SUCCEEDED
     except Canceled:
         SegmentationRun.objects.filter(pk=run_id, status=RunStatus.RUNNING, worker=worker).update(

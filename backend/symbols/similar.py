@@ -1,0 +1,254 @@
+"""Similar primitives at archive scale: one approximate nearest-neighbour index per part
+over the shapes' fixed-length vectors (``PrimitiveShape.vector``), the core's exact
+``distance`` re-ranking the candidates it returns.
+
+The index is faiss's HNSW graph (``faiss.IndexHNSWFlat``; docs/symbol-records.md says why
+faiss). A worker builds it (``build_index``) and adds each newly described run to it
+(``update_index``), under a row lock on the part's ``SimilarIndex``, so two workers never
+write it at once; it is rebuilt when a fifth of its entries are gone (deleted captures or
+runs) or its version is not the shapes'. Shapes described since the last update
+(``Shape.indexed`` false) are searched exactly beside it, so a new run is similar-searchable
+at once. A web process keeps the part's index in memory and reloads it when the row's
+``generation`` changes.
+
+Permissions: the candidates are filtered to the reader's visible captures before the
+re-ranking; when too few remain, the search widens (4x candidates, up to every entry),
+so a private capture's primitives never appear in another user's list, nor push it short.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import uuid
+from typing import Any
+
+import numpy as np
+from django.db import transaction
+from django.utils import timezone
+
+from archive.models import Primitive
+from symbols.models import Shape, SimilarIndex
+from symbols.services import visible_primitives
+from symbols.shapes import core, describe_run, load_shapes
+
+HNSW_M = 32  # graph degree
+EF_CONSTRUCTION = 80
+EF_SEARCH = 160
+MIN_CANDIDATES = 200  # re-ranked exactly: max(MIN_CANDIDATES, 10 k)
+REBUILD_DEAD_SHARE = 0.2
+MAX_FRESH = 20_000  # unindexed shapes searched exactly; more: the worker rebuilds first
+
+_lock = threading.Lock()
+_cache: dict[str, tuple[int, Any, np.ndarray]] = {}
+
+
+def _faiss() -> Any:
+    import faiss
+
+    return faiss
+
+
+def _vectors(rows: list[tuple[Any, bytes]]) -> tuple[np.ndarray, np.ndarray]:
+    ids = np.array([uuid.UUID(str(pk)).bytes for pk, _ in rows], dtype="S16")
+    if not rows:
+        return ids, np.zeros((0, 0), dtype=np.float32)
+    vecs = np.stack([np.frombuffer(bytes(v), dtype="<f4") for _, v in rows]).astype(np.float32)
+    return ids, vecs
+
+
+def _new_index(dim: int) -> Any:
+    faiss = _faiss()
+    index = faiss.IndexHNSWFlat(dim, HNSW_M)
+    index.hnsw.efConstruction = EF_CONSTRUCTION
+    index.hnsw.efSearch = EF_SEARCH
+    return index
+
+
+def _save(row: SimilarIndex, index: Any, ids: np.ndarray, timings: dict[str, float]) -> None:
+    faiss = _faiss()
+    row.blob = faiss.serialize_index(index).tobytes()
+    row.primitive_ids = ids.tobytes()
+    row.n_items = len(ids)
+    row.generation += 1
+    row.timings = timings
+    row.save()
+
+
+def _mark_indexed(part: str, pks: list[Any]) -> None:
+    for i in range(0, len(pks), 5000):
+        Shape.objects.filter(part=part, primitive_id__in=pks[i : i + 5000]).update(indexed=True)
+
+
+def _locked_row(part: str) -> SimilarIndex:
+    version = core().VERSION
+    SimilarIndex.objects.get_or_create(part=part, defaults={"version": version})
+    return SimilarIndex.objects.select_for_update().get(part=part)
+
+
+@transaction.atomic
+def build_index(part: str) -> SimilarIndex:
+    """(Re)build the part's index from every shape of the current version."""
+    row = _locked_row(part)
+    t0 = time.perf_counter()
+    version = core().VERSION
+    rows = list(
+        Shape.objects.filter(part=part, version=version)
+        .order_by("primitive_id")
+        .values_list("primitive_id", "vector")
+    )
+    ids, vecs = _vectors(rows)
+    t_load = time.perf_counter()
+    index = _new_index(vecs.shape[1] if len(rows) else 1)
+    if len(rows):
+        index.add(vecs)
+    t_build = time.perf_counter()
+    row.version = version
+    row.built_at = timezone.now()
+    _save(row, index, ids, {"load_s": t_load - t0, "build_s": t_build - t_load})
+    _mark_indexed(part, [pk for pk, _ in rows])
+    return row
+
+
+def update_index(part: str) -> SimilarIndex:
+    """Add the shapes described since the last update; rebuild when the index is of
+    another version, empty, or a fifth of its entries are gone."""
+    version = core().VERSION
+    with transaction.atomic():
+        row = _locked_row(part)
+        live = Shape.objects.filter(part=part, version=version, indexed=True).count()
+        fresh = list(
+            Shape.objects.filter(part=part, version=version, indexed=False).values_list(
+                "primitive_id", "vector"
+            )
+        )
+        stale = (
+            row.version != version
+            or row.n_items == 0
+            or live < (1 - REBUILD_DEAD_SHARE) * row.n_items
+            or len(fresh) > row.n_items
+        )
+        if not stale:
+            if not fresh:
+                return row
+            t0 = time.perf_counter()
+            faiss = _faiss()
+            index = faiss.deserialize_index(np.frombuffer(bytes(row.blob), dtype=np.uint8))
+            old = np.frombuffer(bytes(row.primitive_ids), dtype="S16")
+            ids, vecs = _vectors(fresh)
+            index.add(vecs)
+            _save(row, index, np.concatenate([old, ids]), {"add_s": time.perf_counter() - t0})
+            _mark_indexed(part, [pk for pk, _ in fresh])
+            return row
+    return build_index(part)
+
+
+def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
+    """The part's index, from this process's cache while its generation is current."""
+    meta = SimilarIndex.objects.filter(part=part, version=core().VERSION).values(
+        "generation", "n_items"
+    )
+    info = meta.first()
+    if info is None or not info["n_items"]:
+        return None
+    with _lock:
+        hit = _cache.get(part)
+        if hit and hit[0] == info["generation"]:
+            return hit[1], hit[2]
+        blob, raw_ids, gen = SimilarIndex.objects.values_list(
+            "blob", "primitive_ids", "generation"
+        ).get(part=part)
+        faiss = _faiss()
+        faiss.omp_set_num_threads(1)  # a web request: one core, no thread pool spin-up
+        index = faiss.deserialize_index(np.frombuffer(bytes(blob), dtype=np.uint8))
+        index.hnsw.efSearch = EF_SEARCH
+        ids = np.frombuffer(bytes(raw_ids), dtype="S16")
+        _cache[part] = (gen, index, ids)
+        return index, ids
+
+
+def _shape_of(primitive: Primitive) -> Any:
+    shapes = load_shapes([primitive.pk])
+    if primitive.pk not in shapes:  # a manual run, or an older version: describe it now
+        describe_run(primitive.run, [primitive])
+        shapes = load_shapes([primitive.pk])
+    return shapes[primitive.pk]
+
+
+def candidates(part: str, vector: np.ndarray, n: int) -> list[uuid.UUID]:
+    """Up to ``n`` nearest entries of the index by vector, plus the nearest ``n`` of the
+    shapes not indexed yet (searched exactly), nearest first within each."""
+    out: list[uuid.UUID] = []
+    loaded = _loaded(part)
+    q = np.asarray(vector, dtype=np.float32)[None, :]
+    if loaded is not None:
+        index, ids = loaded
+        _, found = index.search(q, min(n, len(ids)))
+        out += [uuid.UUID(bytes=bytes(ids[i])) for i in found[0] if i >= 0]
+    fresh = list(
+        Shape.objects.filter(part=part, version=core().VERSION, indexed=False).values_list(
+            "primitive_id", "vector"
+        )[:MAX_FRESH]
+    )
+    if fresh:
+        _, vecs = _vectors(fresh)
+        d = ((vecs - q) ** 2).sum(axis=1)
+        for i in np.argsort(d, kind="stable")[:n]:
+            out.append(uuid.UUID(str(fresh[i][0])))
+    return out
+
+
+def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitive, float]]:
+    """The ``k`` primitives of the same part most similar to ``primitive`` that ``user``
+    may see, nearest first, with their exact distances."""
+    s = core()
+    query = _shape_of(primitive)
+    vector = np.asarray(query.vector, dtype=np.float32)
+    total = Shape.objects.filter(part=primitive.part).count()
+    n = max(MIN_CANDIDATES, 10 * k)
+    while True:
+        ids = [i for i in dict.fromkeys(candidates(primitive.part, vector, n)) if i != primitive.pk]
+        seen = set(
+            visible_primitives(user)
+            .filter(pk__in=ids, part=primitive.part)
+            .values_list("pk", flat=True)
+        )
+        kept = [i for i in ids if i in seen]
+        if len(kept) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
+            break
+        n *= 4
+    shapes = load_shapes(kept)
+    scored = sorted(
+        ((float(s.distance(query, shapes[i])), str(i)) for i in kept if i in shapes),
+    )[:k]
+    prims = {
+        str(p.pk): p
+        for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored]).select_related(
+            "capture", "symbol_member__symbol"
+        )
+    }
+    return [(prims[pk], d) for d, pk in scored if pk in prims]
+
+
+def index_run(run_id: str) -> dict[str, int]:
+    """The worker's job when a run succeeded: describe its primitives and add them to
+    their parts' indexes. Returns ``{part: primitives described}``; a run that is gone
+    or not succeeded is skipped (a redelivery after a deletion, say)."""
+    from archive.models import RunStatus, SegmentationRun
+
+    run = (
+        SegmentationRun.objects.filter(pk=run_id, status=RunStatus.SUCCEEDED)
+        .select_related("capture")
+        .first()
+    )
+    if run is None:
+        return {}
+    version = core().VERSION
+    todo = list(run.primitives.exclude(shape__version=version).order_by("part", "index"))
+    describe_run(run, todo)
+    parts = sorted({p.part for p in todo} | set(
+        Shape.objects.filter(primitive__run=run, indexed=False).values_list("part", flat=True)
+    ))
+    for part in parts:
+        update_index(part)
+    return {part: sum(1 for p in todo if p.part == part) for part in parts}
