@@ -26,6 +26,13 @@ def visible_captures(user: Any) -> Any:
     return qs.filter(visibility="public")
 
 
+def visible_to(user: Any, owner_id: Any, visibility: str) -> bool:
+    """The rule of ``visible_captures`` for one record of any kind (a symbol, a map)."""
+    if user is not None and user.is_authenticated:
+        return bool(user.is_staff or owner_id == user.id or visibility in ("internal", "public"))
+    return visibility == "public"
+
+
 def _iso(value: Any) -> Any:
     if value is None:
         return None

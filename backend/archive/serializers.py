@@ -2,8 +2,11 @@ from __future__ import annotations
 
 from typing import Any
 
+from django.core.exceptions import ObjectDoesNotExist
+from drf_spectacular.utils import extend_schema_field, inline_serializer
 from rest_framework import serializers
 
+from archive.listing import visible_to
 from archive.models import (
     CAPTURE_COLUMNS,
     CAPTURE_DERIVED,
@@ -201,9 +204,39 @@ class NewRunSerializer(serializers.Serializer):
     )
 
 
+SYMBOL_REF = inline_serializer(
+    "SymbolRef",
+    {"id": serializers.UUIDField(), "code": serializers.CharField()},
+    allow_null=True,
+)
+
+
 class PrimitiveSerializer(serializers.ModelSerializer):
+    """A primitive, with its capture's title and the symbol it belongs to (null if none,
+    or one the reader may not see). Querysets select ``capture`` and
+    ``symbol_member__symbol`` (the symbols app's reverse relation; archive imports
+    nothing of it)."""
+
     run = serializers.UUIDField(source="run_id", read_only=True)
     capture = serializers.UUIDField(source="capture_id", read_only=True)
+    capture_title = serializers.SerializerMethodField()
+    symbol = serializers.SerializerMethodField()
+
+    def get_capture_title(self, obj: Primitive) -> str:
+        c = obj.capture
+        return c.title or c.original_name
+
+    @extend_schema_field(SYMBOL_REF)
+    def get_symbol(self, obj: Primitive) -> dict[str, Any] | None:
+        try:
+            symbol = obj.symbol_member.symbol  # type: ignore[attr-defined]
+        except ObjectDoesNotExist:
+            return None
+        request = self.context.get("request")
+        user = getattr(request, "user", None) if request is not None else self.context.get("user")
+        if not visible_to(user, symbol.owner_id, symbol.visibility):
+            return None
+        return {"id": str(symbol.id), "code": symbol.code}
 
     class Meta:
         model = Primitive
@@ -218,6 +251,8 @@ class PrimitiveSerializer(serializers.ModelSerializer):
             "start_s",
             "end_s",
             "duration_s",
+            "capture_title",
+            "symbol",
         ]
         read_only_fields = fields
 

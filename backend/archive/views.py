@@ -424,6 +424,8 @@ class PrimitiveViewSet(mixins.ListModelMixin, ApiViewSet):
     search_fields: list[str] = []
 
     def get_queryset(self) -> Any:
-        return Primitive.objects.filter(capture__in=visible_captures(self.request.user)).order_by(
-            "capture_id", "run_id", "part", "index"
+        return (
+            Primitive.objects.filter(capture__in=visible_captures(self.request.user))
+            .select_related("capture", "symbol_member__symbol")
+            .order_by("capture_id", "run_id", "part", "index")
         )

@@ -160,7 +160,9 @@ def _attach(symbol: Symbol, prims: list[Primitive], actor: Any) -> None:
             moved[m.symbol_id].append(str(p.pk))
             olds[m.symbol_id] = m.symbol
     for old_id, ids in moved.items():
-        SymbolMember.objects.filter(primitive_id__in=ids).update(symbol=symbol, added_by=_user(actor))
+        SymbolMember.objects.filter(primitive_id__in=ids).update(
+            symbol=symbol, added_by=_user(actor)
+        )
         old = olds[old_id]
         record(old, Kind.MEMBER_REMOVED, actor, primitives=ids, to=str(symbol.id))
         if old.exemplar_id is not None and str(old.exemplar_id) in ids:
@@ -293,9 +295,7 @@ def change_members(user: Any, symbol: Symbol, add: Any = None, remove: Any = Non
         raise InvalidInput(
             "remove", _("primitive %(id)s is both added and removed") % {"id": next(iter(both))}
         )
-    mine = set(
-        symbol.members.filter(primitive__in=removing).values_list("primitive_id", flat=True)
-    )
+    mine = set(symbol.members.filter(primitive__in=removing).values_list("primitive_id", flat=True))
     for i, p in enumerate(removing):
         if p.pk not in mine:
             raise InvalidInput(

@@ -102,4 +102,3 @@ def load_shapes(primitive_ids: Iterable[Any]) -> dict[Any, Any]:
     ).values_list("primitive_id", "data"):
         out[pk] = s.PrimitiveShape.from_bytes(bytes(data))
     return out
-

@@ -246,9 +246,12 @@ def index_run(run_id: str) -> dict[str, int]:
     version = core().VERSION
     todo = list(run.primitives.exclude(shape__version=version).order_by("part", "index"))
     describe_run(run, todo)
-    parts = sorted({p.part for p in todo} | set(
-        Shape.objects.filter(primitive__run=run, indexed=False).values_list("part", flat=True)
-    ))
+    parts = sorted(
+        {p.part for p in todo}
+        | set(
+            Shape.objects.filter(primitive__run=run, indexed=False).values_list("part", flat=True)
+        )
+    )
     for part in parts:
         update_index(part)
     return {part: sum(1 for p in todo if p.part == part) for part in parts}

@@ -258,9 +258,10 @@ def confirm(user: Any, suggestion: Suggestion, data: dict[str, Any]) -> Symbol:
             _("expected a cluster index, 0 to %(n)d") % {"n": max(0, len(clusters) - 1)},
         )
     cluster = clusters[index]
-    if cluster.get("confirmed_symbol") and Symbol.objects.filter(
-        pk=cluster["confirmed_symbol"]
-    ).exists():
+    if (
+        cluster.get("confirmed_symbol")
+        and Symbol.objects.filter(pk=cluster["confirmed_symbol"]).exists()
+    ):
         raise Conflict(
             _("cluster %(i)d is confirmed already (symbol %(id)s)")
             % {"i": index, "id": cluster["confirmed_symbol"]}
