@@ -139,14 +139,23 @@ export function withoutMembers(drafts, ids) {
   return out;
 }
 
-/** The confirm request of a draft: {cluster, members, title_ja?, title_en?, code?}. */
-export function confirmBody(draft, { code = "", titleJa = "", titleEn = "" } = {}) {
+/** How to confirm draft `key`: the suggestion's confirm (POST /api/suggestions/{id}/confirm/)
+ * while its suggested cluster has no symbol yet, else a symbol by hand (POST
+ * /api/symbols/: a second half of a split cluster). Either way a curator's confirmation.
+ * @returns {{kind: "confirm" | "create", body: object}} */
+export function confirmRequest(drafts, key, part, { code = "", titleJa = "", titleEn = "" } = {}) {
+  const draft = find(drafts, key);
   unconfirmed(draft);
-  const body = { cluster: draft.cluster, members: draft.members.map((p) => p.id) };
-  if (code.trim()) body.code = code.trim();
-  if (titleJa.trim()) body.title_ja = titleJa.trim();
-  if (titleEn.trim()) body.title_en = titleEn.trim();
-  return body;
+  if (!draft.members.length) throw new ModelError("gallery.err.chooseMove");
+  const members = draft.members.map((p) => p.id);
+  const named = {};
+  if (code.trim()) named.code = code.trim();
+  if (titleJa.trim()) named.title_ja = titleJa.trim();
+  if (titleEn.trim()) named.title_en = titleEn.trim();
+  const taken = drafts.some((d) => d.cluster === draft.cluster && d.symbol);
+  if (!taken) return { kind: "confirm", body: { cluster: draft.cluster, members, ...named } };
+  const exemplar = draft.exemplar && members.includes(draft.exemplar.id) ? draft.exemplar.id : members[0];
+  return { kind: "create", body: { part, members, exemplar, ...named } };
 }
 
 /** Mark draft `key` confirmed as symbol `symbolId`. */
@@ -221,27 +230,54 @@ export function symbolTitle(symbol, lang) {
   return (first && first.trim()) || (second && second.trim()) || symbol.code;
 }
 
-/** The message key and values of a history entry {kind, actor, at, data}. */
+/** The message key and values of a history entry {kind, actor, at, data} (the data
+ * symbols.services records: `members`/`primitives` ids, `changes` {field: [old, new]},
+ * `into_code`/`source_code`/`other_code` of the other symbol of a split or merge). */
 export function historyMessage(event) {
   const d = event.data || {};
-  const n = (x) => (Array.isArray(x) ? x.length : 0);
+  const list = d.primitives || d.members || [];
   const vars = {
     actor: event.actor && typeof event.actor === "object" ? event.actor.username || "" : event.actor || "",
-    n: n(d.members || d.primitives || d.added || d.removed),
-    old: d.old !== undefined ? fmt(d.old) : "",
-    new: d.new !== undefined ? fmt(d.new) : "",
-    other: d.other_code || d.other || d.into_code || d.into || d.from_code || d.from || "",
+    n: Array.isArray(list) ? list.length : 0,
+    changes: changesText(d.changes),
+    other: d.other_code || d.into_code || d.source_code || d.other || d.into || d.source || "",
+    kind: event.kind,
   };
-  const known = ["created", "confirmed", "renamed", "edited", "split", "merged", "member_added", "member_removed", "deleted"];
-  return { key: known.includes(event.kind) ? `history.${event.kind}` : "history.other", vars: { ...vars, kind: event.kind } };
+  let key;
+  switch (event.kind) {
+    case "split":
+      key = d.source || d.source_code ? "history.splitFrom" : "history.split";
+      break;
+    case "merged":
+      key = d.into || d.into_code ? "history.mergedInto" : "history.merged";
+      break;
+    case "member_removed":
+      key = d.to ? "history.movedOut" : "history.member_removed";
+      break;
+    case "created":
+    case "confirmed":
+    case "renamed":
+    case "edited":
+    case "member_added":
+    case "deleted":
+      key = `history.${event.kind}`;
+      break;
+    default:
+      key = "history.other";
+  }
+  return { key, vars };
 }
 
-function fmt(v) {
-  if (v && typeof v === "object") {
-    return Object.entries(v)
-      .map(([k, x]) => `${k}: ${x}`)
-      .join(", ");
-  }
+/** {field: [old, new]} → "title_ja: “” → “招き”; code: a → b". */
+export function changesText(changes) {
+  if (!changes || typeof changes !== "object") return "";
+  return Object.entries(changes)
+    .map(([k, v]) => (Array.isArray(v) ? `${k}: ${show(v[0])} → ${show(v[1])}` : `${k}: ${show(v)}`))
+    .join("; ");
+}
+
+function show(v) {
+  if (v === null || v === undefined || v === "") return "—";
   return String(v);
 }
 

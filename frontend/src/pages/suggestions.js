@@ -11,7 +11,7 @@ import * as api from "../api.js";
 import { playPrimitive } from "../clip.js";
 import { partName, t } from "../i18n.js";
 import {
-  confirmBody,
+  confirmRequest,
   draftLabel,
   draftsFromResult,
   markConfirmed,
@@ -298,8 +298,8 @@ function actionsFor(d, card) {
     form.addEventListener("submit", (ev) => {
       ev.preventDefault();
       act(async () => {
-        const body = confirmBody(d, { code: code.value, titleJa: ja.value, titleEn: en.value });
-        const sym = await api.confirmCluster(state.suggestion.id, body);
+        const req = confirmRequest(state.drafts, d.key, state.suggestion.part, { code: code.value, titleJa: ja.value, titleEn: en.value });
+        const sym = req.kind === "confirm" ? await api.confirmCluster(state.suggestion.id, req.body) : await api.createSymbol(req.body);
         state.drafts = markConfirmed(state.drafts, d.key, sym.id);
         await refreshSymbol(sym.id);
       }, t("gallery.confirmed"));
