@@ -30,6 +30,7 @@ const BONE = 0x7d8b99; // the rest of the body
 const PART_BONE = 0xb3261e; // the primitive's part
 const JOINT = 0x1b3a5c;
 
+const MIN_PAINT_MS = 30;
 const takes = new Map(); // capture id → Promise<{capture, motion}>
 
 /** The capture record and its decoded motion, fetched once per capture per page. */
@@ -153,16 +154,19 @@ export function createClipStage() {
       if (!clip.ready) continue;
       const due = clip.dirty || (clip.playing && clip.visible);
       if (!due) continue;
+      if (clip.playing && clip.visible) again = true;
+      // at most ~30 pictures a second per clip: a gallery of dozens stays light
+      if (!clip.dirty && now - clip.paintedAt < MIN_PAINT_MS) continue;
       const pos = clip.position(now);
       if (pos && (clip.dirty || pos.key !== clip.shownKey)) {
         const view = clip.views[pos.index];
         view.setFrame(pos.frame);
         paint(clip, view);
+        clip.paintedAt = now;
         clip.shownKey = pos.key;
         clip.report(pos);
       }
       clip.dirty = false;
-      if (clip.playing && clip.visible) again = true;
     }
     if (again) raf = requestAnimationFrame(tick);
   }
@@ -178,6 +182,7 @@ export function createClipStage() {
    */
   function add(container, items, opts = {}) {
     const { speed = 1, autoplay = true, onItem = null, onError = null } = opts;
+    if (container.__clip && container.__clip.api) container.__clip.api.destroy();
     const canvas = document.createElement("canvas");
     canvas.className = "clip-canvas";
     canvas.setAttribute("role", "img");
@@ -195,6 +200,7 @@ export function createClipStage() {
       offset: 0, // seconds played before the last (re)start
       startedAt: performance.now(),
       shownKey: null,
+      paintedAt: -Infinity,
       lastIndex: -1,
     };
     container.__clip = clip;
@@ -256,12 +262,15 @@ export function createClipStage() {
       destroy() {
         clips.delete(clip);
         ro.disconnect();
-        if (observer) observer.unobserve(container);
         for (const v of clip.views) v.dispose();
+        if (container.__clip !== clip) return; // a newer clip took the container over
+        if (observer) observer.unobserve(container);
         container.replaceChildren();
+        for (const k of ["frame", "index", "ready", "loading", "playing"]) delete container.dataset[k];
         delete container.__clip;
       },
     };
+    clip.api = api_;
     container.dataset.playing = String(autoplay);
 
     if (!renderer) {

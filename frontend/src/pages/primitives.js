@@ -104,13 +104,19 @@ function symbolCard(sym) {
   return li;
 }
 
+// a later request wins: an answer to an earlier one that comes late is dropped
+let symbolsAsked = 0;
+let primitivesAsked = 0;
+
 async function loadSymbols() {
+  const mine = (symbolsAsked += 1);
   const q = new URLSearchParams({ page_size: "12" });
   if (view.q) q.set("q", view.q);
   if (view.filters.part) q.set("part", view.filters.part);
   const status = $("symbols-status");
   try {
     const body = await api.listSymbols(q);
+    if (mine !== symbolsAsked) return;
     $("symbols").replaceChildren(...body.results.map(symbolCard));
     status.textContent = body.count
       ? t("lib.symbolsCount", { n: body.count, shown: body.results.length })
@@ -119,7 +125,7 @@ async function loadSymbols() {
         : t("lib.noSymbols");
     document.body.dataset.symbols = String(body.results.length);
   } catch (err) {
-    status.textContent = err.message;
+    if (mine === symbolsAsked) status.textContent = err.message;
   }
 }
 
@@ -199,8 +205,10 @@ async function loadPrimitives() {
     form.elements[bad.field].focus();
     return;
   }
+  const mine = (primitivesAsked += 1);
   try {
     const body = await api.listPrimitives(primitiveQuery(view.filters, view.page, PAGE_SIZE));
+    if (mine !== primitivesAsked) return;
     $("l-rows").replaceChildren(...body.results.map(row));
     const pages = pageCount(body.count, PAGE_SIZE);
     status.textContent = body.count ? t("lib.count", { n: body.count }) : t("lib.empty");
@@ -209,6 +217,7 @@ async function loadPrimitives() {
     $("l-next").disabled = view.page >= pages;
     document.body.dataset.loaded = "true";
   } catch (err) {
+    if (mine !== primitivesAsked) return;
     status.textContent = err.message;
     if (err.status === 404 && view.page > 1) {
       view.page = 1;

@@ -187,7 +187,19 @@ async function startGallery(s) {
   state.drafts = draftsFromResult(s.result);
   state.symbols = {};
   state.members = {};
-  await Promise.all(state.drafts.filter((d) => d.symbol).map((d) => refreshSymbol(d.symbol)));
+  const gone = [];
+  await Promise.all(
+    state.drafts
+      .filter((d) => d.symbol)
+      .map((d) =>
+        refreshSymbol(d.symbol).catch((err) => {
+          // merged into another symbol (or deleted) since: its members are there now
+          if (err.status === 404) gone.push(d.key);
+          else throw err;
+        }),
+      ),
+  );
+  state.drafts = state.drafts.filter((d) => !gone.includes(d.key));
   $("gallery-section").hidden = false;
   render();
 }
