@@ -187,6 +187,7 @@ MESSAGES = {
     "lib.count": _("Primitives: {n}"),
     "lib.empty": _("No primitives match these filters."),
     "lib.minAboveMax": _("The minimum duration is above the maximum."),
+    "lib.noTitle": _("(no title yet)"),
     "lib.noSymbols": _("No symbols yet: confirm some from suggestions."),
     "lib.noSymbolsFound": _("No symbol's code or title contains “{q}”."),
     "lib.playMembers": _("Play members"),

@@ -71,7 +71,7 @@ function makeView(take, primitive) {
 
   // frame the whole range (a dancer travels), never closer than a body's height
   const box = rangeBounds(motion, start, end);
-  const grid = new THREE.GridHelper(10, 20, 0x9a9a9a, 0xd4d4d4);
+  const grid = new THREE.GridHelper(4, 8, 0xb0b0b0, 0xdedede);
   grid.position.set(box.center[0], box.min[1], box.center[2]);
   scene.add(grid);
   const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 200);

@@ -4,8 +4,8 @@ watches the clustering and the galleries (clips playing side by side), confirms 
 clusters, renames one in Japanese, merges two symbols, splits one; then opens the
 primitive library, finds the symbol by its Japanese title and plays its members one
 after another, plays a primitive alone and its similar primitives; the symbol page shows
-the history. Screenshots of the three pages at 1440×900 and 1280×720, in English and
-Japanese (docs/img/ with BUYOFU_DOCS_SCREENSHOTS=1)."""
+the history. (The documentation's screenshots come from the shared DFKI takes:
+test_docs_screenshots_symbols.py.)"""
 
 from __future__ import annotations
 
@@ -17,8 +17,6 @@ from buyofu.synthetic import bvh_text, generate
 from tests.web.test_e2e import sign_in
 
 pytestmark = pytest.mark.django_db(transaction=True)
-
-SIZES = [(1440, 900), (1280, 720)]
 
 # Dark pixels of a clip's 2-D canvas (bones and joints; the floor grid is lighter)
 CLIP_INK = """(sel) => {
@@ -257,23 +255,4 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
     frames_move(page, "#y-player")
     shot(page, "ui_symbols_symbol")
 
-    # Screenshots at both sizes in both languages
-    pages = {
-        "gallery": (f"/symbols/suggest/?suggestion={sid}", "body[data-gallery]"),
-        "symbol": (f"/symbols/{keep}/", "#symbol[data-ready=true]"),
-        "library": (f"/primitives/?symbol={keep}&primitive={pid}", "#l-similar[data-loaded]"),
-    }
-    for lang in ("en", "ja"):
-        ctx.add_cookies([{"name": "django_language", "value": lang, "url": server}])
-        for name, (path, ready) in pages.items():
-            for w, h in SIZES:
-                page.set_viewport_size({"width": w, "height": h})
-                page.goto(f"{server}{path}")
-                page.wait_for_selector(f"html[lang={lang}]", state="attached")
-                page.wait_for_selector(ready, state="attached", timeout=60_000)
-                if name == "library":
-                    page.click(".symbol-card button[data-action=play-members]")
-                    page.wait_for_selector("#l-clip[data-ready=true]", state="attached")
-                page.wait_for_timeout(1200)
-                shot(page, f"ui_symbols_{name}_{w}_{lang}")
     assert not errors, errors

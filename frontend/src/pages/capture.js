@@ -12,6 +12,7 @@ import { createPlots } from "../plots.js";
 import { createRunsPanel } from "../runs.js";
 import { createEditor } from "../editor.js";
 import { createScorePanel } from "../score.js";
+import { mountSimilarPanel } from "../similar.js";
 
 const $ = (id) => document.getElementById(id);
 const root = $("capture");
@@ -112,6 +113,7 @@ createRunsPanel(
   hub,
   { reloadRuns, showRun },
 );
+mountSimilarPanel($("similar-panel"), hub);
 score = createScorePanel({ against: $("score-against"), tol: $("score-tol"), out: $("score-out") }, hub);
 
 async function startViewer() {

@@ -90,7 +90,8 @@ function symbolCard(sym) {
   const a = el("a", "mono code", sym.code);
   a.href = `/symbols/${sym.id}/`;
   h.append(a);
-  const title = el("p", "", symbolTitle(sym, lang));
+  const named = symbolTitle(sym, lang);
+  const title = named === sym.code ? el("p", "untitled", t("lib.noTitle")) : el("p", "", named);
   const meta = el("p", "meta", t("lib.symbolMeta", { part: partName(sym.part), n: sym.n_members }));
   const play = button(t("lib.playMembers"), () => playSymbol(sym));
   play.dataset.action = "play-members";
@@ -174,9 +175,10 @@ function row(p) {
   cap.href = `/captures/${p.capture}/`;
   const capTd = el("td");
   capTd.appendChild(cap);
-  const symTd = el("td");
+  const symTd = el("td", "code-cell");
   if (p.symbol) {
     const a = el("a", "mono code", p.symbol.code);
+    a.title = p.symbol.code;
     a.href = `/symbols/${p.symbol.id}/`;
     symTd.appendChild(a);
   } else {

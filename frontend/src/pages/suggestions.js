@@ -153,7 +153,10 @@ async function openSuggestion(id) {
   const s = await api.waitForSuggestion(id, (x) => stamp === state.polling && showProgress(x), 700, () => stamp !== state.polling);
   if (stamp !== state.polling) return;
   showProgress(s);
-  if (s.status === "succeeded") await startGallery(s);
+  if (s.status === "succeeded") {
+    $("ask").open = false; // the galleries get the screen; the form is one click away
+    await startGallery(s);
+  }
 }
 
 // --- earlier suggestions ---
