@@ -212,6 +212,7 @@ MESSAGES = {
     "suggest.chosen": _("{n} of {total} chosen"),
     "suggest.done": _("Done: {n} symbols suggested."),
     "suggest.earlierItem": _("{part} · {when} · {status} · {n} symbols"),
+    "suggest.earlierItemNoN": _("{part} · {when} · {status}"),
     "suggest.failed": _("The clustering failed: {error}"),
     "suggest.noCaptures": _("Choose at least one capture."),
     "suggest.noneYet": _("None yet."),

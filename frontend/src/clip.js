@@ -69,13 +69,13 @@ function makeView(take, primitive) {
   scene.add(new THREE.LineSegments(partGeom, new THREE.LineBasicMaterial({ color: PART_BONE })));
   scene.add(new THREE.Points(jointGeom, new THREE.PointsMaterial({ color: JOINT, size: 3, sizeAttenuation: false })));
 
-  // frame the whole range (a dancer travels), never closer than a body's height
+  // frame the whole range (a dancer travels); a take of one arm's markers is small
   const box = rangeBounds(motion, start, end);
   const grid = new THREE.GridHelper(4, 8, 0xb0b0b0, 0xdedede);
   grid.position.set(box.center[0], box.min[1], box.center[2]);
   scene.add(grid);
   const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 200);
-  const reach = Math.max(box.size, 1.2);
+  const reach = Math.max(box.size, 0.4);
   const cy = (box.min[1] + box.max[1]) / 2;
   camera.position.set(box.center[0] + reach * 0.35, cy + reach * 0.35, box.center[2] + reach * 2.1);
   camera.lookAt(box.center[0], cy, box.center[2]);

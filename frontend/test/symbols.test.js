@@ -5,6 +5,7 @@ import {
   NOISE,
   checkLibraryFilters,
   confirmRequest,
+  draftLabel,
   draftsFromResult,
   historyMessage,
   libraryFromParams,
@@ -50,6 +51,7 @@ test("a split keeps members on both sides, the exemplar where it was, the input 
   assert.deepEqual(ids(out[1]), ["a", "c"]);
   assert.equal(out[1].cluster, 0);
   assert.deepEqual(ids(drafts[0]), ["a", "b", "c"]);
+  assert.deepEqual(out.slice(0, 3).map(draftLabel), ["1", "1.1", "2"]); // counted from 1
   const again = splitDraft(out, "c0.1", ["c"]);
   assert.deepEqual(again.map((d) => d.key), ["c0", "c0.1", "c0.1.1", "c1", NOISE]);
   assert.throws(() => splitDraft(drafts, "c0", []), (e) => e instanceof ModelError && e.key === "gallery.err.chooseSplit");

@@ -42,6 +42,7 @@ def all_sizes(page, ctx, shot, server: str, name: str, path: str, ready: str, af
             page.wait_for_selector(ready, state="attached", timeout=120_000)
             if after:
                 after(page)
+                page.evaluate("window.scrollTo(0, 0)")
             page.wait_for_timeout(1500)
             shot(page, f"ui_symbols_{name}_{w}_{lang}")
     ctx.add_cookies([{"name": "django_language", "value": "en", "url": server}])

@@ -128,7 +128,7 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
         assert first["start_frame"] <= b < first["end_frame"], (b, first)
         assert a != b, "the clip plays"
         assert page.evaluate(CLIP_INK, tile) > 30, "the clip shows a skeleton"
-    shot(page, "ui_symbols_gallery")
+    shot(page, "e2e_symbols_gallery")
 
     # Confirm the two largest clusters (nothing was a symbol before)
     assert api(page, server, "/api/symbols/?part=RAM")[1]["count"] == 0
@@ -242,7 +242,7 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
     first_similar = similar[0]["primitive"]["id"]
     page.click(f'#l-similar li[data-primitive="{first_similar}"] button')
     page.wait_for_selector(f'#l-clip[data-primitive="{first_similar}"]', state="attached")
-    shot(page, "ui_symbols_library")
+    shot(page, "e2e_symbols_library")
 
     # The symbol page: titles, members one after another, the history of every step
     page.goto(f"{server}/symbols/{keep}/")
@@ -253,6 +253,24 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
         assert kind in kinds, kinds
     assert page.locator("#y-members tr").count() == n_total - 2
     frames_move(page, "#y-player")
-    shot(page, "ui_symbols_symbol")
+    shot(page, "e2e_symbols_symbol")
 
+    # The capture page's similar panel: a block clicked in the lanes lists its similar ones
+    page.goto(f"{server}/captures/{ids[0]}/")
+    page.wait_for_selector("#capture[data-ready=true]", state="attached", timeout=60_000)
+    block = page.locator('.lane[data-part="RAM"] .block').nth(1)
+    block.click()
+    page.keyboard.press("k")
+    panel = "#similar-panel .similar"
+    page.wait_for_selector(f"{panel}[data-loaded]", state="attached", timeout=20_000)
+    shown_for = page.get_attribute(panel, "data-primitive")
+    start, end = int(block.get_attribute("data-start")), int(block.get_attribute("data-end"))
+    run_id = page.evaluate("window.buyofu.hub.state.run.id")
+    prims = api(page, server, f"/api/primitives/?run={run_id}&part=RAM&page_size=200")[1]
+    match = [p for p in prims["results"] if (p["start_frame"], p["end_frame"]) == (start, end)]
+    assert [p["id"] for p in match] == [shown_for]
+    expect = api(page, server, f"/api/primitives/{shown_for}/similar/?k=20")[1]
+    assert int(page.get_attribute(panel, "data-loaded")) == len(expect) > 0
+    page.click(f"{panel} li >> nth=0 >> button")
+    page.wait_for_selector(f"{panel} .similar-clip[data-ready=true]", state="attached")
     assert not errors, errors

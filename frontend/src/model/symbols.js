@@ -163,9 +163,11 @@ export function markConfirmed(drafts, key, symbolId) {
   return drafts.map((d) => (d.key === key ? { ...d, symbol: symbolId } : d));
 }
 
-/** A cluster's number as the curator reads it: "3" for a suggested cluster, "3.1" for a split. */
+/** A cluster's number as the curator reads it, counted from 1: "3" for suggested cluster
+ * index 2, "3.1" for the first draft split off it. */
 export function draftLabel(draft) {
-  return draft.key.replace(/^c/, "");
+  const [first, ...rest] = draft.key.replace(/^c/, "").split(".");
+  return [String(Number(first) + 1), ...rest].join(".");
 }
 
 // --- the primitive library's filters (live in the page URL) ---

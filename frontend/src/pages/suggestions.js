@@ -170,8 +170,9 @@ async function loadEarlier() {
     for (const s of rows) {
       const li = el("li");
       const n = s.result ? s.result.n_symbols : s.n_symbols;
+      const vars = { part: partName(s.part), when: when(s.created_at), status: t(`status.${s.status}`), n };
       const b = button(
-        t("suggest.earlierItem", { part: partName(s.part), when: when(s.created_at), status: t(`status.${s.status}`), n: n ?? "–" }),
+        n === null || n === undefined ? t("suggest.earlierItemNoN", vars) : t("suggest.earlierItem", vars),
         () => openSuggestion(s.id).catch((err) => ($("s-status").textContent = err.message)),
         "link",
       );

@@ -80,7 +80,7 @@ function about(sym) {
   }
   const user = document.body.dataset.user;
   const form = $("y-edit");
-  form.hidden = !user || user !== sym.owner;
+  $("y-edit-box").hidden = !user || user !== sym.owner;
   for (const k of ["code", "title_ja", "title_en", "description_ja", "description_en"]) form.elements[k].value = sym[k] || "";
 }
 
