@@ -138,7 +138,7 @@ class SimilarIndex(models.Model):
     """One part's approximate nearest-neighbour index over ``Shape.vector`` (faiss HNSW,
     ``symbols.similar``), serialised into ``blob``; ``primitive_ids`` are its labels in
     order (16 bytes per id). Built and updated by a worker; ``generation`` grows with each
-    change, so a web process knows when its cached copy is stale."""
+    change (with ``updated_at``: a web process knows when its cached copy is stale)."""
 
     part = models.CharField(max_length=4, primary_key=True)
     version = models.CharField(max_length=32)  # the shapes' version

@@ -40,7 +40,7 @@ REBUILD_DEAD_SHARE = 0.2
 MAX_FRESH = 20_000  # unindexed shapes searched exactly; more: the worker rebuilds first
 
 _lock = threading.Lock()
-_cache: dict[str, tuple[int, Any, np.ndarray]] = {}
+_cache: dict[str, tuple[Any, Any, np.ndarray]] = {}
 
 
 def _faiss() -> Any:
@@ -50,7 +50,9 @@ def _faiss() -> Any:
 
 
 def _vectors(rows: list[tuple[Any, bytes]]) -> tuple[np.ndarray, np.ndarray]:
-    ids = np.array([uuid.UUID(str(pk)).bytes for pk, _ in rows], dtype="S16")
+    # (n, 16) bytes, not dtype "S16": numpy strips the trailing NULs of a bytes string
+    ids = np.frombuffer(b"".join(uuid.UUID(str(pk)).bytes for pk, _ in rows), dtype=np.uint8)
+    ids = ids.reshape(len(rows), 16)
     if not rows:
         return ids, np.zeros((0, 0), dtype=np.float32)
     vecs = np.stack([np.frombuffer(bytes(v), dtype="<f4") for _, v in rows]).astype(np.float32)
@@ -134,7 +136,7 @@ def update_index(part: str) -> SimilarIndex:
             t0 = time.perf_counter()
             faiss = _faiss()
             index = faiss.deserialize_index(np.frombuffer(bytes(row.blob), dtype=np.uint8))
-            old = np.frombuffer(bytes(row.primitive_ids), dtype="S16")
+            old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, 16)
             ids, vecs = _vectors(fresh)
             index.add(vecs)
             _save(row, index, np.concatenate([old, ids]), {"add_s": time.perf_counter() - t0})
@@ -146,31 +148,31 @@ def update_index(part: str) -> SimilarIndex:
 def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
     """The part's index, from this process's cache while its generation is current."""
     meta = SimilarIndex.objects.filter(part=part, version=core().VERSION).values(
-        "generation", "n_items"
+        "generation", "updated_at", "n_items"
     )
     info = meta.first()
     if info is None or not info["n_items"]:
         return None
     with _lock:
         hit = _cache.get(part)
-        if hit and hit[0] == info["generation"]:
+        if hit and hit[0] == (info["generation"], info["updated_at"]):
             return hit[1], hit[2]
-        blob, raw_ids, gen = SimilarIndex.objects.values_list(
-            "blob", "primitive_ids", "generation"
+        blob, raw_ids, gen, at = SimilarIndex.objects.values_list(
+            "blob", "primitive_ids", "generation", "updated_at"
         ).get(part=part)
         faiss = _faiss()
         faiss.omp_set_num_threads(1)  # a web request: one core, no thread pool spin-up
         index = faiss.deserialize_index(np.frombuffer(bytes(blob), dtype=np.uint8))
         index.hnsw.efSearch = EF_SEARCH
-        ids = np.frombuffer(bytes(raw_ids), dtype="S16")
-        _cache[part] = (gen, index, ids)
+        ids = np.frombuffer(bytes(raw_ids), dtype=np.uint8).reshape(-1, 16)
+        _cache[part] = ((gen, at), index, ids)
         return index, ids
 
 
 def _shape_of(primitive: Primitive) -> Any:
     shapes = load_shapes([primitive.pk])
-    if primitive.pk not in shapes:  # a manual run, or an older version: describe it now
-        describe_run(primitive.run, [primitive])
+    if primitive.pk not in shapes:  # a manual run, or an older version: describe its run
+        describe_run(primitive.run)  # (reading the take is the cost; the rest comes free)
         shapes = load_shapes([primitive.pk])
     return shapes[primitive.pk]
 
@@ -184,7 +186,7 @@ def candidates(part: str, vector: np.ndarray, n: int) -> list[uuid.UUID]:
     if loaded is not None:
         index, ids = loaded
         _, found = index.search(q, min(n, len(ids)))
-        out += [uuid.UUID(bytes=bytes(ids[i])) for i in found[0] if i >= 0]
+        out += [uuid.UUID(bytes=ids[i].tobytes()) for i in found[0] if i >= 0]
     fresh = list(
         Shape.objects.filter(part=part, version=core().VERSION, indexed=False).values_list(
             "primitive_id", "vector"

@@ -117,7 +117,7 @@ def start_suggestion(
     if method not in s.CLUSTER_METHODS:
         raise InvalidInput(
             "method",
-            _("expected one of %(names)s") % {"names": ", ".join(sorted(s.CLUSTER_METHODS))},
+            _("expected one of %(choices)s") % {"choices": ", ".join(sorted(s.CLUSTER_METHODS))},
         )
     if n_symbols is not None and (
         isinstance(n_symbols, bool)

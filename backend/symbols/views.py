@@ -115,7 +115,8 @@ class SymbolViewSet(ApiViewSet):
         ordering = p.get("ordering") or "code"
         if ordering not in ORDERINGS:
             raise InvalidInput(
-                "ordering", _("expected one of %(o)s") % {"o": ", ".join(sorted(ORDERINGS))}
+                "ordering",
+                _("expected one of %(choices)s") % {"choices": ", ".join(sorted(ORDERINGS))},
             )
         qs = qs.order_by(ordering, "id")
         page = self.paginate_queryset(qs)
