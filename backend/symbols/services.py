@@ -66,7 +66,7 @@ def get_symbol(user: Any, pk: Any, *, write: bool = False) -> Symbol:
     answer as for a symbol that does not exist."""
     symbol = visible_symbols(user).filter(pk=_uuid(pk)).first() if _uuid(pk) else None
     if symbol is None or (write and not may_change(user, symbol)):
-        raise NotFound(_("no such symbol: %(id)s") % {"id": pk})
+        raise NotFound(_("no such symbol"))
     return symbol
 
 

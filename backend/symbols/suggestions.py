@@ -51,7 +51,7 @@ def mine(user: Any) -> QuerySet[Suggestion]:
 def get_suggestion(user: Any, pk: Any) -> Suggestion:
     found = mine(user).filter(pk=_uuid(pk)).first() if _uuid(pk) else None
     if found is None:
-        raise NotFound(_("no such suggestion: %(id)s") % {"id": pk})
+        raise NotFound(_("no such suggestion"))
     return found
 
 

@@ -329,7 +329,7 @@ class SimilarView(APIView):
             .first()
         )
         if primitive is None:
-            raise NotFound(_("no such primitive: %(id)s") % {"id": pk})
+            raise NotFound(_("no such primitive"))
         raw = request.query_params.get("k", "20")
         try:
             k = int(raw)

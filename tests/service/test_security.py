@@ -37,6 +37,11 @@ pytestmark = pytest.mark.django_db
 #   list      a list of records (filters must not reveal private ones)
 #   map       a named marker map's own URL ({pk} = the map)
 #   map list  the list of named marker maps
+#   symbol    a Buyo-fu symbol's own URL ({pk} = the symbol)
+#   symbol list  the list of symbols
+#   suggestion   a suggestion's own URL ({pk} = the suggestion; its owner's only)
+#   suggestion list  the reader's own suggestions
+#   primitive a primitive's own URL ({pk} = the primitive; seen as its capture is)
 #   page      an HTML page of the site (a shell: the scripts fetch the API)
 #   none      serves no archive record (schema, docs, sign-in, static files, languages)
 # Patterns under admin/ are Django's admin (staff only) and are checked by one rule.
@@ -74,6 +79,17 @@ ROUTES: dict[str, str] = {
     "api/marker-maps/{pk}.{format}": "map",
     "api/marker-maps/{pk}/download/": "map",
     "api/marker-maps/{pk}/download.{format}": "map",
+    "api/primitives/{pk}/similar/": "primitive",
+    "api/symbols/": "symbol list",
+    "api/symbols/{pk}/": "symbol",
+    "api/symbols/{pk}/members/": "symbol",
+    "api/symbols/{pk}/split/": "symbol",
+    "api/symbols/{pk}/merge/": "symbol",
+    "api/symbols/{pk}/history/": "symbol",
+    "api/suggestions/": "suggestion list",
+    "api/suggestions/{pk}/": "suggestion",
+    "api/suggestions/{pk}/cancel/": "suggestion",
+    "api/suggestions/{pk}/confirm/": "suggestion",
     "": "page",
     "upload/": "page",
     "captures/{capture_id}/": "page",
@@ -203,15 +219,16 @@ def test_every_url_pattern_is_classified():
 
 def test_a_new_endpoint_is_caught_until_it_is_classified(settings):
     settings.ROOT_URLCONF = "tests.service.urls_with_a_new_endpoint"
-    assert unclassified() == (["api/symbols/{pk}/"], [])
+    assert unclassified() == (["api/unclassified-things/{pk}/"], [])
 
 
-@pytest.mark.parametrize("kind", ["capture", "run"])
+@pytest.mark.parametrize("kind", ["capture", "run", "primitive"])
 def test_a_private_record_answers_others_as_if_it_did_not_exist(world, owner, other, kind):
     mine, theirs, anon = client_for(owner), client_for(other), client_for()
     ids = {
         "capture": [str(world["secret"].id)],
         "run": [str(world["auto"].id), str(world["manual"].id)],
+        "primitive": sorted(world["primitives"])[:2],
     }[kind]
     checked = 0
     for template, kind_of in ROUTES.items():
@@ -236,7 +253,7 @@ def test_a_private_record_answers_others_as_if_it_did_not_exist(world, owner, ot
                     assert status == 409 and "only a C3D capture" in body["detail"], body
                 else:
                     assert status == 200, ("owner", url, status)  # it does exist
-    assert checked >= 20
+    assert checked >= (4 if kind == "primitive" else 20)
     # nothing another user sent changed or deleted anything
     secret = Capture.objects.get(pk=world["secret"].pk)
     assert secret.title == SECRET_TITLE and secret.runs.count() == 2
@@ -365,3 +382,75 @@ def test_a_private_marker_map_answers_others_as_if_it_did_not_exist(owner, other
         assert str(secret.id) in mine.get(url_for(template)).content.decode(), template
     secret.refresh_from_db()
     assert secret.description == SECRET_TITLE and secret.visibility == "private"
+
+
+def _symbol_world(world, owner):
+    """A private symbol of the owner's (a secret primitive its exemplar), and a
+    suggestion of the owner's over the secret capture, finished by the worker's code."""
+    from archive import jobs
+    from symbols.models import Suggestion
+    from symbols.services import create_symbol
+    from symbols.suggestions import execute_suggestion, start_suggestion
+
+    members = sorted(
+        str(p)
+        for p in Primitive.objects.filter(capture=world["secret"], part="RAM").values_list(
+            "id", flat=True
+        )
+    )
+    symbol = create_symbol(owner, "RAM", members[:2], visibility="private", title_en=SECRET_TITLE)
+    suggestion = start_suggestion(owner, "RAM", [str(world["secret"].id), str(world["public"].id)])
+    assert jobs.claim(Suggestion, suggestion.id, "test-worker")
+    assert execute_suggestion(str(suggestion.id), "test-worker") == "succeeded"
+    return symbol, suggestion
+
+
+@pytest.mark.parametrize("kind", ["symbol", "suggestion"])
+def test_a_private_symbol_or_a_suggestion_answers_others_as_if_it_did_not_exist(
+    world, owner, other, kind
+):
+    symbol, suggestion = _symbol_world(world, owner)
+    record = str({"symbol": symbol.id, "suggestion": suggestion.id}[kind])
+    mine, theirs, anon = client_for(owner), client_for(other), client_for()
+    checked = 0
+    for template, kind_of in ROUTES.items():
+        if kind_of != kind:
+            continue
+        (pattern,) = patterns()[template]
+        url, missing = url_for(template, pk=record), url_for(template, pk=str(uuid.uuid4()))
+        for method in methods_of(pattern):
+            for who, client in (("other", theirs), ("anonymous", anon)):
+                seen = answer(_send(client, method, url))
+                blank = answer(_send(client, method, missing))
+                assert seen == blank, (who, method.upper(), url, seen, blank)
+                want = {404} if who == "other" else {401, 404}
+                assert seen[0] in want, (who, method.upper(), url, seen)
+                checked += 1
+            if "get" in methods_of(pattern):
+                assert mine.get(url).status_code == 200, url  # it does exist
+    assert checked >= (12 if kind == "symbol" else 6)
+    symbol.refresh_from_db()
+    assert symbol.title_en == SECRET_TITLE and symbol.members.count() == 2
+    suggestion.refresh_from_db()
+    assert suggestion.status == "succeeded"
+
+
+def test_symbol_and_suggestion_lists_never_show_a_private_record_to_others(world, owner, other):
+    symbol, suggestion = _symbol_world(world, owner)
+    secrets = {str(symbol.id), str(suggestion.id)} | world["primitives"]
+    queries = {
+        "symbol list": ["", "?q=Secret", "?part=RAM", f"?capture={world['secret'].id}"],
+        "suggestion list": [""],
+    }
+    for template, kind in ROUTES.items():
+        if kind not in queries:
+            continue
+        for query in queries[kind]:
+            for client in (client_for(other), client_for()):
+                r = client.get(url_for(template) + query)
+                assert r.status_code in (200, 401), (template, query, r.status_code)
+                text = r.content.decode()
+                assert not [s for s in secrets if s in text], (template, query)
+                assert SECRET_TITLE not in text, (template, query)
+        text = client_for(owner).get(url_for(template)).content.decode()
+        assert str(symbol.id) in text or str(suggestion.id) in text, template  # not vacuous

@@ -7,5 +7,9 @@ from config.urls import urlpatterns as site
 
 urlpatterns = [
     *site,
-    path("api/symbols/<uuid:pk>/", lambda request, pk: JsonResponse({}), name="symbol-detail"),
+    path(
+        "api/unclassified-things/<uuid:pk>/",
+        lambda request, pk: JsonResponse({}),
+        name="unclassified-thing",
+    ),
 ]
