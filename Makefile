@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup test lint services frontend browser nginx accuracy bench bench-service load fuzz run clean
+.PHONY: setup test lint services frontend browser nginx accuracy bench bench-service bench-symbols load fuzz run clean
 
 # The suite's real services (PostgreSQL, Redis); a throw-away media folder per run.
 TEST_ENV = DATABASE_URL=postgres://$${PGUSER:-postgres}@127.0.0.1:5432/buyofu_ci \
@@ -82,6 +82,11 @@ bench: setup
 # Service benchmarks against PostgreSQL, Redis, gunicorn and a worker (docs/benchmarks.md).
 bench-service: setup services
 	$(BIN)/python bench/bench_service.py
+
+# Symbols at archive scale: 100,000 primitives, the similar index, a 10,000-primitive
+# suggestion in a worker (docs/benchmarks.md).
+bench-symbols: setup services
+	$(BIN)/python bench/bench_symbols.py
 
 # Load (docs/reliability.md): 50 concurrent uploads of the shared files with two workers on
 # PostgreSQL + Redis, and 16 on the SQLite default; prints the statuses and drain times.

@@ -27,9 +27,9 @@ import numpy as np
 from django.db import transaction
 from django.utils import timezone
 
+from archive.listing import visible_captures
 from archive.models import Primitive
 from symbols.models import Shape, SimilarIndex
-from symbols.services import visible_primitives
 from symbols.shapes import core, describe_run, load_shapes
 
 HNSW_M = 32  # graph degree
@@ -177,27 +177,31 @@ def _shape_of(primitive: Primitive) -> Any:
     return shapes[primitive.pk]
 
 
-def candidates(part: str, vector: np.ndarray, n: int) -> list[uuid.UUID]:
+def candidates(part: str, vector: np.ndarray, n: int) -> tuple[list[uuid.UUID], int]:
     """Up to ``n`` nearest entries of the index by vector, plus the nearest ``n`` of the
-    shapes not indexed yet (searched exactly), nearest first within each."""
+    shapes not indexed yet (searched exactly), nearest first within each; and how many
+    entries there are in all (so a caller knows when asking for more finds no more)."""
     out: list[uuid.UUID] = []
+    total = 0
     loaded = _loaded(part)
     q = np.asarray(vector, dtype=np.float32)[None, :]
     if loaded is not None:
         index, ids = loaded
+        total += len(ids)
         _, found = index.search(q, min(n, len(ids)))
         out += [uuid.UUID(bytes=ids[i].tobytes()) for i in found[0] if i >= 0]
     fresh = list(
-        Shape.objects.filter(part=part, version=core().VERSION, indexed=False).values_list(
-            "primitive_id", "vector"
-        )[:MAX_FRESH]
+        Shape.objects.filter(part=part, version=core().VERSION, indexed=False)
+        .order_by()
+        .values_list("primitive_id", "vector")[:MAX_FRESH]
     )
     if fresh:
+        total += len(fresh)
         _, vecs = _vectors(fresh)
         d = ((vecs - q) ** 2).sum(axis=1)
         for i in np.argsort(d, kind="stable")[:n]:
             out.append(uuid.UUID(str(fresh[i][0])))
-    return out
+    return out, total
 
 
 def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitive, float]]:
@@ -206,28 +210,34 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
     s = core()
     query = _shape_of(primitive)
     vector = np.asarray(query.vector, dtype=np.float32)
-    total = Shape.objects.filter(part=primitive.part).count()
+    seen = visible_captures(user)
     n = max(MIN_CANDIDATES, 10 * k)
     while True:
-        ids = [i for i in dict.fromkeys(candidates(primitive.part, vector, n)) if i != primitive.pk]
-        seen = set(
-            visible_primitives(user)
-            .filter(pk__in=ids, part=primitive.part)
-            .values_list("pk", flat=True)
+        found, total = candidates(primitive.part, vector, n)
+        ids = [i for i in dict.fromkeys(found) if i != primitive.pk]
+        # the visible ones with their shapes, in one query
+        rows = list(
+            Shape.objects.filter(
+                primitive_id__in=ids,
+                part=primitive.part,
+                version=s.VERSION,
+                primitive__capture__in=seen,
+            )
+            .order_by()
+            .values_list("primitive_id", "data")
         )
-        kept = [i for i in ids if i in seen]
-        if len(kept) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
+        if len(rows) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
             break
         n *= 4
-    shapes = load_shapes(kept)
     scored = sorted(
-        ((float(s.distance(query, shapes[i])), str(i)) for i in kept if i in shapes),
+        (float(s.distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
+        for pk, data in rows
     )[:k]
     prims = {
         str(p.pk): p
-        for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored]).select_related(
-            "capture", "symbol_member__symbol"
-        )
+        for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored])
+        .select_related("capture", "symbol_member__symbol")
+        .order_by()
     }
     return [(prims[pk], d) for d, pk in scored if pk in prims]
 
