@@ -14,9 +14,11 @@ Celery worker:
    worker's peak resident memory.
 
 The shapes: the layout (samples x channels, which rotations are real) of a real RAM
-primitive of a synthetic take (``buyofu.synthetic``), filled with 2,000 smooth random
-prototypes and members around them (smooth noise), so neighbours are near but not
-copies. Run: `make bench-symbols` (the services `make test` starts). Prints a Markdown
+primitive of a synthetic take (``buyofu.synthetic``), filled with n/5 smooth random
+prototypes (random walks) and members around them (smooth noise of 0.6 times a
+prototype's spread), so a shape's 10 nearest cross several prototypes. The web
+processes' CPU time per similar request and the machine's load average are printed
+too: on a shared machine the wall-clock times include waiting for a core. Run: `make bench-symbols` (the services `make test` starts). Prints a Markdown
 table and writes bench/out/symbols.json. Its own database ``buyofu_bench_symbols``.
 """
 
@@ -66,6 +68,25 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def tree_cpu_s(pid: int) -> float:
+    """User + system CPU seconds of a process and its children (gunicorn's workers)."""
+    tick = os.sysconf("SC_CLK_TCK")
+    total = 0.0
+    pids = [pid]
+    try:
+        children = Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
+        pids += [int(c) for c in children]
+    except OSError:
+        pass
+    for p in pids:
+        try:
+            fields = Path(f"/proc/{p}/stat").read_text().rpartition(")")[2].split()
+            total += (int(fields[11]) + int(fields[12])) / tick
+        except OSError:
+            continue
+    return total
+
+
 def rss_kib(pid: int | str = "self", field: str = "VmRSS") -> int:
     for line in Path(f"/proc/{pid}/status").read_text().splitlines():
         if line.startswith(field + ":"):
@@ -96,10 +117,10 @@ def smooth(rng: np.random.Generator, n: int, t: int, c: int, scale: float) -> np
 def synthetic_series(n: int, seed: int) -> tuple[np.ndarray, tuple[bool, ...], np.ndarray]:
     (t, c), rot = layout()
     rng = np.random.default_rng(seed)
-    n_proto = 2000
+    n_proto = max(1, n // 5)  # about five members each: the 10 nearest cross prototypes
     protos = smooth(rng, n_proto, t, c, 1.0)
     which = rng.integers(0, n_proto, size=n)
-    series = protos[which] + smooth(rng, n, t, c, 0.35)
+    series = protos[which] + smooth(rng, n, t, c, 0.6)
     mask = np.ones(c, dtype=bool)
     for r, has in enumerate(rot):
         if not has:
@@ -272,16 +293,18 @@ def main() -> None:
     by_pos = {v: k for k, v in pos.items()}
     rng = np.random.default_rng(args.seed + 1)
     queries = rng.choice(len(pos), size=args.queries, replace=False)
-    hits, t_service = 0, []
+    hits, t_service, cpu_service = 0, [], []
     for q in queries:
         truth = {by_pos[int(i)] for i in exact_top(series, rot, int(q), 10)}  # type: ignore[arg-type]
         prim = Primitive.objects.select_related("run", "capture").get(pk=by_pos[int(q)])
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         got = similar.similar(user, prim, 10)
         t_service.append(time.perf_counter() - t1)
+        cpu_service.append(time.process_time() - c1)
         hits += len(truth & {p.pk for p, _ in got})
     out["recall_at_10"] = round(hits / (10 * len(queries)), 4)
     out["service_similar_median_ms"] = round(1000 * statistics.median(t_service), 1)
+    out["service_similar_cpu_median_ms"] = round(1000 * statistics.median(cpu_service), 1)
 
     # 3. through gunicorn
     log_dir = REPO / "var" / "bench-symbols"
@@ -319,7 +342,11 @@ def main() -> None:
 
         for q in queries[:4]:  # each web worker loads the index once
             get(by_pos[int(q)])
+        cpu0 = tree_cpu_s(web.pid)
         times = [get(by_pos[int(q)])[1] for q in queries]
+        out["api_similar_web_cpu_ms_per_request"] = round(
+            1000 * (tree_cpu_s(web.pid) - cpu0) / len(queries), 1
+        )
         out["api_similar_median_ms"] = round(1000 * statistics.median(times), 1)
         out["api_similar_p95_ms"] = round(1000 * float(np.percentile(times, 95)), 1)
 
@@ -362,6 +389,8 @@ def main() -> None:
     finally:
         processes.stop(web)
 
+    out["load_average_1_5_15"] = [round(x, 1) for x in os.getloadavg()]
+    out["cpus"] = os.cpu_count()
     (REPO / "bench" / "out").mkdir(exist_ok=True)
     (REPO / "bench" / "out" / "symbols.json").write_text(json.dumps(out, indent=2))
     print("| measure | value |\n| --- | --- |")

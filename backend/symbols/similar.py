@@ -32,10 +32,12 @@ from archive.models import Primitive
 from symbols.models import Shape, SimilarIndex
 from symbols.shapes import core, describe_run, load_shapes
 
-HNSW_M = 32  # graph degree
-EF_CONSTRUCTION = 80
-EF_SEARCH = 160
-MIN_CANDIDATES = 200  # re-ranked exactly: max(MIN_CANDIDATES, 10 k)
+# faiss HNSW parameters, chosen on 100,000 synthetic shapes (bench/bench_symbols.py,
+# docs/benchmarks.md): recall of the 10 nearest >= 0.99 even without any cluster structure
+HNSW_M = 16  # graph degree
+EF_CONSTRUCTION = 40
+EF_SEARCH = 128
+MIN_CANDIDATES = 100  # re-ranked exactly: max(MIN_CANDIDATES, 5 k)
 REBUILD_DEAD_SHARE = 0.2
 MAX_FRESH = 20_000  # unindexed shapes searched exactly; more: the worker rebuilds first
 
@@ -211,7 +213,7 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
     query = _shape_of(primitive)
     vector = np.asarray(query.vector, dtype=np.float32)
     seen = visible_captures(user)
-    n = max(MIN_CANDIDATES, 10 * k)
+    n = max(MIN_CANDIDATES, 5 * k)
     while True:
         found, total = candidates(primitive.part, vector, n)
         ids = [i for i in dict.fromkeys(found) if i != primitive.pk]
