@@ -127,6 +127,9 @@ class Shape(models.Model):
     version = models.CharField(max_length=32)
     data = models.BinaryField()
     vector = models.BinaryField()
+    # PrimitiveShape.window_vectors: (n_windows, D) float32, the pieces a partial match
+    # compares; indexed beside the vector
+    windows = models.BinaryField(default=b"")
     indexed = models.BooleanField(default=False)  # in its part's SimilarIndex
     created_at = models.DateTimeField(auto_now_add=True)
 
@@ -135,15 +138,16 @@ class Shape(models.Model):
 
 
 class SimilarIndex(models.Model):
-    """One part's approximate nearest-neighbour index over ``Shape.vector`` (faiss HNSW,
-    ``symbols.similar``), serialised into ``blob``; ``primitive_ids`` are its labels in
-    order (16 bytes per id). Built and updated by a worker; ``generation`` grows with each
+    """One part's approximate nearest-neighbour index over ``Shape.vector`` and
+    ``Shape.windows`` (faiss HNSW, ``symbols.similar``), serialised into ``blob``;
+    ``primitive_ids`` are its labels in order (16 bytes per entry; a primitive has one
+    entry per vector). Built and updated by a worker; ``generation`` grows with each
     change (with ``updated_at``: a web process knows when its cached copy is stale)."""
 
     part = models.CharField(max_length=4, primary_key=True)
     version = models.CharField(max_length=32)  # the shapes' version
     generation = models.IntegerField(default=0)
-    n_items = models.IntegerField(default=0)
+    n_items = models.IntegerField(default=0)  # primitives (timings["entries"]: vectors)
     blob = models.BinaryField()
     primitive_ids = models.BinaryField()
     built_at = models.DateTimeField(null=True, blank=True)

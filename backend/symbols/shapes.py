@@ -62,14 +62,14 @@ def describe_run(run: SegmentationRun, primitives: Iterable[Primitive] | None = 
         spans = [(p.start_frame, p.end_frame) for p in prims]
         shapes = s.describe(motion, part, spans, part_map=pm)
         for p, shape in zip(prims, shapes, strict=True):
-            vec = np.asarray(shape.vector, dtype="<f4")
             rows.append(
                 Shape(
                     primitive=p,
                     part=part,
                     version=s.VERSION,
                     data=shape.to_bytes(),
-                    vector=vec.tobytes(),
+                    vector=np.asarray(shape.vector, dtype="<f4").tobytes(),
+                    windows=np.asarray(shape.window_vectors, dtype="<f4").tobytes(),
                 )
             )
     with transaction.atomic():

@@ -1,6 +1,10 @@
 """Similar primitives at archive scale: one approximate nearest-neighbour index per part
-over the shapes' fixed-length vectors (``PrimitiveShape.vector``), the core's exact
-``distance`` re-ranking the candidates it returns.
+over the shapes' fixed-length vectors (``PrimitiveShape.vector``) and their windows'
+(``window_vectors``: the pieces the core's partial distance compares a whole primitive
+with), the core's exact ``distance`` re-ranking the candidates it returns. A query asks
+the index with its own vector and its window vectors, so each of the three terms of the
+partial distance (whole to whole, whole to a piece of the other, a piece to the other
+whole) has its nearest candidates.
 
 The index is faiss's HNSW graph (``faiss.IndexHNSWFlat``; docs/symbol-records.md says why
 faiss). A worker builds it (``build_index``) and adds each newly described run to it
@@ -39,7 +43,7 @@ EF_CONSTRUCTION = 40
 EF_SEARCH = 128
 MIN_CANDIDATES = 100  # re-ranked exactly: max(MIN_CANDIDATES, 5 k)
 REBUILD_DEAD_SHARE = 0.2
-MAX_FRESH = 20_000  # unindexed shapes searched exactly; more: the worker rebuilds first
+MAX_FRESH = 5_000  # unindexed shapes searched exactly (the worker indexes them at once)
 
 _lock = threading.Lock()
 _cache: dict[str, tuple[Any, Any, np.ndarray]] = {}
@@ -51,14 +55,22 @@ def _faiss() -> Any:
     return faiss
 
 
-def _vectors(rows: list[tuple[Any, bytes]]) -> tuple[np.ndarray, np.ndarray]:
-    # (n, 16) bytes, not dtype "S16": numpy strips the trailing NULs of a bytes string
-    ids = np.frombuffer(b"".join(uuid.UUID(str(pk)).bytes for pk, _ in rows), dtype=np.uint8)
-    ids = ids.reshape(len(rows), 16)
-    if not rows:
+def _vectors(rows: list[tuple[Any, bytes, bytes]]) -> tuple[np.ndarray, np.ndarray]:
+    """Index entries of ``(primitive id, vector, windows)`` rows: each shape's vector and
+    its window vectors (what the exact partial distance compares), and the label of each
+    entry, ``(n_entries, 16)`` bytes (not dtype "S16": numpy strips trailing NULs)."""
+    labels: list[bytes] = []
+    blocks: list[np.ndarray] = []
+    for pk, vec, wins in rows:
+        v = np.frombuffer(bytes(vec), dtype="<f4")
+        w = np.frombuffer(bytes(wins or b""), dtype="<f4").reshape(-1, len(v))
+        block = np.vstack([v[None, :], w])
+        blocks.append(block)
+        labels += [uuid.UUID(str(pk)).bytes] * len(block)
+    ids = np.frombuffer(b"".join(labels), dtype=np.uint8).reshape(len(labels), 16)
+    if not blocks:
         return ids, np.zeros((0, 0), dtype=np.float32)
-    vecs = np.stack([np.frombuffer(bytes(v), dtype="<f4") for _, v in rows]).astype(np.float32)
-    return ids, vecs
+    return ids, np.ascontiguousarray(np.vstack(blocks), dtype=np.float32)
 
 
 def _new_index(dim: int) -> Any:
@@ -73,9 +85,9 @@ def _save(row: SimilarIndex, index: Any, ids: np.ndarray, timings: dict[str, flo
     faiss = _faiss()
     row.blob = faiss.serialize_index(index).tobytes()
     row.primitive_ids = ids.tobytes()
-    row.n_items = len(ids)
+    row.n_items = len(np.unique(ids.view("V16").reshape(-1))) if len(ids) else 0  # primitives
+    row.timings = {**timings, "entries": len(ids)}  # vectors: several per primitive
     row.generation += 1
-    row.timings = timings
     row.save()
 
 
@@ -99,7 +111,7 @@ def build_index(part: str) -> SimilarIndex:
     rows = list(
         Shape.objects.filter(part=part, version=version)
         .order_by("primitive_id")
-        .values_list("primitive_id", "vector")
+        .values_list("primitive_id", "vector", "windows")
     )
     ids, vecs = _vectors(rows)
     t_load = time.perf_counter()
@@ -110,7 +122,7 @@ def build_index(part: str) -> SimilarIndex:
     row.version = version
     row.built_at = timezone.now()
     _save(row, index, ids, {"load_s": t_load - t0, "build_s": t_build - t_load})
-    _mark_indexed(part, [pk for pk, _ in rows])
+    _mark_indexed(part, [r[0] for r in rows])
     return row
 
 
@@ -123,7 +135,7 @@ def update_index(part: str) -> SimilarIndex:
         live = Shape.objects.filter(part=part, version=version, indexed=True).count()
         fresh = list(
             Shape.objects.filter(part=part, version=version, indexed=False).values_list(
-                "primitive_id", "vector"
+                "primitive_id", "vector", "windows"
             )
         )
         stale = (
@@ -142,7 +154,7 @@ def update_index(part: str) -> SimilarIndex:
             ids, vecs = _vectors(fresh)
             index.add(vecs)
             _save(row, index, np.concatenate([old, ids]), {"add_s": time.perf_counter() - t0})
-            _mark_indexed(part, [pk for pk, _ in fresh])
+            _mark_indexed(part, [r[0] for r in fresh])
             return row
     return build_index(part)
 
@@ -179,30 +191,31 @@ def _shape_of(primitive: Primitive) -> Any:
     return shapes[primitive.pk]
 
 
-def candidates(part: str, vector: np.ndarray, n: int) -> tuple[list[uuid.UUID], int]:
-    """Up to ``n`` nearest entries of the index by vector, plus the nearest ``n`` of the
-    shapes not indexed yet (searched exactly), nearest first within each; and how many
-    entries there are in all (so a caller knows when asking for more finds no more)."""
+def candidates(part: str, queries: np.ndarray, n: int) -> tuple[list[uuid.UUID], int]:
+    """Up to ``n`` nearest entries of the index for each query vector (the shape's vector
+    and its window vectors), plus the nearest of the shapes not indexed yet (searched
+    exactly); and how many entries there are in all (asking for more finds no more)."""
     out: list[uuid.UUID] = []
     total = 0
     loaded = _loaded(part)
-    q = np.asarray(vector, dtype=np.float32)[None, :]
+    q = np.ascontiguousarray(queries, dtype=np.float32)
     if loaded is not None:
         index, ids = loaded
         total += len(ids)
         _, found = index.search(q, min(n, len(ids)))
-        out += [uuid.UUID(bytes=ids[i].tobytes()) for i in found[0] if i >= 0]
+        for rank in range(found.shape[1]):  # interleaved: the nearest of every query first
+            out += [uuid.UUID(bytes=ids[i].tobytes()) for i in found[:, rank] if i >= 0]
     fresh = list(
         Shape.objects.filter(part=part, version=core().VERSION, indexed=False)
         .order_by()
-        .values_list("primitive_id", "vector")[:MAX_FRESH]
+        .values_list("primitive_id", "vector", "windows")[:MAX_FRESH]
     )
     if fresh:
-        total += len(fresh)
-        _, vecs = _vectors(fresh)
-        d = ((vecs - q) ** 2).sum(axis=1)
+        labels, vecs = _vectors(fresh)
+        total += len(labels)
+        d = np.min([((vecs - one) ** 2).sum(axis=1) for one in q], axis=0)
         for i in np.argsort(d, kind="stable")[:n]:
-            out.append(uuid.UUID(str(fresh[i][0])))
+            out.append(uuid.UUID(bytes=labels[i].tobytes()))
     return out, total
 
 
@@ -211,11 +224,11 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
     may see, nearest first, with their exact distances."""
     s = core()
     query = _shape_of(primitive)
-    vector = np.asarray(query.vector, dtype=np.float32)
+    vectors = np.vstack([query.vector[None, :], query.window_vectors])
     seen = visible_captures(user)
     n = max(MIN_CANDIDATES, 5 * k)
     while True:
-        found, total = candidates(primitive.part, vector, n)
+        found, total = candidates(primitive.part, vectors, n)
         ids = [i for i in dict.fromkeys(found) if i != primitive.pk]
         # the visible ones with their shapes, in one query
         rows = list(
