@@ -1,6 +1,10 @@
 """Similar primitives at archive scale: one approximate nearest-neighbour index per part
-over the shapes' fixed-length vectors (``PrimitiveShape.vector``), the core's exact
-``distance`` re-ranking the candidates it returns.
+over the shapes' fixed-length vectors (``PrimitiveShape.vector``) and their windows'
+(``window_vectors``: the pieces the core's partial distance compares a whole primitive
+with), the core's exact ``distance`` re-ranking the candidates it returns. A query asks
+the index with its own vector and its window vectors, so each of the three terms of the
+partial distance (whole to whole, whole to a piece of the other, a piece to the other
+whole) has its nearest candidates.
 
 The index is faiss's HNSW graph (``faiss.IndexHNSWFlat``; docs/symbol-records.md says why
 faiss). A worker builds it (``build_index``) and adds each newly described run to it
@@ -27,20 +31,22 @@ import numpy as np
 from django.db import transaction
 from django.utils import timezone
 
+from archive.listing import visible_captures
 from archive.models import Primitive
 from symbols.models import Shape, SimilarIndex
-from symbols.services import visible_primitives
 from symbols.shapes import core, describe_run, load_shapes
 
-HNSW_M = 32  # graph degree
-EF_CONSTRUCTION = 80
-EF_SEARCH = 160
-MIN_CANDIDATES = 200  # re-ranked exactly: max(MIN_CANDIDATES, 10 k)
+# faiss HNSW parameters, chosen on 100,000 synthetic shapes (bench/bench_symbols.py,
+# docs/benchmarks.md): recall of the 10 nearest >= 0.99 even without any cluster structure
+HNSW_M = 16  # graph degree
+EF_CONSTRUCTION = 40
+EF_SEARCH = 128
+MIN_CANDIDATES = 100  # re-ranked exactly: max(MIN_CANDIDATES, 5 k)
 REBUILD_DEAD_SHARE = 0.2
-MAX_FRESH = 20_000  # unindexed shapes searched exactly; more: the worker rebuilds first
+MAX_FRESH = 5_000  # unindexed shapes searched exactly (the worker indexes them at once)
 
 _lock = threading.Lock()
-_cache: dict[str, tuple[int, Any, np.ndarray]] = {}
+_cache: dict[str, tuple[Any, Any, np.ndarray]] = {}
 
 
 def _faiss() -> Any:
@@ -49,12 +55,22 @@ def _faiss() -> Any:
     return faiss
 
 
-def _vectors(rows: list[tuple[Any, bytes]]) -> tuple[np.ndarray, np.ndarray]:
-    ids = np.array([uuid.UUID(str(pk)).bytes for pk, _ in rows], dtype="S16")
-    if not rows:
+def _vectors(rows: list[tuple[Any, bytes, bytes]]) -> tuple[np.ndarray, np.ndarray]:
+    """Index entries of ``(primitive id, vector, windows)`` rows: each shape's vector and
+    its window vectors (what the exact partial distance compares), and the label of each
+    entry, ``(n_entries, 16)`` bytes (not dtype "S16": numpy strips trailing NULs)."""
+    labels: list[bytes] = []
+    blocks: list[np.ndarray] = []
+    for pk, vec, wins in rows:
+        v = np.frombuffer(bytes(vec), dtype="<f4")
+        w = np.frombuffer(bytes(wins or b""), dtype="<f4").reshape(-1, len(v))
+        block = np.vstack([v[None, :], w])
+        blocks.append(block)
+        labels += [uuid.UUID(str(pk)).bytes] * len(block)
+    ids = np.frombuffer(b"".join(labels), dtype=np.uint8).reshape(len(labels), 16)
+    if not blocks:
         return ids, np.zeros((0, 0), dtype=np.float32)
-    vecs = np.stack([np.frombuffer(bytes(v), dtype="<f4") for _, v in rows]).astype(np.float32)
-    return ids, vecs
+    return ids, np.ascontiguousarray(np.vstack(blocks), dtype=np.float32)
 
 
 def _new_index(dim: int) -> Any:
@@ -69,9 +85,9 @@ def _save(row: SimilarIndex, index: Any, ids: np.ndarray, timings: dict[str, flo
     faiss = _faiss()
     row.blob = faiss.serialize_index(index).tobytes()
     row.primitive_ids = ids.tobytes()
-    row.n_items = len(ids)
+    row.n_items = len(np.unique(ids.view("V16").reshape(-1))) if len(ids) else 0  # primitives
+    row.timings = {**timings, "entries": len(ids)}  # vectors: several per primitive
     row.generation += 1
-    row.timings = timings
     row.save()
 
 
@@ -95,7 +111,7 @@ def build_index(part: str) -> SimilarIndex:
     rows = list(
         Shape.objects.filter(part=part, version=version)
         .order_by("primitive_id")
-        .values_list("primitive_id", "vector")
+        .values_list("primitive_id", "vector", "windows")
     )
     ids, vecs = _vectors(rows)
     t_load = time.perf_counter()
@@ -106,7 +122,7 @@ def build_index(part: str) -> SimilarIndex:
     row.version = version
     row.built_at = timezone.now()
     _save(row, index, ids, {"load_s": t_load - t0, "build_s": t_build - t_load})
-    _mark_indexed(part, [pk for pk, _ in rows])
+    _mark_indexed(part, [r[0] for r in rows])
     return row
 
 
@@ -119,7 +135,7 @@ def update_index(part: str) -> SimilarIndex:
         live = Shape.objects.filter(part=part, version=version, indexed=True).count()
         fresh = list(
             Shape.objects.filter(part=part, version=version, indexed=False).values_list(
-                "primitive_id", "vector"
+                "primitive_id", "vector", "windows"
             )
         )
         stale = (
@@ -134,11 +150,11 @@ def update_index(part: str) -> SimilarIndex:
             t0 = time.perf_counter()
             faiss = _faiss()
             index = faiss.deserialize_index(np.frombuffer(bytes(row.blob), dtype=np.uint8))
-            old = np.frombuffer(bytes(row.primitive_ids), dtype="S16")
+            old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, 16)
             ids, vecs = _vectors(fresh)
             index.add(vecs)
             _save(row, index, np.concatenate([old, ids]), {"add_s": time.perf_counter() - t0})
-            _mark_indexed(part, [pk for pk, _ in fresh])
+            _mark_indexed(part, [r[0] for r in fresh])
             return row
     return build_index(part)
 
@@ -146,56 +162,61 @@ def update_index(part: str) -> SimilarIndex:
 def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
     """The part's index, from this process's cache while its generation is current."""
     meta = SimilarIndex.objects.filter(part=part, version=core().VERSION).values(
-        "generation", "n_items"
+        "generation", "updated_at", "n_items"
     )
     info = meta.first()
     if info is None or not info["n_items"]:
         return None
     with _lock:
         hit = _cache.get(part)
-        if hit and hit[0] == info["generation"]:
+        if hit and hit[0] == (info["generation"], info["updated_at"]):
             return hit[1], hit[2]
-        blob, raw_ids, gen = SimilarIndex.objects.values_list(
-            "blob", "primitive_ids", "generation"
+        blob, raw_ids, gen, at = SimilarIndex.objects.values_list(
+            "blob", "primitive_ids", "generation", "updated_at"
         ).get(part=part)
         faiss = _faiss()
         faiss.omp_set_num_threads(1)  # a web request: one core, no thread pool spin-up
         index = faiss.deserialize_index(np.frombuffer(bytes(blob), dtype=np.uint8))
         index.hnsw.efSearch = EF_SEARCH
-        ids = np.frombuffer(bytes(raw_ids), dtype="S16")
-        _cache[part] = (gen, index, ids)
+        ids = np.frombuffer(bytes(raw_ids), dtype=np.uint8).reshape(-1, 16)
+        _cache[part] = ((gen, at), index, ids)
         return index, ids
 
 
 def _shape_of(primitive: Primitive) -> Any:
     shapes = load_shapes([primitive.pk])
-    if primitive.pk not in shapes:  # a manual run, or an older version: describe it now
-        describe_run(primitive.run, [primitive])
+    if primitive.pk not in shapes:  # a manual run, or an older version: describe its run
+        describe_run(primitive.run)  # (reading the take is the cost; the rest comes free)
         shapes = load_shapes([primitive.pk])
     return shapes[primitive.pk]
 
 
-def candidates(part: str, vector: np.ndarray, n: int) -> list[uuid.UUID]:
-    """Up to ``n`` nearest entries of the index by vector, plus the nearest ``n`` of the
-    shapes not indexed yet (searched exactly), nearest first within each."""
+def candidates(part: str, queries: np.ndarray, n: int) -> tuple[list[uuid.UUID], int]:
+    """Up to ``n`` nearest entries of the index for each query vector (the shape's vector
+    and its window vectors), plus the nearest of the shapes not indexed yet (searched
+    exactly); and how many entries there are in all (asking for more finds no more)."""
     out: list[uuid.UUID] = []
+    total = 0
     loaded = _loaded(part)
-    q = np.asarray(vector, dtype=np.float32)[None, :]
+    q = np.ascontiguousarray(queries, dtype=np.float32)
     if loaded is not None:
         index, ids = loaded
+        total += len(ids)
         _, found = index.search(q, min(n, len(ids)))
-        out += [uuid.UUID(bytes=bytes(ids[i])) for i in found[0] if i >= 0]
+        for rank in range(found.shape[1]):  # interleaved: the nearest of every query first
+            out += [uuid.UUID(bytes=ids[i].tobytes()) for i in found[:, rank] if i >= 0]
     fresh = list(
-        Shape.objects.filter(part=part, version=core().VERSION, indexed=False).values_list(
-            "primitive_id", "vector"
-        )[:MAX_FRESH]
+        Shape.objects.filter(part=part, version=core().VERSION, indexed=False)
+        .order_by()
+        .values_list("primitive_id", "vector", "windows")[:MAX_FRESH]
     )
     if fresh:
-        _, vecs = _vectors(fresh)
-        d = ((vecs - q) ** 2).sum(axis=1)
+        labels, vecs = _vectors(fresh)
+        total += len(labels)
+        d = np.min([((vecs - one) ** 2).sum(axis=1) for one in q], axis=0)
         for i in np.argsort(d, kind="stable")[:n]:
-            out.append(uuid.UUID(str(fresh[i][0])))
-    return out
+            out.append(uuid.UUID(bytes=labels[i].tobytes()))
+    return out, total
 
 
 def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitive, float]]:
@@ -203,29 +224,35 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
     may see, nearest first, with their exact distances."""
     s = core()
     query = _shape_of(primitive)
-    vector = np.asarray(query.vector, dtype=np.float32)
-    total = Shape.objects.filter(part=primitive.part).count()
-    n = max(MIN_CANDIDATES, 10 * k)
+    vectors = np.vstack([query.vector[None, :], query.window_vectors])
+    seen = visible_captures(user)
+    n = max(MIN_CANDIDATES, 5 * k)
     while True:
-        ids = [i for i in dict.fromkeys(candidates(primitive.part, vector, n)) if i != primitive.pk]
-        seen = set(
-            visible_primitives(user)
-            .filter(pk__in=ids, part=primitive.part)
-            .values_list("pk", flat=True)
+        found, total = candidates(primitive.part, vectors, n)
+        ids = [i for i in dict.fromkeys(found) if i != primitive.pk]
+        # the visible ones with their shapes, in one query
+        rows = list(
+            Shape.objects.filter(
+                primitive_id__in=ids,
+                part=primitive.part,
+                version=s.VERSION,
+                primitive__capture__in=seen,
+            )
+            .order_by()
+            .values_list("primitive_id", "data")
         )
-        kept = [i for i in ids if i in seen]
-        if len(kept) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
+        if len(rows) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
             break
         n *= 4
-    shapes = load_shapes(kept)
     scored = sorted(
-        ((float(s.distance(query, shapes[i])), str(i)) for i in kept if i in shapes),
+        (float(s.distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
+        for pk, data in rows
     )[:k]
     prims = {
         str(p.pk): p
-        for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored]).select_related(
-            "capture", "symbol_member__symbol"
-        )
+        for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored])
+        .select_related("capture", "symbol_member__symbol")
+        .order_by()
     }
     return [(prims[pk], d) for d, pk in scored if pk in prims]
 

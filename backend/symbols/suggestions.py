@@ -51,7 +51,7 @@ def mine(user: Any) -> QuerySet[Suggestion]:
 def get_suggestion(user: Any, pk: Any) -> Suggestion:
     found = mine(user).filter(pk=_uuid(pk)).first() if _uuid(pk) else None
     if found is None:
-        raise NotFound(_("no such suggestion: %(id)s") % {"id": pk})
+        raise NotFound(_("no such suggestion"))
     return found
 
 
@@ -117,7 +117,7 @@ def start_suggestion(
     if method not in s.CLUSTER_METHODS:
         raise InvalidInput(
             "method",
-            _("expected one of %(names)s") % {"names": ", ".join(sorted(s.CLUSTER_METHODS))},
+            _("expected one of %(choices)s") % {"choices": ", ".join(sorted(s.CLUSTER_METHODS))},
         )
     if n_symbols is not None and (
         isinstance(n_symbols, bool)
