@@ -313,7 +313,7 @@ def test_pages_and_the_other_routes_show_no_private_record(world, other):
     for template, kind in ROUTES.items():
         if kind not in ("page", "none"):
             continue
-        url = url_for(template, capture_id=secret_id)
+        url = url_for(template, capture_id=secret_id, symbol_id=secret_id)
         for client in (client_for(other), client_for()):
             r = client.get(url)
             assert r.status_code < 500, (url, r.status_code)
