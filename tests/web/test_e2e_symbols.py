@@ -255,6 +255,38 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
     frames_move(page, "#y-player")
     shot(page, "e2e_symbols_symbol")
 
+    # Back to the gallery: the third cluster, still a draft: move one member into the
+    # renamed symbol, split one off, confirm both halves (the second as a symbol by hand)
+    page.goto(f"{server}/symbols/suggest/?suggestion={sid}")
+    page.wait_for_selector("body[data-gallery]", state="attached", timeout=60_000)
+    assert page.locator(f'.cluster[data-symbol="{gone}"]').count() == 0  # merged away
+    third = next(c for c in clusters if c["index"] not in (first["index"], second["index"]))
+    m3 = [m["id"] for m in third["members"]]
+    assert len(m3) >= 3, third
+    card3 = f'.cluster[data-key="c{third["index"]}"]'
+    before = api(page, server, f"/api/symbols/{keep}/")[1]["n_members"]
+    page.check(f'{card3} .member[data-primitive="{m3[0]}"] input')
+    page.select_option(f"{card3} select[id^=mv-]", f"c{first['index']}")
+    page.click(f"{card3} button[data-action=move]")
+    page.wait_for_selector(f'{card3} .member[data-primitive="{m3[0]}"]', state="detached")
+    assert api(page, server, f"/api/symbols/{keep}/")[1]["n_members"] == before + 1
+    page.check(f'{card3} .member[data-primitive="{m3[1]}"] input')
+    page.click(f"{card3} button[data-action=split]")
+    half = f'.cluster[data-key="c{third["index"]}.1"]'
+    page.wait_for_selector(half, state="attached")
+    assert page.locator(f"{half} .member").count() == 1
+    for c in (card3, half):
+        page.click(f"{c} button[data-action=confirm]")
+        page.wait_for_selector(f"{c}.is-symbol", state="attached", timeout=20_000)
+    for c, expect in ((card3, m3[2:]), (half, [m3[1]])):
+        got = api(
+            page,
+            server,
+            f"/api/symbols/{page.get_attribute(c, 'data-symbol')}/members/?page_size=200",
+        )[1]
+        got = got["results"] if isinstance(got, dict) else got
+        assert sorted(m["id"] for m in got) == sorted(expect)
+
     # The capture page's similar panel: a block clicked in the lanes lists its similar ones
     page.goto(f"{server}/captures/{ids[0]}/")
     page.wait_for_selector("#capture[data-ready=true]", state="attached", timeout=60_000)
