@@ -114,7 +114,25 @@ def smooth(rng: np.random.Generator, n: int, t: int, c: int, scale: float) -> np
     return (scale * walk / np.sqrt(t)).astype(np.float32)
 
 
-def synthetic_series(n: int, seed: int) -> tuple[np.ndarray, tuple[bool, ...], np.ndarray]:
+def windows_of(series: np.ndarray) -> np.ndarray:
+    """``(n, n_windows, t, c)``: each series resampled over the core's WINDOWS (the
+    pieces its partial distance compares), as ``describe`` samples a piece."""
+    from buyofu.symbols.shape import WINDOWS
+
+    t = series.shape[1]
+    grid = np.linspace(0.0, 1.0, t)
+    out = np.empty((len(series), len(WINDOWS), *series.shape[1:]), dtype=np.float32)
+    for w, (a, b) in enumerate(WINDOWS):
+        at = np.linspace(a, b, t)
+        lo = np.clip(np.searchsorted(grid, at, side="right") - 1, 0, t - 2)
+        frac = ((at - grid[lo]) / (grid[lo + 1] - grid[lo])).astype(np.float32)
+        out[:, w] = (
+            series[:, lo] * (1 - frac)[None, :, None] + series[:, lo + 1] * frac[None, :, None]
+        )
+    return out
+
+
+def synthetic_series(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, tuple[bool, ...]]:
     (t, c), rot = layout()
     rng = np.random.default_rng(seed)
     n_proto = max(1, n // 5)  # about five members each: the 10 nearest cross prototypes
@@ -126,7 +144,7 @@ def synthetic_series(n: int, seed: int) -> tuple[np.ndarray, tuple[bool, ...], n
         if not has:
             mask[4 * r + 3] = False
     series[:, :, ~mask] = 0.0
-    return series, rot, which
+    return series, windows_of(series), rot
 
 
 def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
@@ -140,7 +158,7 @@ def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
     from symbols.models import Shape
 
     user = get_user_model().objects.create_user("bench", password="bench-pass")
-    series, rot, which = synthetic_series(n, seed)
+    series, wins, rot = synthetic_series(n, seed)
     t0 = time.perf_counter()
     n_runs = n // per_run
     captures, runs = [], []
@@ -187,7 +205,9 @@ def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
                 end_s=(40 * j + 40) / 30,
                 duration_s=40 / 30,
             )
-            s = PrimitiveShape(PART, p.start_frame, p.end_frame, 30.0, series[k], rot, 1.33, 1.0)
+            s = PrimitiveShape(
+                PART, p.start_frame, p.end_frame, 30.0, series[k], rot, 1.33, 1.0, windows=wins[k]
+            )
             prims.append(p)
             shapes.append(
                 Shape(
@@ -196,6 +216,7 @@ def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
                     version=VERSION,
                     data=s.to_bytes(),
                     vector=np.ascontiguousarray(s.vector, dtype="<f4").tobytes(),
+                    windows=np.ascontiguousarray(s.window_vectors, dtype="<f4").tobytes(),
                 )
             )
             k += 1
@@ -208,35 +229,45 @@ def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
         "dim": int(series.shape[1] * series.shape[2]),
         "populate_s": round(time.perf_counter() - t0, 1),
         "series": series,
+        "wins": wins,
         "rot": rot,
         "user": user,
         "runs": runs,
     }
 
 
-def exact_top(series: np.ndarray, rot: tuple[bool, ...], q: int, k: int) -> list[int]:
-    """The exact distance (``buyofu.symbols.distance``: RMS over samples of the channels
-    both shapes have; here all shapes have the same channels) to every shape."""
+def exact_distances(series: np.ndarray, wins: np.ndarray, q: int) -> np.ndarray:
+    """The core's exact distance (``buyofu.symbols.distance``, the partial one: the least
+    of whole to whole, and ``PENALTY`` times whole to a piece of the other or a piece to
+    the other whole; RMS over samples; here all shapes have the same channels) from
+    shape ``q`` to every shape, vectorised."""
+    from buyofu.symbols.similar import PENALTY
+
     t = series.shape[1]
     flat = series.reshape(len(series), -1)
-    d = np.sqrt(((flat - flat[q]) ** 2).sum(axis=1) / t)
+    wflat = wins.reshape(len(wins), wins.shape[1], -1)
+    whole = ((flat - flat[q]) ** 2).sum(axis=1)
+    to_piece = ((wflat - flat[q][None, None, :]) ** 2).sum(axis=2).min(axis=1)
+    from_piece = np.min([((flat - w) ** 2).sum(axis=1) for w in wflat[q]], axis=0)
+    d = np.minimum(np.sqrt(whole / t), PENALTY * np.sqrt(np.minimum(to_piece, from_piece) / t))
     d[q] = np.inf
-    return list(np.argsort(d, kind="stable")[:k])
+    return d
 
 
-def check_exact_formula(series: np.ndarray, rot: tuple[bool, ...]) -> float:
-    """The largest difference between ``exact_top``'s formula and the core's distance."""
+def check_exact_formula(series: np.ndarray, wins: np.ndarray, rot: tuple[bool, ...]) -> float:
+    """The largest difference between ``exact_distances`` and the core's distance."""
     from buyofu.symbols import PrimitiveShape, distance
 
     rng = np.random.default_rng(0)
-    t = series.shape[1]
     worst = 0.0
-    for _ in range(200):
-        i, j = rng.integers(0, len(series), size=2)
-        a = PrimitiveShape(PART, 0, 1, 30.0, series[i], rot, 1.0, 1.0)
-        b = PrimitiveShape(PART, 0, 1, 30.0, series[j], rot, 1.0, 1.0)
-        ours = float(np.sqrt(((series[i] - series[j]) ** 2).sum() / t))
-        worst = max(worst, abs(ours - distance(a, b)))
+    for i in rng.integers(0, len(series), size=20):
+        d = exact_distances(series, wins, int(i))
+        a = PrimitiveShape(PART, 0, 1, 30.0, series[i], rot, 1.0, 1.0, windows=wins[i])
+        for j in rng.integers(0, len(series), size=10):
+            if j == i:
+                continue
+            b = PrimitiveShape(PART, 0, 1, 30.0, series[j], rot, 1.0, 1.0, windows=wins[j])
+            worst = max(worst, abs(float(d[j]) - distance(a, b)))
     return worst
 
 
@@ -266,10 +297,10 @@ def main() -> None:
 
     out: dict[str, object] = {}
     world = populate(args.n, args.per_run, args.seed)
-    series, rot = world.pop("series"), world.pop("rot")
+    series, wins, rot = world.pop("series"), world.pop("wins"), world.pop("rot")
     user, runs = world.pop("user"), world.pop("runs")
     out.update(world)
-    out["exact_formula_max_error"] = check_exact_formula(series, rot)  # type: ignore[arg-type]
+    out["exact_formula_max_error"] = check_exact_formula(series, wins, rot)  # type: ignore[arg-type]
 
     # 1. build
     rss0 = rss_kib()
@@ -281,6 +312,7 @@ def main() -> None:
     out["index_faiss_build_s"] = round(row.timings["build_s"], 2)
     out["index_stored_mib"] = round(len(bytes(row.blob)) / 2**20, 1)
     out["index_items"] = row.n_items
+    out["index_entries"] = row.timings["entries"]
 
     # 2. recall of the 10 nearest against the exact search
     # populate wrote them run by run in order: primitive j of run i is series[i * per_run + j]
@@ -295,7 +327,8 @@ def main() -> None:
     queries = rng.choice(len(pos), size=args.queries, replace=False)
     hits, t_service, cpu_service = 0, [], []
     for q in queries:
-        truth = {by_pos[int(i)] for i in exact_top(series, rot, int(q), 10)}  # type: ignore[arg-type]
+        d = exact_distances(series, wins, int(q))  # type: ignore[arg-type]
+        truth = {by_pos[int(i)] for i in np.argsort(d, kind="stable")[:10]}
         prim = Primitive.objects.select_related("run", "capture").get(pk=by_pos[int(q)])
         t1, c1 = time.perf_counter(), time.process_time()
         got = similar.similar(user, prim, 10)

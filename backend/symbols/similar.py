@@ -36,12 +36,13 @@ from archive.models import Primitive
 from symbols.models import Shape, SimilarIndex
 from symbols.shapes import core, describe_run, load_shapes
 
-# faiss HNSW parameters, chosen on 100,000 synthetic shapes (bench/bench_symbols.py,
-# docs/benchmarks.md): recall of the 10 nearest >= 0.99 even without any cluster structure
-HNSW_M = 16  # graph degree
+# faiss HNSW parameters and candidate counts, chosen on synthetic shapes with windows
+# (bench/bench_symbols.py, docs/benchmarks.md): recall of the 10 nearest about 0.99
+HNSW_M = 32  # graph degree
 EF_CONSTRUCTION = 40
 EF_SEARCH = 128
-MIN_CANDIDATES = 100  # re-ranked exactly: max(MIN_CANDIDATES, 5 k)
+MIN_CANDIDATES = 100  # entries asked of the index per query vector: max(100, 5 k)
+RERANK_MIN = 40  # candidates re-ranked by the exact distance: max(40, 3 k)
 REBUILD_DEAD_SHARE = 0.2
 MAX_FRESH = 5_000  # unindexed shapes searched exactly (the worker indexes them at once)
 
@@ -55,22 +56,29 @@ def _faiss() -> Any:
     return faiss
 
 
+ID_BYTES = 17  # an entry's label: the primitive's 16-byte UUID, then 0 (whole) or 1 (window)
+
+
 def _vectors(rows: list[tuple[Any, bytes, bytes]]) -> tuple[np.ndarray, np.ndarray]:
     """Index entries of ``(primitive id, vector, windows)`` rows: each shape's vector and
-    its window vectors (what the exact partial distance compares), and the label of each
-    entry, ``(n_entries, 16)`` bytes (not dtype "S16": numpy strips trailing NULs)."""
+    its window vectors (what the exact partial distance compares), and each entry's label,
+    ``(n_entries, 17)`` bytes (not a numpy bytes string: those drop trailing NULs)."""
     labels: list[bytes] = []
     blocks: list[np.ndarray] = []
     for pk, vec, wins in rows:
         v = np.frombuffer(bytes(vec), dtype="<f4")
         w = np.frombuffer(bytes(wins or b""), dtype="<f4").reshape(-1, len(v))
-        block = np.vstack([v[None, :], w])
-        blocks.append(block)
-        labels += [uuid.UUID(str(pk)).bytes] * len(block)
-    ids = np.frombuffer(b"".join(labels), dtype=np.uint8).reshape(len(labels), 16)
+        blocks.append(np.vstack([v[None, :], w]))
+        raw = uuid.UUID(str(pk)).bytes
+        labels += [raw + b"\x00"] + [raw + b"\x01"] * len(w)
+    ids = np.frombuffer(b"".join(labels), dtype=np.uint8).reshape(len(labels), ID_BYTES)
     if not blocks:
         return ids, np.zeros((0, 0), dtype=np.float32)
     return ids, np.ascontiguousarray(np.vstack(blocks), dtype=np.float32)
+
+
+def _primitive(label: np.ndarray) -> uuid.UUID:
+    return uuid.UUID(bytes=label[:16].tobytes())
 
 
 def _new_index(dim: int) -> Any:
@@ -85,7 +93,7 @@ def _save(row: SimilarIndex, index: Any, ids: np.ndarray, timings: dict[str, flo
     faiss = _faiss()
     row.blob = faiss.serialize_index(index).tobytes()
     row.primitive_ids = ids.tobytes()
-    row.n_items = len(np.unique(ids.view("V16").reshape(-1))) if len(ids) else 0  # primitives
+    row.n_items = int((ids[:, 16] == 0).sum())  # primitives: one whole vector each
     row.timings = {**timings, "entries": len(ids)}  # vectors: several per primitive
     row.generation += 1
     row.save()
@@ -150,7 +158,7 @@ def update_index(part: str) -> SimilarIndex:
             t0 = time.perf_counter()
             faiss = _faiss()
             index = faiss.deserialize_index(np.frombuffer(bytes(row.blob), dtype=np.uint8))
-            old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, 16)
+            old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
             ids, vecs = _vectors(fresh)
             index.add(vecs)
             _save(row, index, np.concatenate([old, ids]), {"add_s": time.perf_counter() - t0})
@@ -178,7 +186,7 @@ def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
         faiss.omp_set_num_threads(1)  # a web request: one core, no thread pool spin-up
         index = faiss.deserialize_index(np.frombuffer(bytes(blob), dtype=np.uint8))
         index.hnsw.efSearch = EF_SEARCH
-        ids = np.frombuffer(bytes(raw_ids), dtype=np.uint8).reshape(-1, 16)
+        ids = np.frombuffer(bytes(raw_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
         _cache[part] = ((gen, at), index, ids)
         return index, ids
 
@@ -191,20 +199,45 @@ def _shape_of(primitive: Primitive) -> Any:
     return shapes[primitive.pk]
 
 
-def candidates(part: str, queries: np.ndarray, n: int) -> tuple[list[uuid.UUID], int]:
-    """Up to ``n`` nearest entries of the index for each query vector (the shape's vector
-    and its window vectors), plus the nearest of the shapes not indexed yet (searched
-    exactly); and how many entries there are in all (asking for more finds no more)."""
-    out: list[uuid.UUID] = []
+def _penalty() -> float:
+    """The core's factor on a whole-to-piece match (1 if the core has none)."""
+    from buyofu.symbols import similar as core_similar
+
+    return float(getattr(core_similar, "PENALTY", 1.0))
+
+
+def candidates(
+    part: str, queries: np.ndarray, n: int, n_samples: int
+) -> tuple[dict[uuid.UUID, float], int]:
+    """The nearest entries of the index for each query vector (the shape's vector, then
+    its window vectors), ``n`` per query, plus those of the shapes not indexed yet
+    (searched exactly): ``{primitive id: approximate distance}``, where a match of a
+    window (the query's or the entry's) counts ``PENALTY`` times, as in the core's
+    partial distance (the same value when both shapes have the same channels); and how
+    many entries there are in all (asking for more finds no more)."""
+    penalty = _penalty()
+    best: dict[uuid.UUID, float] = {}
     total = 0
-    loaded = _loaded(part)
     q = np.ascontiguousarray(queries, dtype=np.float32)
+
+    def take(labels: np.ndarray, found: np.ndarray, d2: np.ndarray) -> None:
+        for qi in range(found.shape[0]):
+            for i, dd in zip(found[qi], d2[qi], strict=True):
+                if i < 0:
+                    continue
+                label = labels[i]
+                factor = penalty if (qi > 0 or label[16]) else 1.0
+                d = factor * float(np.sqrt(max(float(dd), 0.0) / n_samples))
+                pk = _primitive(label)
+                if d < best.get(pk, np.inf):
+                    best[pk] = d
+
+    loaded = _loaded(part)
     if loaded is not None:
         index, ids = loaded
         total += len(ids)
-        _, found = index.search(q, min(n, len(ids)))
-        for rank in range(found.shape[1]):  # interleaved: the nearest of every query first
-            out += [uuid.UUID(bytes=ids[i].tobytes()) for i in found[:, rank] if i >= 0]
+        d2, found = index.search(q, min(n, len(ids)))
+        take(ids, found, d2)
     fresh = list(
         Shape.objects.filter(part=part, version=core().VERSION, indexed=False)
         .order_by()
@@ -213,27 +246,28 @@ def candidates(part: str, queries: np.ndarray, n: int) -> tuple[list[uuid.UUID],
     if fresh:
         labels, vecs = _vectors(fresh)
         total += len(labels)
-        d = np.min([((vecs - one) ** 2).sum(axis=1) for one in q], axis=0)
-        for i in np.argsort(d, kind="stable")[:n]:
-            out.append(uuid.UUID(bytes=labels[i].tobytes()))
-    return out, total
+        d2 = np.array([((vecs - one) ** 2).sum(axis=1) for one in q])
+        found = np.argsort(d2, axis=1, kind="stable")[:, :n]
+        take(labels, found, np.take_along_axis(d2, found, axis=1))
+    return best, total
 
 
 def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitive, float]]:
     """The ``k`` primitives of the same part most similar to ``primitive`` that ``user``
-    may see, nearest first, with their exact distances."""
+    may see, nearest first, with their exact distances: the index's candidates, the
+    visible ones among them, the nearest ``max(RERANK_MIN, 3 k)`` of those by the
+    approximate distance re-ranked by the exact one."""
     s = core()
     query = _shape_of(primitive)
     vectors = np.vstack([query.vector[None, :], query.window_vectors])
     seen = visible_captures(user)
     n = max(MIN_CANDIDATES, 5 * k)
     while True:
-        found, total = candidates(primitive.part, vectors, n)
-        ids = [i for i in dict.fromkeys(found) if i != primitive.pk]
-        # the visible ones with their shapes, in one query
-        rows = list(
+        approx, total = candidates(primitive.part, vectors, n, len(query.series))
+        approx.pop(primitive.pk, None)
+        rows = list(  # the visible ones, in one query
             Shape.objects.filter(
-                primitive_id__in=ids,
+                primitive_id__in=list(approx),
                 part=primitive.part,
                 version=s.VERSION,
                 primitive__capture__in=seen,
@@ -244,9 +278,10 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
         if len(rows) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
             break
         n *= 4
+    rows.sort(key=lambda r: approx[r[0]])
     scored = sorted(
         (float(s.distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
-        for pk, data in rows
+        for pk, data in rows[: max(RERANK_MIN, 3 * k)]
     )[:k]
     prims = {
         str(p.pk): p
