@@ -39,6 +39,13 @@ class PrimitiveFilter(django_filters.FilterSet):
     capture = django_filters.UUIDFilter(field_name="capture_id")
     run = django_filters.UUIDFilter(field_name="run_id")
     part = django_filters.CharFilter()
+    symbol = django_filters.UUIDFilter(
+        method="filter_symbol", help_text="members of this symbol (one the reader may see)"
+    )
+    genre = django_filters.CharFilter(
+        method="filter_genre", help_text="the capture's genre code and everything under it"
+    )
+    performer = django_filters.CharFilter(method="filter_performer")
     min_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="gte")
     max_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="lte")
     window_start = django_filters.NumberFilter(
@@ -61,6 +68,29 @@ class PrimitiveFilter(django_filters.FilterSet):
 
     def noop(self, qs: Any, name: str, value: Any) -> Any:
         return qs
+
+    def filter_symbol(self, qs: Any, name: str, value: Any) -> Any:
+        # the symbols app's reverse relation (archive imports nothing of it); a symbol the
+        # reader may not see filters to nothing, as a missing one does
+        user = getattr(self.request, "user", None)
+        seen = Q(symbol_member__symbol__visibility="public")
+        if user is not None and user.is_authenticated:
+            if user.is_staff:
+                seen = Q()
+            else:
+                seen = Q(symbol_member__symbol__owner=user) | Q(
+                    symbol_member__symbol__visibility__in=["internal", "public"]
+                )
+        return qs.filter(seen, symbol_member__symbol_id=value)
+
+    def filter_genre(self, qs: Any, name: str, value: str) -> Any:
+        return qs.filter(Q(capture__genre=value) | Q(capture__genre__startswith=value + "."))
+
+    def filter_performer(self, qs: Any, name: str, value: str) -> Any:
+        return qs.filter(
+            Q(capture__performer_name__icontains=value)
+            | Q(capture__performer_romanized__icontains=value)
+        )
 
     def filter_queryset(self, queryset: Any) -> Any:
         qs = super().filter_queryset(queryset)

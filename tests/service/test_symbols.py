@@ -173,6 +173,27 @@ def test_a_primitive_belongs_to_at_most_one_symbol(owner, takes):
     assert [m["id"] for m in members] == [p[0]]
 
 
+def test_primitives_filter_by_symbol_genre_and_performer(owner, other, takes):
+    (a, _), (b, _), _ = takes
+    b.genre, b.performer_name = "1.6.40", "山田"
+    b.save()
+    c = client_for(owner)
+    s = c.post(
+        "/api/symbols/",
+        {"part": PART, "members": prims(a)[:2] + prims(b)[:1], "visibility": "private"},
+        format="json",
+    ).json()
+    listed = c.get(f"/api/primitives/?symbol={s['id']}").json()["results"]
+    assert {p["id"] for p in listed} == set(prims(a)[:2] + prims(b)[:1])
+    # a private symbol filters to nothing for another user, as a missing one does
+    assert client_for(other).get(f"/api/primitives/?symbol={s['id']}").json()["count"] == 0
+    assert c.get(f"/api/primitives/?symbol={uuid.uuid4()}").json()["count"] == 0
+    genre = c.get("/api/primitives/?genre=1.6&page_size=200").json()["results"]
+    assert genre and {p["capture"] for p in genre} == {str(b.id)}
+    who = c.get("/api/primitives/?performer=山田&page_size=200").json()["results"]
+    assert {p["capture"] for p in who} == {str(b.id)}
+
+
 def test_bad_symbol_input_names_the_field(owner, other, takes):
     c = client_for(owner)
     p = prims(takes[0][0])
