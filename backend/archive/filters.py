@@ -61,18 +61,6 @@ class PrimitiveFilter(django_filters.FilterSet):
         ],
         help_text="how a primitive relates to [window_start, window_end]: starts_in, intersects (default) or contains (the window contains the primitive)",
     )
-    # the primitive library's filters (sym-web): the capture's genre and performer, and
-    # the symbol the primitive belongs to (one the reader may see; symbols app's records
-    # reached through the reverse relation, archive imports nothing of it)
-    genre = django_filters.CharFilter(
-        method="filter_genre", help_text="the capture's genre code and everything under it"
-    )
-    performer = django_filters.CharFilter(
-        method="filter_performer", help_text="part of the capture's performer name"
-    )
-    symbol = django_filters.UUIDFilter(
-        method="filter_symbol", help_text="members of this symbol (one the reader may see)"
-    )
 
     class Meta:
         model = Primitive
@@ -118,24 +106,3 @@ class PrimitiveFilter(django_filters.FilterSet):
         if mode == "contains":
             return qs.filter(start_s__gte=a, end_s__lte=b)
         return qs.filter(start_s__lt=b, end_s__gt=a)
-
-    def filter_genre(self, qs: Any, name: str, value: str) -> Any:
-        return qs.filter(Q(capture__genre=value) | Q(capture__genre__startswith=value + "."))
-
-    def filter_performer(self, qs: Any, name: str, value: str) -> Any:
-        return qs.filter(
-            Q(capture__performer_name__icontains=value)
-            | Q(capture__performer_romanized__icontains=value)
-        )
-
-    def filter_symbol(self, qs: Any, name: str, value: Any) -> Any:
-        qs = qs.filter(symbol_member__symbol_id=value)
-        user = getattr(self.request, "user", None)
-        if user is not None and user.is_authenticated:
-            if user.is_staff:
-                return qs
-            return qs.filter(
-                Q(symbol_member__symbol__owner=user)
-                | Q(symbol_member__symbol__visibility__in=["internal", "public"])
-            )
-        return qs.filter(symbol_member__symbol__visibility="public")
