@@ -1,0 +1,319 @@
+"""Similar primitives at archive scale: one approximate nearest-neighbour index per part
+over the shapes' fixed-length vectors (``PrimitiveShape.vector``) and their windows'
+(``window_vectors``: the pieces the core's partial distance compares a whole primitive
+with), the core's exact ``distance`` re-ranking the candidates it returns. A query asks
+the index with its own vector and its window vectors, so each of the three terms of the
+partial distance (whole to whole, whole to a piece of the other, a piece to the other
+whole) has its nearest candidates.
+
+The index is faiss's HNSW graph (``faiss.IndexHNSWFlat``; docs/symbol-records.md says why
+faiss). A worker builds it (``build_index``) and adds each newly described run to it
+(``update_index``), under a row lock on the part's ``SimilarIndex``, so two workers never
+write it at once; it is rebuilt when a fifth of its entries are gone (deleted captures or
+runs) or its version is not the shapes'. Shapes described since the last update
+(``Shape.indexed`` false) are searched exactly beside it, so a new run is similar-searchable
+at once. A web process keeps the part's index in memory and reloads it when the row's
+``generation`` changes.
+
+Permissions: the candidates are filtered to the reader's visible captures before the
+re-ranking; when too few remain, the search widens (4x candidates, up to every entry),
+so a private capture's primitives never appear in another user's list, nor push it short.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import uuid
+from typing import Any
+
+import numpy as np
+from django.db import transaction
+from django.utils import timezone
+
+from archive.listing import visible_captures
+from archive.models import Primitive
+from symbols.models import Shape, SimilarIndex
+from symbols.shapes import core, describe_run, load_shapes
+
+# faiss HNSW parameters and candidate counts, chosen on synthetic shapes with windows
+# (bench/bench_symbols.py, docs/benchmarks.md): recall of the 10 nearest about 0.99
+HNSW_M = 32  # graph degree
+EF_CONSTRUCTION = 40
+EF_SEARCH = 128
+MIN_CANDIDATES = 100  # entries asked of the index per query vector: max(100, 5 k)
+RERANK_MIN = 40  # candidates re-ranked by the exact distance: max(40, 3 k)
+REBUILD_DEAD_SHARE = 0.2
+MAX_FRESH = 5_000  # unindexed shapes searched exactly (the worker indexes them at once)
+
+_lock = threading.Lock()
+_cache: dict[str, tuple[Any, Any, np.ndarray]] = {}
+
+
+def _faiss() -> Any:
+    import faiss
+
+    return faiss
+
+
+ID_BYTES = 17  # an entry's label: the primitive's 16-byte UUID, then 0 (whole) or 1 (window)
+
+
+def _vectors(rows: list[tuple[Any, bytes, bytes]]) -> tuple[np.ndarray, np.ndarray]:
+    """Index entries of ``(primitive id, vector, windows)`` rows: each shape's vector and
+    its window vectors (what the exact partial distance compares), and each entry's label,
+    ``(n_entries, 17)`` bytes (not a numpy bytes string: those drop trailing NULs)."""
+    labels: list[bytes] = []
+    blocks: list[np.ndarray] = []
+    for pk, vec, wins in rows:
+        v = np.frombuffer(bytes(vec), dtype="<f4")
+        w = np.frombuffer(bytes(wins or b""), dtype="<f4").reshape(-1, len(v))
+        blocks.append(np.vstack([v[None, :], w]))
+        raw = uuid.UUID(str(pk)).bytes
+        labels += [raw + b"\x00"] + [raw + b"\x01"] * len(w)
+    ids = np.frombuffer(b"".join(labels), dtype=np.uint8).reshape(len(labels), ID_BYTES)
+    if not blocks:
+        return ids, np.zeros((0, 0), dtype=np.float32)
+    return ids, np.ascontiguousarray(np.vstack(blocks), dtype=np.float32)
+
+
+def _primitive(label: np.ndarray) -> uuid.UUID:
+    return uuid.UUID(bytes=label[:16].tobytes())
+
+
+def _new_index(dim: int) -> Any:
+    faiss = _faiss()
+    index = faiss.IndexHNSWFlat(dim, HNSW_M)
+    index.hnsw.efConstruction = EF_CONSTRUCTION
+    index.hnsw.efSearch = EF_SEARCH
+    return index
+
+
+def _save(row: SimilarIndex, index: Any, ids: np.ndarray, timings: dict[str, float]) -> None:
+    faiss = _faiss()
+    row.blob = faiss.serialize_index(index).tobytes()
+    row.primitive_ids = ids.tobytes()
+    row.n_items = int((ids[:, 16] == 0).sum())  # primitives: one whole vector each
+    row.timings = {**timings, "entries": len(ids)}  # vectors: several per primitive
+    row.generation += 1
+    row.save()
+
+
+def _mark_indexed(part: str, pks: list[Any]) -> None:
+    for i in range(0, len(pks), 5000):
+        Shape.objects.filter(part=part, primitive_id__in=pks[i : i + 5000]).update(indexed=True)
+
+
+def _locked_row(part: str) -> SimilarIndex:
+    version = core().VERSION
+    SimilarIndex.objects.get_or_create(part=part, defaults={"version": version})
+    return SimilarIndex.objects.select_for_update().get(part=part)
+
+
+@transaction.atomic
+def build_index(part: str) -> SimilarIndex:
+    """(Re)build the part's index from every shape of the current version."""
+    row = _locked_row(part)
+    t0 = time.perf_counter()
+    version = core().VERSION
+    rows = list(
+        Shape.objects.filter(part=part, version=version)
+        .order_by("primitive_id")
+        .values_list("primitive_id", "vector", "windows")
+    )
+    ids, vecs = _vectors(rows)
+    t_load = time.perf_counter()
+    index = _new_index(vecs.shape[1] if len(rows) else 1)
+    if len(rows):
+        index.add(vecs)
+    t_build = time.perf_counter()
+    row.version = version
+    row.built_at = timezone.now()
+    _save(row, index, ids, {"load_s": t_load - t0, "build_s": t_build - t_load})
+    _mark_indexed(part, [r[0] for r in rows])
+    return row
+
+
+def update_index(part: str) -> SimilarIndex:
+    """Add the shapes described since the last update; rebuild when the index is of
+    another version, empty, or a fifth of its entries are gone."""
+    version = core().VERSION
+    with transaction.atomic():
+        row = _locked_row(part)
+        live = Shape.objects.filter(part=part, version=version, indexed=True).count()
+        fresh = list(
+            Shape.objects.filter(part=part, version=version, indexed=False).values_list(
+                "primitive_id", "vector", "windows"
+            )
+        )
+        stale = (
+            row.version != version
+            or row.n_items == 0
+            or live < (1 - REBUILD_DEAD_SHARE) * row.n_items
+            or len(fresh) > row.n_items
+        )
+        if not stale:
+            if not fresh:
+                return row
+            t0 = time.perf_counter()
+            faiss = _faiss()
+            index = faiss.deserialize_index(np.frombuffer(bytes(row.blob), dtype=np.uint8))
+            old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
+            ids, vecs = _vectors(fresh)
+            index.add(vecs)
+            _save(row, index, np.concatenate([old, ids]), {"add_s": time.perf_counter() - t0})
+            _mark_indexed(part, [r[0] for r in fresh])
+            return row
+    return build_index(part)
+
+
+def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
+    """The part's index, from this process's cache while its generation is current."""
+    meta = SimilarIndex.objects.filter(part=part, version=core().VERSION).values(
+        "generation", "updated_at", "n_items"
+    )
+    info = meta.first()
+    if info is None or not info["n_items"]:
+        return None
+    with _lock:
+        hit = _cache.get(part)
+        if hit and hit[0] == (info["generation"], info["updated_at"]):
+            return hit[1], hit[2]
+        blob, raw_ids, gen, at = SimilarIndex.objects.values_list(
+            "blob", "primitive_ids", "generation", "updated_at"
+        ).get(part=part)
+        faiss = _faiss()
+        faiss.omp_set_num_threads(1)  # a web request: one core, no thread pool spin-up
+        index = faiss.deserialize_index(np.frombuffer(bytes(blob), dtype=np.uint8))
+        index.hnsw.efSearch = EF_SEARCH
+        ids = np.frombuffer(bytes(raw_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
+        _cache[part] = ((gen, at), index, ids)
+        return index, ids
+
+
+def _shape_of(primitive: Primitive) -> Any:
+    shapes = load_shapes([primitive.pk])
+    if primitive.pk not in shapes:  # a manual run, or an older version: describe its run
+        describe_run(primitive.run)  # (reading the take is the cost; the rest comes free)
+        shapes = load_shapes([primitive.pk])
+    return shapes[primitive.pk]
+
+
+def _penalty() -> float:
+    """The core's factor on a whole-to-piece match (1 if the core has none)."""
+    from buyofu.symbols import similar as core_similar
+
+    return float(getattr(core_similar, "PENALTY", 1.0))
+
+
+def candidates(
+    part: str, queries: np.ndarray, n: int, n_samples: int
+) -> tuple[dict[uuid.UUID, float], int]:
+    """The nearest entries of the index for each query vector (the shape's vector, then
+    its window vectors), ``n`` per query, plus those of the shapes not indexed yet
+    (searched exactly): ``{primitive id: approximate distance}``, where a match of a
+    window (the query's or the entry's) counts ``PENALTY`` times, as in the core's
+    partial distance (the same value when both shapes have the same channels); and how
+    many entries there are in all (asking for more finds no more)."""
+    penalty = _penalty()
+    best: dict[uuid.UUID, float] = {}
+    total = 0
+    q = np.ascontiguousarray(queries, dtype=np.float32)
+
+    def take(labels: np.ndarray, found: np.ndarray, d2: np.ndarray) -> None:
+        for qi in range(found.shape[0]):
+            for i, dd in zip(found[qi], d2[qi], strict=True):
+                if i < 0:
+                    continue
+                label = labels[i]
+                factor = penalty if (qi > 0 or label[16]) else 1.0
+                d = factor * float(np.sqrt(max(float(dd), 0.0) / n_samples))
+                pk = _primitive(label)
+                if d < best.get(pk, np.inf):
+                    best[pk] = d
+
+    loaded = _loaded(part)
+    if loaded is not None:
+        index, ids = loaded
+        total += len(ids)
+        d2, found = index.search(q, min(n, len(ids)))
+        take(ids, found, d2)
+    fresh = list(
+        Shape.objects.filter(part=part, version=core().VERSION, indexed=False)
+        .order_by()
+        .values_list("primitive_id", "vector", "windows")[:MAX_FRESH]
+    )
+    if fresh:
+        labels, vecs = _vectors(fresh)
+        total += len(labels)
+        d2 = np.array([((vecs - one) ** 2).sum(axis=1) for one in q])
+        found = np.argsort(d2, axis=1, kind="stable")[:, :n]
+        take(labels, found, np.take_along_axis(d2, found, axis=1))
+    return best, total
+
+
+def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitive, float]]:
+    """The ``k`` primitives of the same part most similar to ``primitive`` that ``user``
+    may see, nearest first, with their exact distances: the index's candidates, the
+    visible ones among them, the nearest ``max(RERANK_MIN, 3 k)`` of those by the
+    approximate distance re-ranked by the exact one."""
+    s = core()
+    query = _shape_of(primitive)
+    vectors = np.vstack([query.vector[None, :], query.window_vectors])
+    seen = visible_captures(user)
+    n = max(MIN_CANDIDATES, 5 * k)
+    while True:
+        approx, total = candidates(primitive.part, vectors, n, len(query.series))
+        approx.pop(primitive.pk, None)
+        rows = list(  # the visible ones, in one query
+            Shape.objects.filter(
+                primitive_id__in=list(approx),
+                part=primitive.part,
+                version=s.VERSION,
+                primitive__capture__in=seen,
+            )
+            .order_by()
+            .values_list("primitive_id", "data")
+        )
+        if len(rows) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
+            break
+        n *= 4
+    rows.sort(key=lambda r: approx[r[0]])
+    scored = sorted(
+        (float(s.distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
+        for pk, data in rows[: max(RERANK_MIN, 3 * k)]
+    )[:k]
+    prims = {
+        str(p.pk): p
+        for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored])
+        .select_related("capture", "symbol_member__symbol")
+        .order_by()
+    }
+    return [(prims[pk], d) for d, pk in scored if pk in prims]
+
+
+def index_run(run_id: str) -> dict[str, int]:
+    """The worker's job when a run succeeded: describe its primitives and add them to
+    their parts' indexes. Returns ``{part: primitives described}``; a run that is gone
+    or not succeeded is skipped (a redelivery after a deletion, say)."""
+    from archive.models import RunStatus, SegmentationRun
+
+    run = (
+        SegmentationRun.objects.filter(pk=run_id, status=RunStatus.SUCCEEDED)
+        .select_related("capture")
+        .first()
+    )
+    if run is None:
+        return {}
+    version = core().VERSION
+    todo = list(run.primitives.exclude(shape__version=version).order_by("part", "index"))
+    describe_run(run, todo)
+    parts = sorted(
+        {p.part for p in todo}
+        | set(
+            Shape.objects.filter(primitive__run=run, indexed=False).values_list("part", flat=True)
+        )
+    )
+    for part in parts:
+        update_index(part)
+    return {part: sum(1 for p in todo if p.part == part) for part in parts}
