@@ -480,6 +480,7 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
     for s, figs in zip(sources[:2], jt["figures"], strict=True):
         lines.append(f"| {s.name} | {np.mean(figs):.3f} ({np.min(figs):.3f}) |")
     summary["joint"] = jt
+    lines += attempts(sources[:2], motions)
     # the same nine runs as three performers
     from buyofu.symbols.cluster import suggest
 
@@ -510,6 +511,239 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
     ]
     lines += ["", f"Computed in {time.perf_counter() - t0:.0f} s by `make symbols`.", ""]
     return lines, summary
+
+
+# --- Attempts to raise the held-out figures (branch sym-bars) -------------------------
+# Every attempt is scored the way the library's defaults are chosen: for each run, its
+# parameters (penalty and cut included) are picked on the other eight runs by the mean
+# ARI over truth and speedvalley2026, then the nine runs are clustered with that pick.
+
+
+def joint_grid(
+    sets: list[Set],
+    mats: dict[Any, list[np.ndarray]],
+    grid: list[tuple[Any, Any]],
+    clus: Any,
+) -> dict[str, Any]:
+    """Leave-one-run-out of ``grid`` (``(matrix key, clustering value)``) over ``sets``
+    together; ``clus(d, value)`` clusters one matrix."""
+    runs = sorted(set(sets[0].runs), key=lambda r: int(re.sub(r"\D", "", r) or 0))
+    full = {(k, g): clus(mats[g[0]][k], g[1]) for k in range(len(sets)) for g in grid}
+    figures: list[list[float]] = [[] for _ in sets]
+    ks: list[list[int]] = [[] for _ in sets]
+    picks = []
+    for held in runs:
+        trains = [np.flatnonzero(s.runs != held) for s in sets]
+        subs = {
+            (k, key): mats[key][k][np.ix_(tr, tr)]
+            for key in {g[0] for g in grid}
+            for k, tr in enumerate(trains)
+        }
+
+        def score(
+            g: tuple[Any, Any], subs: dict[Any, np.ndarray] = subs, trains: list[Any] = trains
+        ) -> float:
+            return float(
+                np.mean(
+                    [
+                        ari(s.labels[tr], clus(subs[(k, g[0])], g[1]), s.scored[tr])
+                        for k, (s, tr) in enumerate(zip(sets, trains, strict=True))
+                    ]
+                )
+            )
+
+        best = max(grid, key=lambda g: (score(g), -grid.index(g)))
+        picks.append(best)
+        for k, s in enumerate(sets):
+            pred = full[(k, best)]
+            figures[k].append(ari(s.labels, pred, s.scored))
+            ks[k].append(len(set(pred[pred >= 0].tolist())))
+    return {"figures": figures, "ks": ks, "picks": Counter(picks)}
+
+
+def extra_channels(
+    sets: list[Set], motions: dict[str, Any], elbow: float, speed: float
+) -> list[list[Any]]:
+    """The library's shapes with more of the arm: the elbow's channels (its position
+    relative to the waist and its rotation, the same normalisation, weighted ``elbow``)
+    and the hand's speed profile (its speed between samples over its mean speed, a
+    dimensionless channel weighted ``speed``), pieces included."""
+    import dataclasses
+
+    from buyofu.body import auto_part_map
+
+    out = []
+    for s in sets:
+        shapes: list[Any] = []
+        for r in s.recs:
+            m = motions[r.name]
+            pm = auto_part_map(m)
+            hands = describe(m, PART, s.spans[r.name])
+            elbow_pm = dataclasses.replace(
+                pm, roles={**pm.roles, "right_hand": pm.roles["right_elbow"]}
+            )
+            elbows = describe(m, PART, s.spans[r.name], part_map=elbow_pm)
+            for h, e in zip(hands, elbows, strict=True):
+
+                def cat(hs: np.ndarray, es: np.ndarray, f: float = e.scale / h.scale) -> Any:
+                    parts = [hs]
+                    if elbow > 0:
+                        es = es.copy()
+                        es[..., :3] *= f * elbow  # back to the hand's body size
+                        es[..., 3] *= elbow
+                        parts.append(es)
+                    if speed > 0:
+                        st = np.linalg.norm(np.diff(hs[..., :3], axis=-2), axis=-1)
+                        st = np.concatenate([st[..., :1], st], axis=-1)
+                        st = st / np.maximum(st.mean(axis=-1, keepdims=True), 1e-6) * speed
+                        zero = np.zeros_like(st)
+                        parts.append(np.stack([st, zero, zero, zero], axis=-1))
+                    return np.concatenate(parts, axis=-1).astype(np.float32)
+
+                rot = h.has_rotation
+                if elbow > 0:
+                    rot = rot + e.has_rotation
+                if speed > 0:
+                    rot = rot + (False,)
+                shapes.append(
+                    dataclasses.replace(
+                        h,
+                        series=cat(h.series, e.series),
+                        windows=cat(h.windows, e.windows),
+                        has_rotation=rot,
+                    )
+                )
+        out.append(shapes)
+    return out
+
+
+def local_scaled(d: np.ndarray, k: int) -> np.ndarray:
+    """Zelnik-Manor and Perona's self-tuning scale: ``d(i, j) / sqrt(s_i s_j)``, ``s_i``
+    the distance from ``i`` to its ``k``-th nearest other primitive."""
+    e = d + np.diag(np.full(len(d), np.inf))
+    sig = np.maximum(
+        np.partition(e, min(k, len(d) - 1) - 1, axis=1)[:, min(k, len(d) - 1) - 1], 1e-6
+    )
+    out = d / np.sqrt(np.outer(sig, sig))
+    np.fill_diagonal(out, 0.0)
+    return out
+
+
+def first_by_rule(d: np.ndarray, s: Set, rule: str) -> float:
+    """First similar from another run with the neighbour chosen by another rule than the
+    plain distance: ``"scale5"`` the locally scaled distance (k = 5); ``"snn10"`` the
+    most shared among the ten nearest (ties by distance); ``"mutual"`` the smaller of the
+    larger of the two ranks (ties by distance)."""
+    n = len(d)
+    e = d + np.diag(np.full(n, np.inf))
+    if rule == "scale5":
+        score = local_scaled(d, 5)
+    elif rule == "snn10":
+        nn = np.argsort(e, axis=1)[:, :10]
+        a = np.zeros((n, n))
+        a[np.arange(n)[:, None], nn] = 1.0
+        score = -(a @ a.T) + d / d.max()
+    elif rule == "mutual":
+        rank = np.argsort(np.argsort(e, axis=1), axis=1)
+        score = np.maximum(rank, rank.T) + d / d.max()
+    else:
+        raise ValueError(rule)
+    ok = []
+    for i in np.flatnonzero(s.scored):
+        row = np.where(s.runs != s.runs[i], score[i], np.inf)
+        ok.append(s.labels[int(np.argmin(row))] == s.labels[i])
+    return float(np.mean(ok))
+
+
+def attempts(sets: list[Set], motions: dict[str, Any]) -> list[str]:
+    thresholds = [round(float(x), 3) for x in np.arange(0.25, 0.651, 0.025)]
+
+    def thr(d: np.ndarray, t: float) -> np.ndarray:
+        return np.asarray(cluster_threshold(d, t)[0])
+
+    def scaled(d: np.ndarray, v: tuple[int, float]) -> np.ndarray:
+        return thr(local_scaled(d, v[0]), v[1])
+
+    base = [s.shapes(motions) for s in sets]
+    base_mats = {p: [distance_matrix(x, penalty=p) for x in base] for p in PENALTIES}
+    rows: list[tuple[str, dict[str, Any], float, float]] = []
+
+    def add(name: str, mats: dict[Any, list[np.ndarray]], grid: list[Any], clus: Any) -> None:
+        res = joint_grid(sets, mats, grid, clus)
+        key = grid[0][0] if 1.5 not in mats else 1.5
+        rows.append(
+            (name, res, first_similar(mats[key][0], sets[0]), first_similar(mats[key][1], sets[1]))
+        )
+
+    add(
+        "the library's default (hand; threshold)",
+        base_mats,
+        [(p, t) for p in PENALTIES for t in thresholds],
+        thr,
+    )
+    for elbow, speed in ((0.5, 0.0), (1.0, 0.0), (0.0, 0.1), (0.0, 0.2), (0.5, 0.1)):
+        shapes = extra_channels(sets, motions, elbow, speed)
+        mats = {p: [distance_matrix(x, penalty=p) for x in shapes] for p in PENALTIES}
+        what = []
+        if elbow:
+            what.append(f"elbow ×{elbow}")
+        if speed:
+            what.append(f"speed profile ×{speed}")
+        add(
+            f"hand + {', '.join(what)}; threshold",
+            mats,
+            [(p, t) for p in PENALTIES for t in thresholds],
+            thr,
+        )
+    cuts = [1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.4, 2.6, 3.0]
+    for ks in ((2, 3), (6, 8, 10)):
+        add(
+            f"hand; locally scaled, k ∈ {{{', '.join(map(str, ks))}}} picked in the folds",
+            base_mats,
+            [(p, (k, t)) for p in PENALTIES for k in ks for t in cuts],
+            scaled,
+        )
+    lines = [
+        "",
+        "### Attempts to raise the held-out figures",
+        "",
+        "Each row's parameters (the piece penalty 1.3–1.6, the cut, and the row's own"
+        " constant where it has a choice) are picked inside each leave-one-run-out fold by"
+        " the mean ARI over truth and speedvalley2026 on the other eight runs, as the"
+        " library's defaults are; held-out ARI: mean (lowest) over the nine folds; k: the"
+        " number of symbols chosen over the folds.",
+        "",
+        "| features; clustering | first similar (truth) | (speedvalley2026) | truth: held-out ARI | k"
+        " | speedvalley2026: held-out ARI | k | picks (most common) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for name, res, f0, f1 in rows:
+        (a, b), (ka, kb) = res["figures"], res["ks"]
+        picks = ", ".join(f"{k}×{c}" for k, c in res["picks"].most_common(3))
+        lines.append(
+            f"| {name} | {f0:.1%} | {f1:.1%} | {np.mean(a):.3f} ({np.min(a):.3f}) | {min(ka)}–{max(ka)}"
+            f" | {np.mean(b):.3f} ({np.min(b):.3f}) | {min(kb)}–{max(kb)} | {picks} |"
+        )
+    lines += [
+        "",
+        "The nearest primitive from another run chosen by another rule (the default"
+        " distance, penalty 1.5):",
+        "",
+        "| rule | first similar (truth) | (speedvalley2026) |",
+        "|---|---|---|",
+        f"| the distance (the library) | {first_similar(base_mats[1.5][0], sets[0]):.1%}"
+        f" | {first_similar(base_mats[1.5][1], sets[1]):.1%} |",
+    ]
+    for rule, what in (
+        ("scale5", "locally scaled distance, k = 5"),
+        ("snn10", "most shared of the ten nearest"),
+        ("mutual", "mutual rank"),
+    ):
+        lines.append(
+            f"| {what} | {first_by_rule(base_mats[1.5][0], sets[0], rule):.1%}"
+            f" | {first_by_rule(base_mats[1.5][1], sets[1], rule):.1%} |"
+        )
+    return lines
 
 
 def write(out: Path, lines: list[str]) -> None:
