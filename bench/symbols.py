@@ -661,6 +661,9 @@ def attempts(sets: list[Set], motions: dict[str, Any]) -> list[str]:
     def thr(d: np.ndarray, t: float) -> np.ndarray:
         return np.asarray(cluster_threshold(d, t)[0])
 
+    def alone(d: np.ndarray, t: float) -> np.ndarray:
+        return np.asarray(cluster_threshold(d, t, attach=False)[0])
+
     def scaled(d: np.ndarray, v: tuple[int, float]) -> np.ndarray:
         return thr(local_scaled(d, v[0]), v[1])
 
@@ -676,7 +679,13 @@ def attempts(sets: list[Set], motions: dict[str, Any]) -> list[str]:
         )
 
     add(
-        "the library's default (hand; threshold)",
+        "hand; threshold, a primitive the cut leaves alone joins no symbol (before)",
+        base_mats,
+        [(p, t) for p in PENALTIES for t in thresholds],
+        alone,
+    )
+    add(
+        "the library's default (hand; threshold; a lone primitive joins the nearest symbol)",
         base_mats,
         [(p, t) for p in PENALTIES for t in thresholds],
         thr,
@@ -724,6 +733,22 @@ def attempts(sets: list[Set], motions: dict[str, Any]) -> list[str]:
             f"| {name} | {f0:.1%} | {f1:.1%} | {np.mean(a):.3f} ({np.min(a):.3f}) | {min(ka)}–{max(ka)}"
             f" | {np.mean(b):.3f} ({np.min(b):.3f}) | {min(kb)}–{max(kb)} | {picks} |"
         )
+    lines += [
+        "",
+        "How sharp the cut is (penalty 1.5, all nine runs, ARI and the number of symbols),"
+        " before and with lone primitives joining the nearest symbol:",
+        "",
+        "| threshold | " + " | ".join(f"{t}" for t in thresholds[:12]) + " |",
+        "|---|" + "---|" * len(thresholds[:12]),
+    ]
+    for k, s in enumerate(sets):
+        for name, fn in (("before", alone), ("joins", thr)):
+            cells = []
+            for t in thresholds[:12]:
+                pred = fn(base_mats[1.5][k], t)
+                n_sym = len(set(pred[pred >= 0].tolist()))
+                cells.append(f"{ari(s.labels, pred, s.scored):.2f} ({n_sym})")
+            lines.append(f"| {s.name}, {name} | " + " | ".join(cells) + " |")
     lines += [
         "",
         "The nearest primitive from another run chosen by another rule (the default"

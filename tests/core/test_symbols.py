@@ -140,6 +140,28 @@ def test_none_or_one_shape_makes_no_symbol(shapes):
         suggest(shapes[:3], matrix=np.zeros((2, 2)))
 
 
+def test_a_primitive_the_cut_leaves_alone_joins_the_symbol_of_least_mean_distance():
+    from buyofu.symbols.cluster import cluster_threshold
+
+    # two tight groups (0-2, 3-5) and one lone shape 6, whose single nearest shape is in
+    # the first group but whose mean distance is lower to the second: average linkage's
+    # criterion, not the nearest neighbour's
+    pts = {0: 0.0, 1: 0.02, 2: 0.04, 3: 1.0, 4: 1.02, 5: 1.04}
+    d = np.array([[abs(pts[i] - pts[j]) for j in range(6)] for i in range(6)])
+    lone = np.array([0.6, 0.95, 0.95, 0.62, 0.62, 0.62])
+    d = np.block([[d, lone[:, None]], [lone[None, :], np.zeros((1, 1))]])
+    got, params = cluster_threshold(d, threshold=0.3)
+    assert params["attach"] is True
+    assert got[:3].tolist() == [got[0]] * 3 and got[3:6].tolist() == [got[3]] * 3
+    assert got[0] != got[3] and got[6] == got[3]
+    before, _ = cluster_threshold(d, threshold=0.3, attach=False)
+    assert before[6] == -1 and (before[:6] >= 0).all()
+    # condensed distances give the same
+    from scipy.spatial.distance import squareform
+
+    assert cluster_threshold(squareform(d), threshold=0.3)[0].tolist() == got.tolist()
+
+
 def test_progress_is_reported_from_0_to_1(shapes):
     seen: list[float] = []
     suggest(shapes, progress=seen.append)

@@ -9,7 +9,10 @@ Methods (:data:`CLUSTER_METHODS`), all on the exact distance matrix
   number of clusters picked by the best silhouette (2 .. :data:`MAX_K`).
 - ``"threshold"``: average linkage cut at a distance (:data:`THRESHOLD`, in body sizes):
   two groups whose mean distance exceeds it stay apart, so the number of symbols follows
-  from how different the movements are; singletons are left unassigned (-1).
+  from how different the movements are. A primitive the cut leaves alone makes no
+  symbol of its own; it joins the symbol with the least mean distance to it, the one
+  average linkage would merge it into first (:func:`attach_singletons`). Only when no
+  symbol is left at all do primitives stay unassigned (-1).
 
 ``n_symbols`` overrides the choice: average linkage cut into exactly that many clusters
 (``params["override"]`` says so). ``docs/symbols.md`` compares the methods on the DFKI
@@ -27,10 +30,11 @@ import numpy as np
 from buyofu.symbols.shape import PrimitiveShape, shape_params
 from buyofu.symbols.similar import DEFAULT_METRIC, PENALTY, condensed_distances
 
-VERSION_BASE = "2"
+VERSION_BASE = "3"
 MAX_K = 40
 MIN_CLUSTER_SIZE = 3
 THRESHOLD = 0.375
+ATTACH = True  # a primitive the cut leaves alone joins the nearest symbol
 Progress = Callable[[float], None] | None
 
 
@@ -151,19 +155,45 @@ def cluster_agglomerative(d: np.ndarray, max_k: int = MAX_K) -> tuple[np.ndarray
     return best[2], {"k": best[1], "silhouette": round(best[0], 4), "linkage": "average"}
 
 
+def attach_singletons(d: np.ndarray, labels: np.ndarray) -> np.ndarray:
+    """``labels`` with each unassigned (-1) shape given the cluster of least mean distance
+    to it (average linkage's own criterion: the cluster it would be merged into first),
+    all against the clusters as they were; unchanged when there is no cluster."""
+    labels = np.asarray(labels, dtype=int)
+    lone = np.flatnonzero(labels < 0)
+    clustered = np.flatnonzero(labels >= 0)
+    if not len(lone) or not len(clustered):
+        return labels
+    ids, member_of = np.unique(labels[clustered], return_inverse=True)
+    onehot = np.zeros((len(clustered), len(ids)))
+    onehot[np.arange(len(clustered)), member_of] = 1.0
+    sizes = onehot.sum(axis=0)
+    out = labels.copy()
+    for r0 in range(0, len(lone), 512):
+        rows = lone[r0 : r0 + 512]
+        means = (_block(d, rows, clustered) @ onehot) / sizes
+        out[rows] = ids[np.argmin(means, axis=1)]
+    return out
+
+
 def cluster_threshold(
-    d: np.ndarray, threshold: float = THRESHOLD
+    d: np.ndarray, threshold: float = THRESHOLD, attach: bool = ATTACH
 ) -> tuple[np.ndarray, dict[str, Any]]:
-    """Average linkage cut at ``threshold`` (body sizes); clusters of one are left out."""
+    """Average linkage cut at ``threshold`` (body sizes). Clusters of one make no symbol:
+    with ``attach`` their primitive joins the nearest cluster by mean distance
+    (:func:`attach_singletons`), without it it is left out (-1)."""
     from scipy.cluster.hierarchy import fcluster
 
     n = _n_of(d)
+    params = {"threshold": threshold, "linkage": "average", "attach": attach}
     if n < 2:
-        return np.full(n, -1), {"threshold": threshold}
+        return np.full(n, -1), params
     labels = fcluster(_average_linkage(d), t=threshold, criterion="distance") - 1
     counts = np.bincount(labels)
     labels = np.where(counts[labels] < 2, -1, labels)
-    return labels, {"threshold": threshold, "linkage": "average"}
+    if attach:
+        labels = attach_singletons(d, labels)
+    return labels, params
 
 
 ClusterFn = Callable[..., tuple[np.ndarray, dict[str, Any]]]
