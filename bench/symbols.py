@@ -690,6 +690,45 @@ def attempts(sets: list[Set], motions: dict[str, Any]) -> list[str]:
         [(p, t) for p in PENALTIES for t in thresholds],
         thr,
     )
+
+    def nn_join(d: np.ndarray, t: float) -> np.ndarray:
+        pred = alone(d, t)
+        e = d + np.diag(np.full(len(d), np.inf))
+        out = pred.copy()
+        for i in np.flatnonzero(pred < 0):
+            j = next((j for j in np.argsort(e[i]) if pred[j] >= 0), None)
+            if j is not None:
+                out[i] = pred[j]
+        return out
+
+    add(
+        "hand; threshold, a lone primitive joins its nearest neighbour's symbol",
+        base_mats,
+        [(p, t) for p in PENALTIES for t in thresholds],
+        nn_join,
+    )
+
+    def gap_cut(d: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+        from scipy.cluster.hierarchy import linkage
+        from scipy.spatial.distance import squareform
+
+        lo, hi = band
+        heights = linkage(squareform(d, checks=False), "average")[:, 2]
+        h = np.concatenate([[0.0], heights, [np.inf]])
+        widest, cut = -1.0, (lo + hi) / 2
+        for a, b in zip(h[:-1], h[1:], strict=True):
+            a2, b2 = max(a, lo), min(b, hi)
+            if b2 > a2 and b2 - a2 > widest:
+                widest, cut = b2 - a2, (a2 + b2) / 2
+        return thr(d, cut)
+
+    bands = [(a, round(a + w, 3)) for w in (0.05, 0.1, 0.15) for a in (0.25, 0.3, 0.325, 0.35)]
+    add(
+        "hand; cut in the widest gap of the tree's heights inside a band (band picked in the folds)",
+        base_mats,
+        [(p, b) for p in PENALTIES for b in bands],
+        gap_cut,
+    )
     for elbow, speed in ((0.5, 0.0), (1.0, 0.0), (0.0, 0.1), (0.0, 0.2), (0.5, 0.1)):
         shapes = extra_channels(sets, motions, elbow, speed)
         mats = {p: [distance_matrix(x, penalty=p) for x in shapes] for p in PENALTIES}
