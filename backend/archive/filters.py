@@ -5,6 +5,7 @@ from typing import Any
 import django_filters
 from django.db.models import Q
 
+from archive.current import current_run_ids
 from archive.models import Capture, Primitive
 
 
@@ -39,6 +40,13 @@ class PrimitiveFilter(django_filters.FilterSet):
     capture = django_filters.UUIDFilter(field_name="capture_id")
     run = django_filters.UUIDFilter(field_name="run_id")
     part = django_filters.CharFilter()
+    current = django_filters.BooleanFilter(
+        method="filter_current",
+        help_text=(
+            "true: only each capture's current run (its newest succeeded automatic run,"
+            " archive.current); false or absent: every run, superseded and manual ones too"
+        ),
+    )
     min_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="gte")
     max_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="lte")
     window_start = django_filters.NumberFilter(
@@ -61,6 +69,11 @@ class PrimitiveFilter(django_filters.FilterSet):
 
     def noop(self, qs: Any, name: str, value: Any) -> Any:
         return qs
+
+    def filter_current(self, qs: Any, name: str, value: bool | None) -> Any:
+        if not value:
+            return qs
+        return qs.filter(run_id__in=current_run_ids(Capture.objects.all()))
 
     def filter_queryset(self, queryset: Any) -> Any:
         qs = super().filter_queryset(queryset)

@@ -61,6 +61,13 @@ class CaptureDetailSerializer(CaptureSerializer):
         ]
 
 
+class UploadedCaptureSerializer(CaptureDetailSerializer):
+    """The capture in the upload's answer: its ingest report is at its own URL (`report`)."""
+
+    class Meta(CaptureDetailSerializer.Meta):
+        fields = [f for f in CaptureDetailSerializer.Meta.fields if f != "ingest"]
+
+
 MAX_NAME_BYTES = (
     255  # a file name the filesystem keeps (NAME_MAX) and the database's 255 characters
 )

@@ -8,7 +8,7 @@ from uuid import UUID
 from django.conf import settings
 from django.db import transaction
 from django.db.models import Prefetch
-from django.http import FileResponse, HttpResponse
+from django.http import FileResponse, HttpResponse, JsonResponse
 from django.shortcuts import get_object_or_404
 from drf_spectacular.types import OpenApiTypes
 from drf_spectacular.utils import (
@@ -24,6 +24,15 @@ from rest_framework.request import Request
 from rest_framework.response import Response
 
 from archive.errors import Conflict, InvalidInput, NotFound, ServiceError
+from archive.exports import (
+    BOUNDARY_COLUMNS,
+    PRIMITIVE_COLUMNS,
+    boundary_rows,
+    export_document,
+    file_name,
+    primitive_rows,
+    to_csv,
+)
 from archive.filters import CaptureFilter, PrimitiveFilter
 from archive.ingest import create_capture, delete_capture
 from archive.listing import LIST_COLUMNS, list_items, visible_captures
@@ -48,10 +57,29 @@ from archive.serializers import (
     PrimitiveSerializer,
     RunDetailSerializer,
     RunSerializer,
+    UploadedCaptureSerializer,
     UploadSerializer,
 )
 
 ERROR = ErrorSerializer
+
+
+def ingest_summary(capture: Capture) -> dict[str, Any]:
+    """The upload answer's short form of the ingest report (the whole one: `report`)."""
+    ingest = capture.ingest or {}
+    return {
+        "format": ingest.get("format", capture.format),
+        "fps": capture.fps,
+        "n_frames": capture.n_frames,
+        "n_points": capture.n_points,
+        "source_units": ingest.get("source_units", ""),
+        "up_axis": ingest.get("up_axis", ""),
+        "assumptions": list(ingest.get("assumptions") or []),
+        "warnings": list(ingest.get("warnings") or []),
+        "report": f"/api/captures/{capture.id}/report/",
+    }
+
+
 # A record id in a URL: a UUID, with or without its dashes, in either case. Anything else
 # is not a route at all and answers the API's JSON 404 (archive.errors.not_found).
 UUID_PATTERN = "[0-9a-fA-F]{8}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{12}"
@@ -63,6 +91,30 @@ def _uuid_or_none(text: str) -> UUID | None:
         return UUID(text)
     except ValueError:
         return None
+
+
+EXPORT_PARAMETERS = [
+    OpenApiParameter(
+        "as",
+        OpenApiTypes.STR,
+        enum=["json", "csv"],
+        description="json (the default) or csv; either is sent as a file to download",
+    )
+]
+
+
+def _export(run: SegmentationRun, what: str, request: Request) -> HttpResponse:
+    kind = request.query_params.get("as", "json")
+    if kind not in ("json", "csv"):
+        raise InvalidInput("as", f"expected json or csv; got {kind[:40]!r}")
+    if kind == "csv":
+        rows = boundary_rows(run) if what == "boundaries" else primitive_rows(run)
+        columns = BOUNDARY_COLUMNS if what == "boundaries" else PRIMITIVE_COLUMNS
+        resp = HttpResponse(to_csv(rows, columns), content_type="text/csv; charset=utf-8")
+    else:
+        resp = JsonResponse(export_document(run, what))
+    resp["Content-Disposition"] = f'attachment; filename="{file_name(run, what, kind)}"'
+    return resp
 
 
 class ApiViewSet(viewsets.GenericViewSet):
@@ -145,8 +197,23 @@ class CaptureViewSet(
             201: inline_serializer(
                 "UploadResult",
                 {
-                    "capture": CaptureDetailSerializer(),
-                    "ingest": serializers.DictField(),
+                    "capture": UploadedCaptureSerializer(),
+                    "summary": inline_serializer(
+                        "IngestSummary",
+                        {
+                            "format": serializers.CharField(),
+                            "fps": serializers.FloatField(),
+                            "n_frames": serializers.IntegerField(),
+                            "n_points": serializers.IntegerField(),
+                            "source_units": serializers.CharField(),
+                            "up_axis": serializers.CharField(),
+                            "assumptions": serializers.ListField(child=serializers.CharField()),
+                            "warnings": serializers.ListField(child=serializers.CharField()),
+                            "report": serializers.CharField(
+                                help_text="the URL of the whole ingest report"
+                            ),
+                        },
+                    ),
                     "first_run": inline_serializer(
                         "FirstRun",
                         {"id": serializers.UUIDField(), "status": serializers.CharField()},
@@ -206,15 +273,28 @@ class CaptureViewSet(
             fps=fps,
         )
         capture = self.get_queryset().get(pk=capture.pk)
-        body = CaptureDetailSerializer(capture, context={"request": request}).data
+        body = UploadedCaptureSerializer(capture, context={"request": request}).data
         return Response(
             {
                 "capture": body,
-                "ingest": capture.ingest,
                 "first_run": {"id": str(run.id), "status": run.status},
+                "summary": ingest_summary(capture),
             },
             status=status.HTTP_201_CREATED,
         )
+
+    @extend_schema(
+        responses={200: OpenApiTypes.OBJECT, 404: ERROR},
+        description=(
+            "The ingest report: what the reader found and assumed (format, frame rate, units,"
+            " up axis, rotation orders, channel layout, which points feed which part, missing"
+            " samples, assumptions, warnings, and the marker map's reading for a C3D take)."
+        ),
+    )
+    @action(detail=True, methods=["get"])
+    def report(self, request: Request, pk: str | None = None, **kwargs: Any) -> Response:
+        capture = self.get_object()
+        return Response(capture.ingest)
 
     @extend_schema(
         request=CaptureUpdateSerializer,
@@ -378,6 +458,48 @@ class RunViewSet(mixins.RetrieveModelMixin, ApiViewSet):
         if run.curves is None:
             raise Conflict(f"run {run.id} is {run.status}; curves come when it succeeds")
         return Response({"run": str(run.id), "parts": run.curves})
+
+    @extend_schema(
+        operation_id="runs_boundaries_download",
+        parameters=EXPORT_PARAMETERS,
+        responses={
+            (200, "application/json"): OpenApiTypes.OBJECT,
+            (200, "text/csv"): OpenApiTypes.STR,
+            400: ERROR,
+            404: ERROR,
+            409: ERROR,
+        },
+        description=(
+            "The run's boundaries to download: one row per boundary, columns part, frame (0-based"
+            " at the capture's rate, a new primitive starts there), time_s, cases (`3+5`; 0 for"
+            " a manual boundary), filled (in a bridged gap). JSON: `{run, capture, kind,"
+            " method, fps, convention, unavailable: {PART: reason}, boundaries: [rows]}`."
+            " 409 while the run has not succeeded."
+        ),
+    )
+    @action(detail=True, methods=["get"], url_path="boundaries")
+    def boundaries(self, request: Request, pk: str | None = None, **kwargs: Any) -> HttpResponse:
+        return _export(self.get_object(), "boundaries", request)
+
+    @extend_schema(
+        operation_id="runs_primitives_download",
+        parameters=EXPORT_PARAMETERS,
+        responses={
+            (200, "application/json"): OpenApiTypes.OBJECT,
+            (200, "text/csv"): OpenApiTypes.STR,
+            400: ERROR,
+            404: ERROR,
+            409: ERROR,
+        },
+        description=(
+            "The run's primitives to download: part, index, start_frame, end_frame (exclusive),"
+            " start_s, end_s, duration_s. JSON: as for boundaries, with `primitives: [rows]`."
+            " 409 while the run has not succeeded."
+        ),
+    )
+    @action(detail=True, methods=["get"], url_path="primitives")
+    def primitives(self, request: Request, pk: str | None = None, **kwargs: Any) -> HttpResponse:
+        return _export(self.get_object(), "primitives", request)
 
     @extend_schema(
         parameters=[

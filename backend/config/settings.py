@@ -35,6 +35,7 @@ INSTALLED_APPS = [
     "rest_framework.authtoken",
     "django_filters",
     "drf_spectacular",
+    "drf_spectacular_sidecar",  # Swagger UI's files, pinned, served from our static files
     "accounts",
     "archive",
     "symbols",
@@ -200,6 +201,11 @@ SPECTACULAR_SETTINGS = {
         " primitive starts here'; times are seconds."
     ),
     "VERSION": "1.0.0",
+    # /api/docs/ loads Swagger UI from our own static files (drf-spectacular-sidecar,
+    # pinned in constraints.txt), never from a CDN: it works without internet.
+    "SWAGGER_UI_DIST": "SIDECAR",
+    "SWAGGER_UI_FAVICON_HREF": "SIDECAR",
+    "REDOC_DIST": "SIDECAR",
     "SERVE_INCLUDE_SCHEMA": False,
     "COMPONENT_SPLIT_REQUEST": True,
     # The models' choice sets by name (their labels differ from the upload form's, so

@@ -7,6 +7,8 @@ scripts alike. `{name}` placeholders are filled in by the script.
 
 from __future__ import annotations
 
+from typing import Any
+
 from django.utils.translation import gettext_lazy as _
 
 MESSAGES = {
@@ -109,6 +111,8 @@ MESSAGES = {
     "role.right_knee": _("right knee"),
     "role.left_knee": _("left knee"),
     "role.neck": _("neck"),
+    "role.right_hip": _("right hip"),
+    "role.left_hip": _("left hip"),
     "markers.add": _("add a marker…"),
     "markers.addTo": _("Add a marker to {role}"),
     "markers.remove": _("Take {label} away from {role}"),
@@ -126,10 +130,77 @@ MESSAGES = {
     "markers.applied": _("Map saved; the run is going. The page reloads when it is done."),
     "markers.nameFirst": _("Give the map a name first."),
     "markers.savedNamed": _("Saved as the named map {name}."),
+    # cap-small: the meta line, visibility, formats, run labels, library cards
+    "capture.meta": _("{format} · {fps} fps · {frames} frames · {duration}"),
+    "visibility.private": _("private"),
+    "visibility.internal": _("internal"),
+    "visibility.public": _("public"),
+    "source.hand": _("by hand"),
+    "source.truth": _("truth file {name}"),
+    "runs.label": _("{what} · {when} · {id}"),
+    "card.primitives": _("Primitives"),
+    "card.primitivesCount": _("{n} (current run)"),
+    "card.noRun": _("no current run"),
+    "card.latestRun": _("latest run: {method} {status}"),
+    "card.poses": _("Poses across the take"),
+    "library.sort": _("Sort by"),
+    "upload.files": _("{n} files chosen"),
+    "upload.batchItem": _("{name}: {status}"),
+    "upload.batchDone": _("{ok} of {n} uploaded and segmented."),
+    "upload.summary": _("Read: {frames} frames at {fps} fps, {points} points; {notes} notes."),
+    # the capture's metadata panel
+    "meta.saved": _("Metadata saved."),
+    "meta.deleteConfirm": _("Delete this capture, its files and every run? This cannot be undone."),
+    "meta.deleted": _("Deleted. Back to the library…"),
+    "meta.none": _("—"),
+    # downloads
+    "download.boundaries": _("boundaries"),
+    "download.primitives": _("primitives"),
+    # plots
+    "plot.speed": _("{point} speed"),
+    "plot.stepSpeed": _("{point} step speed"),
+    "plot.rotation": _("{point} rotation"),
+    "plot.aria": _("{part}: speed, step speed, rotation"),
     # generic
+    "word.or": _(" or "),
     "error.network": _("The server did not answer (network error)."),
     "error.status": _("The server answered {status}."),
 }
+
+
+# Texts the server sends in English (reasons from the core, API errors), matched by a
+# regular expression (JavaScript syntax) and put into the active language by the page
+# (frontend/src/i18n.js `serverText`): {1}, {2} are the groups; a group that is a body
+# role ("head", "right_hand or left_hand") is translated with the role.* messages, and
+# a group that is itself a server text is translated in turn.
+SERVER_TEXTS: list[tuple[str, Any]] = [
+    (
+        r"^no joint or marker is mapped to (.+?): (.+)$",
+        _("no joint or marker is mapped to {1}: {2}"),
+    ),
+    (r"^no joint or marker is mapped to (.+)$", _("no joint or marker is mapped to {1}")),
+    (r"^the waist (.+) has no valid sample$", _("the waist {1} has no valid sample")),
+    (r"^(.+) \((.+)\) has no valid sample$", _("{1} ({2}) has no valid sample")),
+    (r"^no valid sample$", _("no valid sample")),
+    (r"^fewer than 2 frames$", _("fewer than 2 frames")),
+    (r"^the run has no boundaries for this part$", _("the run has no boundaries for this part")),
+    (
+        r"^marker map '(.+)' has no (.+) point \(or none of its markers is in the file\); .*$",
+        _(
+            "the marker map {1} has no {2} point (or none of its markers is in the file): map the part's markers"
+        ),
+    ),
+    (r"^Authentication credentials were not provided\.$", _("Sign in first.")),
+    (r"^You do not have permission to perform this action\.$", _("You may not do this.")),
+    (r"^Not found\.?$", _("Not found.")),
+    (r"^network error.*$", _("The server did not answer (network error).")),
+    (r"^HTTP (\d+)$", _("The server answered {1}.")),
+]
+
+
+def server_texts() -> list[list[str]]:
+    """[pattern, template] pairs in the active language (embedded in every page)."""
+    return [[pattern, str(template)] for pattern, template in SERVER_TEXTS]
 
 
 def catalogue() -> dict[str, str]:

@@ -8,6 +8,8 @@ urlpatterns = [
     path("upload/", views.upload, name="upload"),
     path("captures/<uuid:capture_id>/", views.capture, name="capture"),
     # set_language: the language switch, kept in the django_language cookie (URLs unchanged)
+    # browsers ask for /favicon.ico where a page names no icon (the API docs, a JSON answer)
+    path("favicon.ico", views.favicon, name="favicon"),
     path("i18n/", include("django.conf.urls.i18n")),
     # The single-machine default serves its own static files (runserver without DEBUG);
     # in production the web server answers /static/ from STATIC_ROOT before Django.

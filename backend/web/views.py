@@ -10,10 +10,11 @@ import uuid
 
 from django.conf import settings
 from django.contrib.auth.decorators import login_required
-from django.http import HttpRequest, HttpResponse
+from django.http import HttpRequest, HttpResponse, HttpResponseRedirect
 from django.shortcuts import render
+from django.templatetags.static import static
 
-from web.messages import catalogue
+from web.messages import catalogue, server_texts
 
 PARTS = [("HD", "head"), ("BD", "torso"), ("RAM", "right arm"), ("LAM", "left arm"), ("LG", "legs")]
 METHODS = ["yukawa2004", "speedvalley2026"]
@@ -23,6 +24,7 @@ def _context(request: HttpRequest, page: str, **extra: object) -> dict[str, obje
     return {
         "page": page,
         "messages_js": catalogue(),
+        "server_texts_js": server_texts(),
         "max_upload_bytes": settings.BUYOFU_MAX_UPLOAD_BYTES,
         **extra,
     }
@@ -43,3 +45,8 @@ def capture(request: HttpRequest, capture_id: uuid.UUID) -> HttpResponse:
         "web/capture.html",
         _context(request, "capture", capture_id=str(capture_id), methods=METHODS),
     )
+
+
+def favicon(request: HttpRequest) -> HttpResponse:
+    """/favicon.ico, which browsers ask for where a page names no icon: the site's icon."""
+    return HttpResponseRedirect(static("web/favicon.svg"))

@@ -4,6 +4,8 @@
  * Every failure is an ApiError whose message is the server's own `detail` text.
  */
 
+import { serverText } from "./i18n.js";
+
 export class ApiError extends Error {
   constructor(message, status, body) {
     super(message);
@@ -44,7 +46,7 @@ async function request(method, url, { json, headers = {} } = {}) {
   try {
     resp = await fetch(url, init);
   } catch (err) {
-    throw new ApiError(`network error: ${err.message}`, 0, null);
+    throw new ApiError(serverText(`network error: ${err.message}`), 0, null);
   }
   return resp;
 }
@@ -58,7 +60,7 @@ async function json(method, url, opts) {
   } catch {
     body = text;
   }
-  if (!resp.ok) throw new ApiError(errorMessage(body, resp.status), resp.status, body);
+  if (!resp.ok) throw new ApiError(serverText(errorMessage(body, resp.status)), resp.status, body);
   return body;
 }
 
@@ -80,7 +82,7 @@ async function binaryGet(path) {
     } catch {
       body = null;
     }
-    throw new ApiError(errorMessage(body, resp.status), resp.status, body);
+    throw new ApiError(serverText(errorMessage(body, resp.status)), resp.status, body);
   }
   return resp;
 }
@@ -189,9 +191,9 @@ export function uploadCapture(formData, onProgress) {
         body = xhr.responseText;
       }
       if (xhr.status >= 200 && xhr.status < 300) resolve(body);
-      else reject(new ApiError(errorMessage(body, xhr.status), xhr.status, body));
+      else reject(new ApiError(serverText(errorMessage(body, xhr.status)), xhr.status, body));
     });
-    xhr.addEventListener("error", () => reject(new ApiError("network error", 0, null)));
+    xhr.addEventListener("error", () => reject(new ApiError(serverText("network error"), 0, null)));
     xhr.send(formData);
   });
 }

@@ -27,13 +27,18 @@ def post_amc(user, shared_data: Path, **fields):
     )
 
 
+def report(r) -> dict:
+    """The whole ingest report of an uploaded capture (the upload answer has a summary)."""
+    return Capture.objects.get(pk=r.json()["capture"]["id"]).ingest
+
+
 def test_an_amc_uploaded_with_fps_60_is_a_60_fps_capture(owner, shared_data):
     r = post_amc(owner, shared_data, fps="60")
     assert r.status_code == 201, r.json()
     cap = r.json()["capture"]
     assert cap["fps"] == 60.0
     assert cap["duration_s"] == pytest.approx(cap["n_frames"] / 60.0)
-    ingest = r.json()["ingest"]
+    ingest = Capture.objects.get(pk=cap["id"]).ingest
     assert ingest["fps_given"] == 60.0
     assert any("fps 60 given" in a for a in ingest["assumptions"]), ingest["assumptions"]
     # the worker reads the stored take back at the rate given on upload
@@ -44,8 +49,8 @@ def test_without_fps_an_amc_is_read_at_120_and_the_report_says_so(owner, shared_
     r = post_amc(owner, shared_data)
     assert r.status_code == 201, r.json()
     assert r.json()["capture"]["fps"] == 120.0
-    assert "fps_given" not in r.json()["ingest"]
-    assert any("120 fps assumed" in a for a in r.json()["ingest"]["assumptions"])
+    assert "fps_given" not in report(r)
+    assert any("120 fps assumed" in a for a in r.json()["summary"]["assumptions"])
     assert motion_of(Capture.objects.get(pk=r.json()["capture"]["id"])).fps == 120.0
 
 

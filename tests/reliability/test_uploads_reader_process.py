@@ -27,6 +27,11 @@ def post(user, **files_and_fields):
     return client_for(user).post("/api/captures/", data, format="multipart")
 
 
+def report(body: dict) -> dict:
+    """The whole ingest report of an uploaded capture (the upload answer has a summary)."""
+    return Capture.objects.get(pk=body["capture"]["id"]).ingest
+
+
 def test_a_take_read_in_its_own_process_is_the_capture_read_inline(
     settings, owner, other, shared_data
 ):
@@ -39,7 +44,10 @@ def test_a_take_read_in_its_own_process_is_the_capture_read_inline(
     a, b = inline.json(), child.json()
     for key in ("fps", "n_frames", "duration_s", "n_points", "skeleton", "part_map", "units"):
         assert a["capture"][key] == b["capture"][key], key
-    assert a["ingest"] == b["ingest"]
+    assert {k: v for k, v in a["summary"].items() if k != "report"} == {
+        k: v for k, v in b["summary"].items() if k != "report"
+    }
+    assert report(a) == report(b)
     stored = []
     for x in (a, b):
         with Capture.objects.get(pk=x["capture"]["id"]).motion_file.open("rb") as f:
@@ -68,14 +76,14 @@ def test_an_amc_with_its_asf_and_fps_and_a_c3d_with_its_marker_map(settings, own
         fps="60",
     )
     assert amc.status_code == 201, amc.content
-    assert amc.json()["capture"]["fps"] == 60.0 and amc.json()["ingest"]["fps_given"] == 60.0
+    assert amc.json()["capture"]["fps"] == 60.0 and report(amc.json())["fps_given"] == 60.0
     c3d = post(
         owner,
         file=("subject1_run3.c3d", (dfki / "subject1_run3.c3d").read_bytes()),
         markers=("markers.json", (dfki / "markers.json").read_bytes()),
     )
     assert c3d.status_code == 201, c3d.content
-    assert c3d.json()["ingest"]["up_axis"] == "Z"
+    assert c3d.json()["summary"]["up_axis"] == "Z"
     roles = sorted(
         CaptureFile.objects.filter(capture_id=c3d.json()["capture"]["id"]).values_list(
             "role", flat=True

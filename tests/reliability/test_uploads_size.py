@@ -112,7 +112,7 @@ def test_the_web_process_does_not_grow_with_a_large_upload(tmp_path):
         up = Upload("loader", {"file": (path.name, path.read_bytes())})
         a = post_upload(stack.port, stack.tokens["loader"], up)
         assert a.status == 201, a.body
-        assert a.body["capture"]["n_frames"] > 0 and a.body["ingest"]["format"] == "bvh"
+        assert a.body["capture"]["n_frames"] > 0 and a.body["summary"]["format"] == "bvh"
         rid = a.body["first_run"]["id"]
         _RUN_OWNER[rid] = "loader"
         assert drain(stack, [rid], 600)[rid]["status"] == "succeeded"

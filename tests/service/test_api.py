@@ -88,7 +88,16 @@ def test_an_upload_is_read_at_once_and_queues_the_first_run(owner):
     )
     assert cap["fps"] == 30.0 and cap["n_frames"] == 240 and cap["format"] == "bvh"
     assert cap["units"] == "cm" and cap["visibility"] == "private"
-    assert body["ingest"]["rotation_orders"]["root"] == "ZYX"
+    # the answer has a summary; the whole ingest report is at its own URL
+    assert "ingest" not in body and "ingest" not in cap
+    summary = body["summary"]
+    assert summary["format"] == "bvh" and summary["n_frames"] == 240 and summary["fps"] == 30.0
+    assert summary["report"] == f"/api/captures/{cap['id']}/report/"
+    report = client_for(owner).get(summary["report"])
+    assert report.status_code == 200
+    assert report.json()["rotation_orders"]["root"] == "ZYX"
+    assert report.json()["n_frames"] == 240
+    assert client_for().get(summary["report"]).status_code == 404  # private: as if missing
     assert body["first_run"]["status"] == "queued"
     run = SegmentationRun.objects.get(pk=body["first_run"]["id"])
     assert run.method == "yukawa2004" and run.params["thr_d_s"] == pytest.approx(1 / 3)

@@ -124,7 +124,7 @@ def test_an_upload_chooses_a_named_map(owner, other, shared_data):
     assert r.status_code == 201, r.json()
     cap = Capture.objects.get(pk=r.json()["capture"]["id"])
     assert cap.skeleton["names"] == ["root", "right_hand", "right_elbow", "right_shoulder"]
-    assert r.json()["ingest"]["extra"]["marker_map"]["name"] == "dfki_right_arm"
+    assert cap.ingest["extra"]["marker_map"]["name"] == "dfki_right_arm"
     kept = cap.files.get(role=CaptureFile.Role.MARKERS)
     with kept.file.open("rb") as f:
         assert parse_marker_map(f.read().decode(), name="kept").points["root"] == (
@@ -155,7 +155,8 @@ def test_an_upload_refuses_a_map_file_and_a_named_map_together_or_an_unknown_id(
 
 def test_the_raw_markers_of_a_c3d_capture(owner, other, shared_data):
     c3d = shared_data / "dfki" / "subject1_run1.c3d"
-    cap = upload_file(client_for(owner), c3d).json()["capture"]
+    r_up = upload_file(client_for(owner), c3d).json()
+    cap = r_up["capture"]
     r = client_for(owner).get(f"/api/captures/{cap['id']}/markers/")
     assert r.status_code == 200
     raw = read_c3d_markers(c3d)
@@ -163,7 +164,7 @@ def test_the_raw_markers_of_a_c3d_capture(owner, other, shared_data):
     assert labels == list(raw.labels)
     n_frames, n_markers = int(r["X-Buyofu-Frames"]), int(r["X-Buyofu-Markers"])
     pos = np.frombuffer(r.content, "<f4").reshape(n_frames, n_markers, 3)
-    expect = to_y_up(raw.positions * 0.001, cap["ingest"]["up_axis"])
+    expect = to_y_up(raw.positions * 0.001, r_up["summary"]["up_axis"])
     np.testing.assert_allclose(pos, expect, atol=1e-5, equal_nan=True)
     assert client_for(other).get(f"/api/captures/{cap['id']}/markers/").status_code == 404
 
@@ -175,7 +176,7 @@ def test_a_new_map_for_a_capture_starts_a_run_and_can_be_kept_as_a_named_map(
     c = client_for(owner)
     body = upload_file(c, c3d).json()
     cid = body["capture"]["id"]
-    assert body["ingest"]["extra"]["marker_map"]["source"] == "inferred"
+    assert c.get(body["summary"]["report"]).json()["extra"]["marker_map"]["source"] == "inferred"
     first = run_now(SegmentationRun.objects.get(pk=body["first_run"]["id"]))
     assert not first.result["parts"]["RAM"]["available"]
     assert "--markers" in first.result["parts"]["RAM"]["reason"]
@@ -228,7 +229,11 @@ def test_a_renamed_marker_set_uploaded_without_a_map_is_segmented_on_all_parts(o
     path, _ = marker_take(tmp_path, DANCE_27)
     r = upload_file(client_for(owner), path)
     assert r.status_code == 201, r.json()
-    inference = r.json()["ingest"]["extra"]["marker_map"]["inference"]
+    inference = (
+        client_for(owner)
+        .get(r.json()["summary"]["report"])
+        .json()["extra"]["marker_map"]["inference"]
+    )
     assert len(inference["assignments"]) == 25
     run = run_now(SegmentationRun.objects.get(pk=r.json()["first_run"]["id"]))
     assert all(run.result["parts"][p]["available"] for p in PARTS)

@@ -48,7 +48,7 @@ def test_a_dfki_c3d_with_its_marker_map(worker_process, owner, shared_data):
     markers = shared_data / "dfki" / "markers.json"
     r = post_file(client_for(owner), c3d, markers=markers)
     assert r.status_code == 201, r.json()
-    assert r.json()["ingest"]["up_axis"] == "Z"
+    assert r.json()["summary"]["up_axis"] == "Z"
     run = wait_for_run(client_for(), r.json()["first_run"]["id"])
     assert run["status"] == "succeeded", run
     core = segment(read_motion(c3d, markers=load_marker_map(markers))).to_dict()

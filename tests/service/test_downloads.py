@@ -1,0 +1,117 @@
+"""A run's boundaries and primitives as files (CSV, JSON), the ingest report at its own
+URL, and /api/primitives/?current=true (each capture's current run only)."""
+
+from __future__ import annotations
+
+import csv
+import io
+
+import pytest
+
+from archive.current import current_run
+from archive.models import Primitive
+from archive.runs import create_manual_run, start_run
+from tests.service.conftest import client_for
+from tests.service.test_api import make_capture, run_now
+
+pytestmark = pytest.mark.django_db
+
+
+def test_boundaries_download_as_csv_and_json_match_the_run(owner):
+    capture, run = make_capture(owner, visibility="public")
+    run = run_now(run)
+    c = client_for()
+    r = c.get(f"/api/runs/{run.id}/boundaries/?as=csv")
+    assert r.status_code == 200 and r["Content-Type"].startswith("text/csv")
+    assert (
+        r["Content-Disposition"] == f'attachment; filename="run-{str(run.id)[:8]}-boundaries.csv"'
+    )
+    rows = list(csv.DictReader(io.StringIO(r.content.decode())))
+    parts = run.result["parts"]
+    expected = [
+        (p, b)
+        for p in ("HD", "BD", "RAM", "LAM", "LG")
+        if parts[p]["available"]
+        for b in parts[p]["boundaries"]
+    ]
+    assert expected, "the synthetic take has boundaries"
+    assert [(row["part"], int(row["frame"])) for row in rows] == expected
+    first = rows[0]
+    assert float(first["time_s"]) == pytest.approx(int(first["frame"]) / capture.fps)
+    assert all(row["cases"] and row["filled"] in ("true", "false") for row in rows)
+    doc = c.get(f"/api/runs/{run.id}/boundaries/").json()
+    assert doc["run"] == str(run.id) and doc["fps"] == capture.fps
+    assert [(b["part"], b["frame"]) for b in doc["boundaries"]] == expected
+
+
+def test_primitives_download_lists_the_stored_primitives(owner):
+    _, run = make_capture(owner, visibility="public")
+    run = run_now(run)
+    c = client_for()
+    rows = list(
+        csv.DictReader(
+            io.StringIO(c.get(f"/api/runs/{run.id}/primitives/?as=csv").content.decode())
+        )
+    )
+    assert len(rows) == Primitive.objects.filter(run=run).count() > 0
+    ram = [r for r in rows if r["part"] == "RAM"]
+    assert [[int(r["start_frame"]), int(r["end_frame"])] for r in ram] == run.result["parts"][
+        "RAM"
+    ]["primitives"]
+    doc = c.get(f"/api/runs/{run.id}/primitives/?as=json").json()
+    assert len(doc["primitives"]) == len(rows)
+
+
+def test_a_download_of_an_unfinished_run_or_a_bad_kind_is_refused_in_the_error_shape(owner):
+    _, run = make_capture(owner, visibility="public")
+    r = client_for().get(f"/api/runs/{run.id}/boundaries/?as=csv")
+    assert r.status_code == 409 and "queued" in r.json()["detail"]
+    run = run_now(run)
+    r = client_for().get(f"/api/runs/{run.id}/primitives/?as=xlsx")
+    assert r.status_code == 400 and r.json()["field"] == "as"
+
+
+def test_a_private_runs_download_answers_others_404(owner, other):
+    _, run = make_capture(owner, visibility="private")
+    run = run_now(run)
+    assert client_for(owner).get(f"/api/runs/{run.id}/boundaries/").status_code == 200
+    for who in (client_for(other), client_for()):
+        assert who.get(f"/api/runs/{run.id}/boundaries/?as=csv").status_code == 404
+        assert who.get(f"/api/runs/{run.id}/primitives/").status_code == 404
+
+
+def test_a_manual_runs_boundaries_download_with_case_0(owner):
+    capture, run = make_capture(owner, visibility="public")
+    manual = create_manual_run(capture, owner, {"RAM": {"boundaries": [30, 90]}})
+    rows = client_for().get(f"/api/runs/{manual.id}/boundaries/").json()["boundaries"]
+    assert [(r["part"], r["frame"], r["cases"]) for r in rows] == [
+        ("RAM", 30, "0"),
+        ("RAM", 90, "0"),
+    ]
+
+
+def test_primitives_current_true_lists_only_each_captures_current_run(owner):
+    a, first_a = make_capture(owner, visibility="public", seed=1)
+    b, first_b = make_capture(owner, visibility="public", seed=2)
+    run_now(first_a)
+    run_now(first_b)
+    newer = run_now(start_run(a, owner, "yukawa2004", {"thr_d_s": 0.5}, None, None))
+    create_manual_run(a, owner, {"RAM": {"boundaries": [30, 90]}})
+    assert current_run(a) == newer
+    c = client_for()
+    every = c.get("/api/primitives/?page_size=1").json()["count"]
+    current = c.get("/api/primitives/?current=true&page_size=500").json()
+    runs = {p["run"] for p in current["results"]}
+    assert runs == {str(newer.id), str(first_b.id)}
+    assert current["count"] == Primitive.objects.filter(run__in=[newer, first_b]).count()
+    assert every == Primitive.objects.count() > current["count"]
+    assert c.get("/api/primitives/?current=false&page_size=1").json()["count"] == every
+    one = c.get(f"/api/primitives/?current=true&capture={a.id}&page_size=1").json()["count"]
+    assert one == Primitive.objects.filter(run=newer).count()
+
+
+def test_the_ingest_report_has_its_own_url(owner, other):
+    capture, _ = make_capture(owner, visibility="private")
+    r = client_for(owner).get(f"/api/captures/{capture.id}/report/")
+    assert r.status_code == 200 and r.json() == capture.ingest and r.json()["format"] == "bvh"
+    assert client_for(other).get(f"/api/captures/{capture.id}/report/").status_code == 404
