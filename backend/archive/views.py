@@ -40,6 +40,7 @@ from archive.marker_maps import check_upload_choice, upload_map_file
 from archive.models import Capture, CaptureFile, Primitive, RunKind, SegmentationRun
 from archive.parsers import UNSTORABLE, FormParser, JSONParser
 from archive.permissions import OwnerOrStaffWrites
+from archive.poses import MAX_POSES, pose_strip
 from archive.runs import (
     cancel_run,
     change_part_map,
@@ -295,6 +296,33 @@ class CaptureViewSet(
     def report(self, request: Request, pk: str | None = None, **kwargs: Any) -> Response:
         capture = self.get_object()
         return Response(capture.ingest)
+
+    @extend_schema(
+        parameters=[
+            OpenApiParameter(
+                "n", OpenApiTypes.INT, description=f"how many poses, 1 to {MAX_POSES} (default 5)"
+            )
+        ],
+        responses={200: OpenApiTypes.OBJECT, 400: ERROR, 404: ERROR},
+        description=(
+            "A few poses spread over the take, seen from the front, for a thumbnail:"
+            " `{capture, parents, poses: [{frame, time_s, points: [[x, y] | null, ...]}]}`"
+            " (metres, x right, y up; `parents` joins the points into bones, -1 for none)."
+        ),
+    )
+    @action(detail=True, methods=["get"])
+    def poses(self, request: Request, pk: str | None = None, **kwargs: Any) -> Response:
+        capture = self.get_object()
+        raw = request.query_params.get("n", "5")
+        try:
+            n = int(raw)
+        except ValueError:
+            raise InvalidInput("n", f"expected a whole number of poses; got {raw[:40]!r}") from None
+        if not 1 <= n <= MAX_POSES:
+            raise InvalidInput("n", f"expected 1 to {MAX_POSES} poses; got {n}")
+        resp = Response(pose_strip(capture, n))
+        resp["Cache-Control"] = "private, max-age=3600"
+        return resp
 
     @extend_schema(
         request=CaptureUpdateSerializer,

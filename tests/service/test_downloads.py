@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import io
 
+import numpy as np
 import pytest
 
 from archive.current import current_run
@@ -115,3 +116,22 @@ def test_the_ingest_report_has_its_own_url(owner, other):
     r = client_for(owner).get(f"/api/captures/{capture.id}/report/")
     assert r.status_code == 200 and r.json() == capture.ingest and r.json()["format"] == "bvh"
     assert client_for(other).get(f"/api/captures/{capture.id}/report/").status_code == 404
+
+
+def test_a_pose_strip_reads_a_few_frames_of_the_stored_positions(owner, other):
+    from archive.storage import motion_of
+
+    capture, _ = make_capture(owner, visibility="private")
+    r = client_for(owner).get(f"/api/captures/{capture.id}/poses/?n=4")
+    assert r.status_code == 200, r.json()
+    body = r.json()
+    assert body["parents"] == capture.skeleton["parents"]
+    frames = [p["frame"] for p in body["poses"]]
+    assert frames == [30, 90, 150, 210]  # the middles of four stretches of 240 frames
+    motion = motion_of(capture)
+    for pose in body["poses"]:
+        xy = motion.positions[pose["frame"], :, :2]
+        assert np.allclose(np.array(pose["points"], float), xy, atol=0.0006)
+    assert client_for(other).get(f"/api/captures/{capture.id}/poses/").status_code == 404
+    bad = client_for(owner).get(f"/api/captures/{capture.id}/poses/?n=99")
+    assert bad.status_code == 400 and bad.json()["field"] == "n"

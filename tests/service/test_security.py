@@ -57,6 +57,8 @@ ROUTES: dict[str, str] = {
     "api/captures/{pk}/runs/": "capture",
     "api/captures/{pk}/runs.{format}": "capture",
     "api/captures/{pk}/report/": "capture",
+    "api/captures/{pk}/poses/": "capture",
+    "api/captures/{pk}/poses.{format}": "capture",
     "api/captures/{pk}/report.{format}": "capture",
     "api/captures/{pk}/markers/": "capture",
     "api/captures/{pk}/marker-map/": "capture",
