@@ -197,3 +197,43 @@ export function uploadCapture(formData, onProgress) {
     xhr.send(formData);
   });
 }
+
+/** Change a capture's metadata (PATCH); answers the capture. */
+export function updateCapture(id, fields) {
+  return json("PATCH", `/api/captures/${id}/`, { json: fields });
+}
+
+/** Delete a capture with its files and runs. */
+export async function deleteCapture(id) {
+  const resp = await request("DELETE", `/api/captures/${id}/`);
+  if (!resp.ok) {
+    let body = null;
+    try {
+      body = await resp.json();
+    } catch {
+      body = null;
+    }
+    throw new ApiError(serverText(errorMessage(body, resp.status)), resp.status, body);
+  }
+}
+
+/** The URL of a run's boundaries or primitives as a file: what = "boundaries" | "primitives", as = "csv" | "json". */
+export function downloadUrl(runId, what, as) {
+  return `/api/runs/${runId}/${what}/?as=${as}`;
+}
+
+/** The URL of a capture's original file. */
+export function originalFileUrl(captureId) {
+  return `/api/captures/${captureId}/file/`;
+}
+
+/** How many primitives the capture's current run has (its newest succeeded automatic run). */
+export async function currentPrimitiveCount(captureId) {
+  const q = new URLSearchParams({ current: "true", capture: captureId, page_size: "1" });
+  return (await json("GET", `/api/primitives/?${q}`)).count;
+}
+
+/** A few front-view poses across the take, for a thumbnail. */
+export function getPoses(captureId, n = 5) {
+  return json("GET", `/api/captures/${captureId}/poses/?n=${n}`);
+}

@@ -61,14 +61,14 @@ export function createPlots(root, statusEl, hub) {
       fig.className = "plot";
       fig.dataset.part = part;
       fig.setAttribute("role", "img");
-      fig.setAttribute("aria-label", `${partName(part)}: speed, step speed, rotation`);
+      fig.setAttribute("aria-label", t("plot.aria", { part: partName(part) }));
       root.appendChild(fig);
       const traces = [];
       for (const cv of c.curves) {
         const x = cv.speed.map((_, i) => i / c.curves_fps);
-        traces.push({ x, y: cv.speed, name: `${cv.point} speed`, mode: "lines", line: { width: 1, color: "#9aa7b4" } });
-        traces.push({ x, y: cv.speed_step, name: `${cv.point} step speed`, mode: "lines", line: { width: 1.5, color: "#1b3a5c" } });
-        if (cv.rotation) traces.push({ x, y: cv.rotation, name: `${cv.point} rotation`, yaxis: "y2", mode: "lines", line: { width: 1, color: "#b3261e" } });
+        traces.push({ x, y: cv.speed, name: t("plot.speed", { point: cv.point }), mode: "lines", line: { width: 1, color: "#9aa7b4" } });
+        traces.push({ x, y: cv.speed_step, name: t("plot.stepSpeed", { point: cv.point }), mode: "lines", line: { width: 1.5, color: "#1b3a5c" } });
+        if (cv.rotation) traces.push({ x, y: cv.rotation, name: t("plot.rotation", { point: cv.point }), yaxis: "y2", mode: "lines", line: { width: 1, color: "#b3261e" } });
       }
       const shapes = shapesFor(part);
       P.newPlot(

@@ -6,8 +6,8 @@
 import * as api from "./api.js";
 import { diffRuns } from "./model/diff.js";
 import { PARTS } from "./model/boundaries.js";
-import { isFinished, runLabel, runRequest } from "./model/runs.js";
-import { partName, t } from "./i18n.js";
+import { isFinished, runLabel, runRequest, runWhat } from "./model/runs.js";
+import { partName, serverText, t } from "./i18n.js";
 
 export function createRunsPanel(els, hub, actions) {
   const methodBoxes = els.form.querySelectorAll("[data-method]");
@@ -32,7 +32,7 @@ export function createRunsPanel(els, hub, actions) {
         els.progress.value = r.progress || 0;
         els.status.textContent = t("runs.progress", { status: t(`status.${r.status}`), pct: Math.round((r.progress || 0) * 100) });
       });
-      els.status.textContent = done.status === "failed" ? t("upload.failed", { error: done.error }) : t("runs.progress", { status: t(`status.${done.status}`), pct: 100 });
+      els.status.textContent = done.status === "failed" ? t("upload.failed", { error: serverText(done.error) }) : t("runs.progress", { status: t(`status.${done.status}`), pct: 100 });
       await actions.reloadRuns();
       if (done.status === "succeeded") await actions.showRun(done.id);
     } catch (err) {
@@ -60,7 +60,7 @@ export function createRunsPanel(els, hub, actions) {
       tr.dataset.kind = r.kind;
       tr.dataset.status = r.status;
       if (r.id === shown) tr.classList.add("current");
-      const cells = [r.kind === "manual" ? `${t("runs.manual")} (${r.source || "hand"})` : r.method, t(`status.${r.status}`), (r.created_at || "").replace("T", " ").slice(0, 19)];
+      const cells = [runWhat(r), t(`status.${r.status}`), (r.created_at || "").replace("T", " ").slice(0, 19)];
       for (const c of cells) {
         const td = document.createElement("td");
         td.textContent = c;
@@ -79,7 +79,7 @@ export function createRunsPanel(els, hub, actions) {
       } else if (!isFinished(r)) {
         td.textContent = `${Math.round((r.progress || 0) * 100)} %`;
       } else if (r.error) {
-        td.textContent = r.error.slice(0, 80);
+        td.textContent = serverText(r.error).slice(0, 80);
       }
       tr.appendChild(td);
       els.rows.appendChild(tr);
@@ -132,7 +132,7 @@ export function createRunsPanel(els, hub, actions) {
         const li = document.createElement("li");
         li.dataset.part = part;
         if (d.unavailable) {
-          li.textContent = `${partName(part)}: ${t("lane.unavailable", { reason: d.unavailable })}`;
+          li.textContent = `${partName(part)}: ${t("lane.unavailable", { reason: serverText(d.unavailable) })}`;
         } else {
           li.textContent = t("compare.summary", {
             part: partName(part),

@@ -3,7 +3,7 @@
 import * as api from "./api.js";
 import { PARTS } from "./model/boundaries.js";
 import { manualRuns, runLabel } from "./model/runs.js";
-import { partName, t } from "./i18n.js";
+import { partName, serverText, t } from "./i18n.js";
 
 function fmt(v, digits = 2) {
   return v === null || v === undefined || Number.isNaN(v) ? "–" : Number(v).toFixed(digits);
@@ -70,7 +70,7 @@ export function createScorePanel(els, hub) {
       tr.appendChild(th);
       const cells = s.available
         ? [fmt(s.precision), fmt(s.recall), fmt(s.f1), fmt(s.mean_offset_s, 3), fmt(s.c_n, 1), fmt(s.e_n_s, 3)]
-        : [t("score.unavailable", { reason: s.reason }), "", "", "", "", ""];
+        : [t("score.unavailable", { reason: serverText(s.reason) }), "", "", "", "", ""];
       for (const c of cells) {
         const td = document.createElement("td");
         td.textContent = c;

@@ -7,7 +7,7 @@
 
 import { CASE_COLORS, PARTS, laneOf, primitivesFrom } from "./model/boundaries.js";
 import { nearestFrame } from "./model/time.js";
-import { partName, t } from "./i18n.js";
+import { partName, serverText, t } from "./i18n.js";
 
 function pct(x, view) {
   return (((x - view[0]) / (view[1] - view[0] || 1)) * 100).toFixed(4) + "%";
@@ -110,7 +110,7 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
         if (hub.state.run) {
           const p = document.createElement("span");
           p.className = "lane-note";
-          p.textContent = t("lane.unavailable", { reason: data.reason || "–" });
+          p.textContent = t("lane.unavailable", { reason: serverText(data.reason) || "–" });
           L.track.appendChild(p);
         }
         L.track.appendChild(L.cursor);

@@ -1,12 +1,15 @@
 /** The library's filters ↔ the API's query parameters (and the page URL's). */
 
-export const FILTER_KEYS = ["search", "genre", "performer", "tag", "min_duration", "max_duration"];
+export const FILTER_KEYS = ["search", "genre", "performer", "tag", "min_duration", "max_duration", "ordering"];
+
+/** The library's sort orders: the API's `ordering` values (the first is the default). */
+export const ORDERINGS = ["-created_at", "created_at", "title", "-title", "-duration_s", "duration_s", "-capture_date", "performer_romanized"];
 
 export function filtersToParams(filters, page = 1) {
   const params = new URLSearchParams();
   for (const key of FILTER_KEYS) {
     const v = (filters[key] ?? "").toString().trim();
-    if (v) params.set(key, v);
+    if (v && !(key === "ordering" && v === ORDERINGS[0])) params.set(key, v);
   }
   if (page > 1) params.set("page", String(page));
   return params;

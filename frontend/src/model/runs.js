@@ -1,6 +1,7 @@
 /** Runs: the parameters panel's request body, labels and small queries on run lists. */
 
 import { framesAt30ToSeconds } from "./time.js";
+import { t } from "../i18n.js";
 
 export const METHODS = ["yukawa2004", "speedvalley2026"];
 export const LOCALISE = ["curve", "speed", "printed"];
@@ -40,10 +41,22 @@ export function isFinished(run) {
   return FINISHED.includes(run.status);
 }
 
+/** Where a manual run's boundaries came from, in the active language: "hand" or "truth file NAME". */
+export function sourceName(source) {
+  const s = source || "hand";
+  if (s === "hand") return t("source.hand");
+  const m = /^truth file ?(.*)$/.exec(s);
+  return m ? t("source.truth", { name: m[1] }).trim() : s;
+}
+
+/** What a run is: its method, or "manual (by hand)" for a manual run. */
+export function runWhat(run) {
+  return run.kind === "manual" ? `${t("runs.manual")} (${sourceName(run.source)})` : run.method;
+}
+
 export function runLabel(run) {
   const when = (run.created_at || "").replace("T", " ").slice(0, 19);
-  const what = run.kind === "manual" ? `manual (${run.source || "hand"})` : run.method;
-  return `${what} · ${when} · ${String(run.id).slice(0, 8)}`;
+  return t("runs.label", { what: runWhat(run), when, id: String(run.id).slice(0, 8) });
 }
 
 export function manualRuns(runs) {

@@ -12,6 +12,7 @@ import { createPlots } from "../plots.js";
 import { createRunsPanel } from "../runs.js";
 import { createEditor } from "../editor.js";
 import { createScorePanel } from "../score.js";
+import { createMetadataPanel } from "../metadata.js";
 
 const $ = (id) => document.getElementById(id);
 const root = $("capture");
@@ -114,6 +115,42 @@ createRunsPanel(
 );
 score = createScorePanel({ against: $("score-against"), tol: $("score-tol"), out: $("score-out") }, hub);
 
+/** The line under the title: performer, piece, genre, the take's numbers, visibility. */
+function metaLine(capture) {
+  return [
+    capture.performer_name || capture.performer_romanized,
+    capture.piece,
+    capture.genre,
+    t("capture.meta", {
+      format: (capture.format || "").toUpperCase(),
+      fps: capture.fps,
+      frames: capture.n_frames,
+      duration: formatDuration(capture.duration_s),
+    }),
+    t(`visibility.${capture.visibility}`),
+  ]
+    .filter(Boolean)
+    .join(" · ");
+}
+
+function showHeading(capture) {
+  document.title = `${capture.title || capture.original_name} · ${document.title.split(" · ").pop()}`;
+  $("c-title").textContent = capture.title || capture.original_name;
+  $("c-meta").textContent = metaLine(capture);
+}
+
+const metadata = createMetadataPanel(
+  {
+    list: $("meta-list"),
+    editBox: $("meta-edit"),
+    form: $("meta-form"),
+    status: $("meta-status"),
+    downloads: $("downloads"),
+  },
+  hub,
+  { onSaved: showHeading },
+);
+
 async function startViewer() {
   try {
     const { createViewer } = await import("../viewer.js");
@@ -173,17 +210,8 @@ async function main() {
     else showError(t("capture.loadError", { error: err.message }));
     return;
   }
-  document.title = `${capture.title || capture.original_name} · ${document.title.split(" · ").pop()}`;
-  $("c-title").textContent = capture.title || capture.original_name;
-  $("c-meta").textContent = [
-    capture.performer_name || capture.performer_romanized,
-    capture.piece,
-    capture.genre,
-    `${capture.format} · ${capture.fps} fps · ${capture.n_frames} frames · ${formatDuration(capture.duration_s)}`,
-    capture.visibility,
-  ]
-    .filter(Boolean)
-    .join(" · ");
+  showHeading(capture);
+  metadata.show(capture);
   hub.set("capture", capture);
   hub.set("view", [0, capture.n_frames / capture.fps]);
   await startViewer();

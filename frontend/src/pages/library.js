@@ -1,15 +1,59 @@
-/** The library: filters in the URL, cards from GET /api/captures/, pages. */
+/** The library: filters and sort order in the URL, cards from GET /api/captures/, pages. */
 
 import * as api from "../api.js";
 import { filtersToParams, formatDuration, pageCount, paramsToFilters } from "../model/query.js";
+import { poseStrip } from "../model/poses.js";
 import { t } from "../i18n.js";
 
 const $ = (id) => document.getElementById(id);
 const form = $("filters");
 const PAGE_SIZE = 12;
+const SVG = "http://www.w3.org/2000/svg";
+const STRIP_W = 240;
+const STRIP_H = 72;
 let state = paramsToFilters(location.search);
 
-for (const [k, v] of Object.entries(state.filters)) if (form.elements[k]) form.elements[k].value = v;
+for (const [k, v] of Object.entries(state.filters)) if (form.elements[k] && v) form.elements[k].value = v;
+
+/** A small SVG of five poses across the take (drawn when its answer comes). */
+function stripFor(c) {
+  const svg = document.createElementNS(SVG, "svg");
+  svg.setAttribute("class", "pose-strip");
+  svg.setAttribute("viewBox", `0 0 ${STRIP_W} ${STRIP_H}`);
+  svg.setAttribute("role", "img");
+  svg.setAttribute("aria-label", t("card.poses"));
+  api
+    .getPoses(c.id, 5)
+    .then((body) => {
+      for (const pose of poseStrip(body, STRIP_W, STRIP_H)) {
+        for (const [x1, y1, x2, y2] of pose.segments) {
+          const l = document.createElementNS(SVG, "line");
+          for (const [k, v] of Object.entries({ x1, y1, x2, y2 })) l.setAttribute(k, v.toFixed(1));
+          svg.appendChild(l);
+        }
+        if (!pose.segments.length) {
+          for (const [x, y] of pose.points) {
+            const d = document.createElementNS(SVG, "circle");
+            d.setAttribute("cx", x.toFixed(1));
+            d.setAttribute("cy", y.toFixed(1));
+            d.setAttribute("r", "1.2");
+            svg.appendChild(d);
+          }
+        }
+      }
+      svg.dataset.poses = String(body.poses.length);
+    })
+    .catch(() => {
+      svg.dataset.poses = "0"; // no strip (the motion is unreadable or gone): the card stays
+    });
+  return svg;
+}
+
+function runText(run) {
+  if (!run) return t("card.noRun");
+  const method = run.kind === "manual" ? t("runs.manual") : run.method;
+  return t("card.latestRun", { method, status: t(`status.${run.status}`) });
+}
 
 function card(c) {
   const li = document.createElement("li");
@@ -25,6 +69,7 @@ function card(c) {
     ["performer", c.performer_name || c.performer_romanized || t("library.noPerformer")],
     ["genre", c.genre || t("library.noGenre")],
     ["duration", formatDuration(c.duration_s)],
+    ["primitives", "…"],
   ];
   for (const [key, value] of rows) {
     const dt = document.createElement("dt");
@@ -34,7 +79,17 @@ function card(c) {
     dd.textContent = value;
     dl.append(dt, dd);
   }
-  li.append(h, dl);
+  const count = dl.querySelector("dd.primitives");
+  api
+    .currentPrimitiveCount(c.id)
+    .then((n) => {
+      count.textContent = n ? t("card.primitivesCount", { n }) : t("card.noRun");
+      count.dataset.count = String(n);
+    })
+    .catch(() => {
+      count.textContent = "–";
+    });
+  li.append(stripFor(c), h, dl);
   if (c.tags && c.tags.length) {
     const p = document.createElement("p");
     p.className = "tags";
@@ -48,7 +103,7 @@ function card(c) {
   }
   const meta = document.createElement("p");
   meta.className = "meta";
-  meta.textContent = `${c.format} · ${c.fps} fps · ${c.visibility}${c.latest_run ? ` · ${c.latest_run.method} ${c.latest_run.status}` : ""}`;
+  meta.textContent = [`${(c.format || "").toUpperCase()} · ${c.fps} fps`, t(`visibility.${c.visibility}`), runText(c.latest_run)].join(" · ");
   li.appendChild(meta);
   return li;
 }
@@ -77,9 +132,18 @@ async function load() {
   }
 }
 
+function fromForm() {
+  return { filters: Object.fromEntries(new FormData(form).entries()), page: 1 };
+}
+
 form.addEventListener("submit", (ev) => {
   ev.preventDefault();
-  state = { filters: Object.fromEntries(new FormData(form).entries()), page: 1 };
+  state = fromForm();
+  load();
+});
+// a new sort order applies at once (the filters' text waits for "Filter")
+$("f-ordering").addEventListener("change", () => {
+  state = fromForm();
   load();
 });
 form.addEventListener("reset", () => {

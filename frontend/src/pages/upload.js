@@ -1,8 +1,13 @@
-/** Upload: drag and drop or choose, metadata, upload progress, then the first run's. */
+/**
+ * Upload: drag and drop or choose one or several takes, metadata, upload progress, then
+ * each first run's. Several files go one after another with the same metadata (a title
+ * given applies to the first; the others are named by their file), the .asf and marker map
+ * with each take that needs them.
+ */
 
 import * as api from "../api.js";
 import { formatBytes } from "../model/query.js";
-import { t } from "../i18n.js";
+import { serverText, t } from "../i18n.js";
 
 const $ = (id) => document.getElementById(id);
 const form = $("upload-form");
@@ -13,12 +18,15 @@ const error = $("upload-error");
 let dropped = null;
 
 function chosen() {
-  return dropped || (fileInput.files && fileInput.files[0]) || null;
+  if (dropped) return dropped;
+  return fileInput.files ? [...fileInput.files] : [];
 }
 
 function showChosen() {
-  const f = chosen();
-  $("chosen").textContent = f ? t("upload.chosen", { name: f.name, size: formatBytes(f.size) }) : "";
+  const files = chosen();
+  if (files.length === 1) $("chosen").textContent = t("upload.chosen", { name: files[0].name, size: formatBytes(files[0].size) });
+  else if (files.length > 1) $("chosen").textContent = `${t("upload.files", { n: files.length })}: ${files.map((f) => f.name).join(", ")}`;
+  else $("chosen").textContent = "";
 }
 
 fileInput.addEventListener("change", () => {
@@ -35,12 +43,14 @@ for (const ev of ["dragleave", "drop"]) drop.addEventListener(ev, () => drop.cla
 drop.addEventListener("drop", (e) => {
   e.preventDefault();
   const files = [...(e.dataTransfer ? e.dataTransfer.files : [])];
+  const takes = [];
   for (const f of files) {
     const ext = f.name.toLowerCase().split(".").pop();
     if (ext === "asf") setFile($("asf"), f);
     else if (ext === "json") setFile($("markers"), f);
-    else dropped = f;
+    else takes.push(f);
   }
+  if (takes.length) dropped = takes;
   showChosen();
 });
 drop.addEventListener("keydown", (e) => {
@@ -72,50 +82,106 @@ function setFile(input, f) {
   input.files = dt.files;
 }
 
-form.addEventListener("submit", async (ev) => {
-  ev.preventDefault();
-  error.textContent = "";
-  const f = chosen();
-  if (!f) {
-    error.textContent = t("upload.noFile");
-    return;
-  }
+/** The form's fields for one take: the extra files only where the format uses them. */
+function formFor(f, first) {
+  const ext = f.name.toLowerCase().split(".").pop();
   const data = new FormData();
   data.append("file", f, f.name);
   for (const el of form.elements) {
     if (!el.name || el.name === "file") continue;
+    if (el.name === "title" && !first) continue;
     if (el.type === "file") {
-      if (el.files && el.files[0]) data.append(el.name, el.files[0], el.files[0].name);
+      const uses = (el.name === "asf" && ext === "amc") || (el.name === "markers" && ext === "c3d");
+      if (uses && el.files && el.files[0]) data.append(el.name, el.files[0], el.files[0].name);
+    } else if (el.name === "marker_map" && ext !== "c3d") {
+      continue;
     } else if (el.value.trim()) {
       data.append(el.name, el.value.trim());
     }
   }
-  $("send").disabled = true;
+  return data;
+}
+
+/** Upload one take and follow its first run; answers the run's final status. */
+async function uploadOne(f, first, item) {
   $("upload-progress").value = 0;
   $("run-progress").value = 0;
-  $("capture-link").hidden = true;
-  try {
-    const body = await api.uploadCapture(data, (share) => {
-      $("upload-progress").value = share;
-      status.textContent = share < 1 ? t("upload.sending", { pct: Math.round(share * 100) }) : t("upload.reading");
-    });
-    $("upload-progress").value = 1;
-    const link = $("capture-link");
-    link.href = `/captures/${body.capture.id}/`;
-    link.hidden = false;
-    status.textContent = t("upload.queued");
-    const run = await api.waitForRun(body.first_run.id, (r) => {
-      $("run-progress").value = r.progress || 0;
-      status.textContent = r.status === "queued" ? t("upload.queued") : t("upload.running", { pct: Math.round((r.progress || 0) * 100) });
-    });
-    $("run-progress").value = run.status === "succeeded" ? 1 : $("run-progress").value;
-    if (run.status === "succeeded") status.textContent = t("upload.succeeded");
-    else error.textContent = t("upload.failed", { error: run.error || run.status });
-    form.dataset.done = run.status;
-  } catch (err) {
-    error.textContent = err.message;
-    status.textContent = "";
-  } finally {
-    $("send").disabled = false;
+  const body = await api.uploadCapture(formFor(f, first), (share) => {
+    $("upload-progress").value = share;
+    status.textContent = share < 1 ? t("upload.sending", { pct: Math.round(share * 100) }) : t("upload.reading");
+  });
+  $("upload-progress").value = 1;
+  const s = body.summary;
+  $("upload-summary").textContent = t("upload.summary", {
+    frames: s.n_frames,
+    fps: s.fps,
+    points: s.n_points,
+    notes: s.assumptions.length + s.warnings.length,
+  });
+  const link = $("capture-link");
+  link.href = `/captures/${body.capture.id}/`;
+  link.hidden = false;
+  if (item) {
+    const a = document.createElement("a");
+    a.href = link.href;
+    a.textContent = f.name;
+    item.replaceChildren(a, document.createTextNode(`: ${t("status.queued")}`));
   }
+  status.textContent = t("upload.queued");
+  const run = await api.waitForRun(body.first_run.id, (r) => {
+    $("run-progress").value = r.progress || 0;
+    status.textContent = r.status === "queued" ? t("upload.queued") : t("upload.running", { pct: Math.round((r.progress || 0) * 100) });
+  });
+  $("run-progress").value = run.status === "succeeded" ? 1 : $("run-progress").value;
+  if (item) {
+    item.dataset.status = run.status;
+    item.lastChild.textContent = `: ${t(`status.${run.status}`)}`;
+  }
+  if (run.status !== "succeeded") error.textContent = t("upload.failed", { error: serverText(run.error) || t(`status.${run.status}`) });
+  return run.status;
+}
+
+form.addEventListener("submit", async (ev) => {
+  ev.preventDefault();
+  error.textContent = "";
+  const files = chosen();
+  if (!files.length) {
+    error.textContent = t("upload.noFile");
+    return;
+  }
+  $("send").disabled = true;
+  $("capture-link").hidden = true;
+  delete form.dataset.done;
+  const batch = $("batch");
+  batch.replaceChildren();
+  const items = files.length > 1 ? files.map((f) => {
+    const li = document.createElement("li");
+    li.textContent = f.name;
+    batch.appendChild(li);
+    return li;
+  }) : [null];
+  let ok = 0;
+  let last = "failed";
+  for (const [i, f] of files.entries()) {
+    try {
+      last = await uploadOne(f, i === 0, items[i]);
+      if (last === "succeeded") ok += 1;
+    } catch (err) {
+      last = "failed";
+      error.textContent = files.length > 1 ? t("upload.batchItem", { name: f.name, status: err.message }) : err.message;
+      status.textContent = "";
+      if (items[i]) {
+        items[i].dataset.status = "failed";
+        items[i].textContent = t("upload.batchItem", { name: f.name, status: err.message });
+      }
+    }
+  }
+  if (files.length > 1) {
+    status.textContent = t("upload.batchDone", { ok, n: files.length });
+    form.dataset.done = ok === files.length ? "succeeded" : "failed";
+  } else {
+    if (last === "succeeded") status.textContent = t("upload.succeeded");
+    form.dataset.done = last;
+  }
+  $("send").disabled = false;
 });
