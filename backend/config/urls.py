@@ -8,7 +8,12 @@ urlpatterns = [
     path("admin/login/", admin_login, name="admin-login"),  # throttled like the others
     path("admin/", admin.site.urls),
     path("api/schema/", SpectacularAPIView.as_view(), name="schema"),
-    path("api/docs/", SpectacularSwaggerView.as_view(url_name="schema"), name="api-docs"),
+    # Swagger UI from our static files (drf-spectacular-sidecar), inside the site's page
+    path(
+        "api/docs/",
+        SpectacularSwaggerView.as_view(url_name="schema", template_name="web/api_docs.html"),
+        name="api-docs",
+    ),
     path("api/auth/token/", TokenView.as_view(), name="api-token"),
     path("api/", include("archive.urls")),
     path("api/", include("symbols.urls")),
