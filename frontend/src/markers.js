@@ -279,7 +279,7 @@ export function createMarkerPanel(els, hub, actions) {
       info.source === "inferred"
         ? t("markers.sourceInferred")
         : info.name
-          ? t("markers.sourceMap", { name: info.name, source: info.source })
+          ? t("markers.sourceMap", { name: info.name, source: t(`markers.kind.${info.source}`) })
           : t("markers.sourceNone");
     els.inferred.appendChild(source);
     const inf = info.inference;

@@ -34,21 +34,55 @@ pytestmark = pytest.mark.django_db(transaction=True)
 
 ALLOWED = {
     # the five Buyo-fu part codes, kept untranslated by design
-    "HD", "BD", "RAM", "LAM", "LG",
+    "HD",
+    "BD",
+    "RAM",
+    "LAM",
+    "LG",
     # units and their symbols
-    "fps", "Hz", "ms", "mm", "cm", "KiB", "MiB", "GiB", "px",
+    "fps",
+    "Hz",
+    "ms",
+    "mm",
+    "cm",
+    "KiB",
+    "MiB",
+    "GiB",
+    "px",
     # file formats and standards named as such
-    "BVH", "C3D", "AMC", "ASF", "CSV", "JSON", "OpenAPI", "UTC", "API", "ID", "REST",
-    "WebGL", "Plotly",
+    "BVH",
+    "C3D",
+    "AMC",
+    "ASF",
+    "CSV",
+    "JSON",
+    "OpenAPI",
+    "UTC",
+    "API",
+    "ID",
+    "REST",
+    "WebGL",
+    "Plotly",
     # the segmentation methods and their parameter names (the API's words)
-    "yukawa2004", "speedvalley2026", "thr_d", "thr_v", "thr_r", "thr_d_s", "move_prom",
-    "rest_level", "min_rest_s",
+    "yukawa2004",
+    "speedvalley2026",
+    "thr_d",
+    "thr_v",
+    "thr_r",
+    "thr_d_s",
+    "move_prom",
+    "rest_level",
+    "min_rest_s",
     # the score table's symbols (P, R are single letters): F1, C_n, E_n, N_d, N_c
-    "F1", "C_n", "E_n", "N_d", "N_c",
+    "F1",
+    "C_n",
+    "E_n",
+    "N_d",
+    "N_c",
     # a language menu names each language in its own language
     "English",
 }
-FILE_NAME = re.compile(r"^[\w\-]+\.(bvh|c3d|amc|asf|csv|json|png|svg)$", re.I)
+FILE_NAME = re.compile(r"^([\w\-]+)?\.(bvh|c3d|amc|asf|csv|json|png|svg)$", re.I)
 HEX_ID = re.compile(r"^[0-9a-f]{8}([0-9a-f-]{28})?$")
 TOKEN = re.compile(r"[A-Za-z0-9_./\-']+")
 LATIN_WORD = re.compile(r"[A-Za-z]{2,}")
@@ -99,7 +133,8 @@ def untranslated(items: list[dict], data_words: set[str]) -> list[tuple[str, str
             if not LATIN_WORD.search(word):
                 continue
             if (
-                word in ALLOWED
+                FILE_NAME.match(token.rstrip(".,:;"))  # a file name or extension: .amc
+                or word in ALLOWED
                 or word in data_words
                 or FILE_NAME.match(word)
                 or HEX_ID.match(word)
@@ -142,6 +177,8 @@ def capture_words(page, server: str, href: str) -> set[str]:
     if cap["format"] == "c3d":
         r = page.request.get(f"{server}/api/captures/{cid}/markers/")
         words |= set(json.loads(unquote(r.headers.get("x-buyofu-labels", "[]"))))
+        report = page.request.get(f"{server}/api/captures/{cid}/report/").json()
+        words.add(report["extra"]["marker_map"]["name"])  # the map's name: markers.json's
     words |= {w for n in list(words) for w in TOKEN.findall(n)}
     return words | {cap["original_name"], "CC", "BY"}  # the licence the test typed
 
@@ -151,7 +188,9 @@ def open_details(page) -> None:
     page.wait_for_timeout(200)
 
 
-def test_every_page_in_japanese_has_no_untranslated_string(browser, server, make_user, shot, tmp_path):
+def test_every_page_in_japanese_has_no_untranslated_string(
+    browser, server, make_user, shot, tmp_path
+):
     c3d, markers = SHARED_DFKI / "subject1_run1.c3d", SHARED_DFKI / "markers.json"
     for p in (c3d, markers):
         if not p.exists():
@@ -162,7 +201,9 @@ def test_every_page_in_japanese_has_no_untranslated_string(browser, server, make
     ctx = browser.new_context(viewport={"width": 1440, "height": 900})
     page = ctx.new_page()
     console: list[str] = []
-    page.on("console", lambda m: console.append(f"{page.url}: {m.text}") if m.type == "error" else None)
+    page.on(
+        "console", lambda m: console.append(f"{page.url}: {m.text}") if m.type == "error" else None
+    )
     page.on("pageerror", lambda e: console.append(f"{page.url}: {e}"))
     sign_in(page, server, "walker", "walker-pass-1", "/upload/")
     takes = {
@@ -201,7 +242,9 @@ def test_every_page_in_japanese_has_no_untranslated_string(browser, server, make
     anon = browser.new_context(viewport={"width": 1440, "height": 900})
     anon.add_cookies([{"name": "django_language", "value": "ja", "url": server}])
     out = anon.new_page()
-    out.on("console", lambda m: console.append(f"{out.url}: {m.text}") if m.type == "error" else None)
+    out.on(
+        "console", lambda m: console.append(f"{out.url}: {m.text}") if m.type == "error" else None
+    )
     out.goto(f"{server}/accounts/login/")
     check_page(out, "sign-in", set(), problems)
     anon.close()
@@ -211,7 +254,9 @@ def test_every_page_in_japanese_has_no_untranslated_string(browser, server, make
         for name, bad in problems.items()
         for where, word, text in bad
     )
-    assert not problems, f"untranslated strings on Japanese pages (page: word in element: text):\n{report}"
+    assert not problems, (
+        f"untranslated strings on Japanese pages (page: word in element: text):\n{report}"
+    )
     # the 404 page's own status is the one error a browser logs there
     console = [c for c in console if not ("not-a-uuid" in c and "404" in c)]
     assert console == [], console
