@@ -158,6 +158,8 @@ MESSAGES = {
     "meta.deleted": _("Deleted. Back to the library…"),
     "meta.none": _("—"),
     "meta.save": _("Save the metadata"),
+    "meta.edit": _("Edit the metadata or delete the capture"),
+    "meta.cancel": _("Cancel"),
     "meta.delete": _("Delete the capture"),
     "meta.unchanged": _("Nothing changed."),
     "field.title": _("Title"),

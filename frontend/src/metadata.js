@@ -115,9 +115,33 @@ export function createMetadataPanel(els, hub, actions) {
     del.id = "meta-delete";
     del.textContent = t("meta.delete");
     del.addEventListener("click", remove);
-    bar.append(save, del);
+    const cancel = document.createElement("button");
+    cancel.type = "button";
+    cancel.id = "meta-cancel";
+    cancel.textContent = t("meta.cancel");
+    cancel.addEventListener("click", () => editing(false));
+    bar.append(save, cancel, del);
     els.form.appendChild(bar);
   }
+
+  /** The form in place of the list while editing; the list (and an Edit button) otherwise. */
+  function editing(on) {
+    els.editBox.hidden = !on;
+    els.list.hidden = on;
+    editButton.hidden = on;
+    if (on) {
+      renderForm();
+      els.form.elements[0].focus();
+    }
+  }
+
+  const editButton = document.createElement("button");
+  editButton.type = "button";
+  editButton.id = "meta-edit-start";
+  editButton.textContent = t("meta.edit");
+  editButton.hidden = true;
+  editButton.addEventListener("click", () => editing(true));
+  els.list.after(editButton);
 
   async function save(ev) {
     ev.preventDefault();
@@ -131,6 +155,7 @@ export function createMetadataPanel(els, hub, actions) {
       capture = { ...capture, ...(await api.updateCapture(capture.id, body)) };
       els.status.textContent = t("meta.saved");
       renderList();
+      editing(false);
       actions.onSaved(capture);
     } catch (err) {
       els.status.textContent = err.message;
@@ -181,8 +206,8 @@ export function createMetadataPanel(els, hub, actions) {
       capture = c;
       renderList();
       const mine = Boolean(document.body.dataset.user) && document.body.dataset.user === c.owner;
-      els.editBox.hidden = !mine;
-      if (mine) renderForm();
+      els.editBox.hidden = true;
+      editButton.hidden = !mine;
     },
   };
 }
