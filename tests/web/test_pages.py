@@ -112,3 +112,66 @@ def test_the_compiled_catalogue_matches_the_po_file_and_is_complete():
     with translation.override("en"):
         english = [str(v) for v in MESSAGES.values()]
     assert not [m for m in english if m not in po], "run makemessages: new script messages"
+
+
+# --- cap-small: error pages, the favicon, the language menu ---------------------------
+
+
+@pytest.mark.django_db
+@pytest.mark.parametrize(
+    ("lang", "heading"), [("en", "Page not found"), ("ja", "ページが見つかりません")]
+)
+def test_a_missing_page_is_styled_in_the_visitors_language_and_the_api_keeps_json(lang, heading):
+    c = Client()
+    c.cookies["django_language"] = lang
+    r = c.get("/captures/not-a-uuid/")
+    html = r.content.decode()
+    assert r.status_code == 404 and f'<html lang="{lang}">' in html
+    assert heading in html and 'data-status="404"' in html and "web/css/app.css" in html
+    api = c.get("/api/no-such-thing/")
+    assert api.status_code == 404 and api["Content-Type"] == "application/json"
+    assert api.json()["detail"].startswith("no such endpoint or record")
+
+
+@pytest.mark.parametrize(("lang", "heading"), [("en", "Server error"), ("ja", "サーバーエラー")])
+def test_a_server_error_page_is_styled_in_the_visitors_language_and_the_api_keeps_json(
+    rf, lang, heading
+):
+    from archive.errors import server_error
+
+    with translation.override(lang):
+        page = server_error(rf.get("/captures/"))
+        api = server_error(rf.get("/api/captures/"))
+    html = page.content.decode()
+    assert page.status_code == 500 and heading in html and 'data-status="500"' in html
+    assert api.status_code == 500 and json.loads(api.content)["detail"].startswith("internal error")
+
+
+@pytest.mark.django_db
+def test_every_page_names_the_favicon_and_favicon_ico_leads_to_it():
+    html = Client().get("/").content.decode()
+    assert '<link rel="icon" href="/static/web/favicon.svg" type="image/svg+xml">' in html
+    r = Client().get("/favicon.ico")
+    assert r.status_code == 302 and r["Location"] == "/static/web/favicon.svg"
+    icon = Client().get(r["Location"])
+    assert icon.status_code == 200
+    icon.close()
+
+
+@pytest.mark.django_db
+def test_the_language_menu_names_each_language_in_its_own_language():
+    c = Client()
+    c.cookies["django_language"] = "ja"
+    html = c.get("/").content.decode()
+    assert '<option value="en" lang="en">English</option>' in html
+    assert '<option value="ja" lang="ja" selected>日本語</option>' in html
+    assert "英語" not in html
+
+
+@pytest.mark.django_db
+def test_the_api_docs_page_loads_swagger_ui_from_our_static_files():
+    html = Client().get("/api/docs/").content.decode()
+    sources = re.findall(r'<(?:script|link)[^>]+(?:src|href)="([^"]+)"', html)
+    assert any("drf_spectacular_sidecar/swagger-ui-dist/swagger-ui-bundle.js" in s for s in sources)
+    assert all(s.startswith(("/", "#")) for s in sources), sources  # nothing from elsewhere
+    assert '"validatorUrl": null' in html  # no badge fetched from validator.swagger.io
