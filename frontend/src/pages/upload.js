@@ -22,6 +22,19 @@ function chosen() {
   return fileInput.files ? [...fileInput.files] : [];
 }
 
+/** The file inputs show the browser's own words ("Choose Files"); ours, in the page's language, beside them. */
+function showPicked(input) {
+  const span = document.querySelector(`.file-name[data-for="${input.id}"]`);
+  if (!span) return;
+  const names = [...(input.files || [])].map((f) => f.name);
+  span.textContent = names.length ? names.join(", ") : span.dataset.none;
+}
+for (const input of document.querySelectorAll(".file-input")) {
+  const span = document.querySelector(`.file-name[data-for="${input.id}"]`);
+  if (span) span.dataset.none = span.textContent;
+  input.addEventListener("change", () => showPicked(input));
+}
+
 function showChosen() {
   const files = chosen();
   if (files.length === 1) $("chosen").textContent = t("upload.chosen", { name: files[0].name, size: formatBytes(files[0].size) });
@@ -80,6 +93,7 @@ function setFile(input, f) {
   const dt = new DataTransfer();
   dt.items.add(f);
   input.files = dt.files;
+  showPicked(input);
 }
 
 /** The form's fields for one take: the extra files only where the format uses them. */
