@@ -27,7 +27,7 @@ from urllib.parse import unquote, urlparse
 import pytest
 
 from buyofu.synthetic import bvh_text, generate
-from tests.web.conftest import SHARED_DFKI
+from tests.web.conftest import ARTIFACTS, SHARED_DFKI
 from tests.web.test_e2e import sign_in, wait_ready
 
 pytestmark = pytest.mark.django_db(transaction=True)
@@ -230,6 +230,8 @@ def test_every_page_in_japanese_has_no_untranslated_string(
         page.wait_for_timeout(1500)  # the plots draw after the lanes
         open_details(page)
         check_page(page, name, user_words | capture_words(page, server, href), problems)
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)  # to look at, not for the docs
+        page.screenshot(path=str(ARTIFACTS / f"ja_walk_{name.split()[0].lower()}.png"), full_page=True)
 
     page.goto(f"{server}/captures/not-a-uuid/")
     page.wait_for_selector(".error-page[data-status='404']")
