@@ -217,6 +217,22 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
             "the marker map {1} has no {2} point (or none of its markers is in the file): map the part's markers"
         ),
     ),
+    (
+        r"^(.+): the same bytes were uploaded before as capture (\S+)$",
+        _("{1}: the same bytes were uploaded before as capture {2}"),
+    ),
+    (
+        r"^(.+): an AMC motion file needs its ASF skeleton \(field 'asf'\)$",
+        _("{1}: an AMC motion file needs its ASF skeleton (field 'asf')"),
+    ),
+    (
+        r"^(.+): (\d+) bytes is over the limit of (\d+) bytes$",
+        _("{1}: {2} bytes is over the limit of {3} bytes"),
+    ),
+    (
+        r"^(.+): unsupported file type (.+); expected one of (.+)$",
+        _("{1}: unsupported file type {2}; expected one of {3}"),
+    ),
     (r"^Authentication credentials were not provided\.$", _("Sign in first.")),
     (r"^You do not have permission to perform this action\.$", _("You may not do this.")),
     (r"^Not found\.?$", _("Not found.")),

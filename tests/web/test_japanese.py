@@ -231,7 +231,9 @@ def test_every_page_in_japanese_has_no_untranslated_string(
         open_details(page)
         check_page(page, name, user_words | capture_words(page, server, href), problems)
         ARTIFACTS.mkdir(parents=True, exist_ok=True)  # to look at, not for the docs
-        page.screenshot(path=str(ARTIFACTS / f"ja_walk_{name.split()[0].lower()}.png"), full_page=True)
+        page.screenshot(
+            path=str(ARTIFACTS / f"ja_walk_{name.split()[0].lower()}.png"), full_page=True
+        )
 
     page.goto(f"{server}/captures/not-a-uuid/")
     page.wait_for_selector(".error-page[data-status='404']")

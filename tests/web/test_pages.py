@@ -175,3 +175,30 @@ def test_the_api_docs_page_loads_swagger_ui_from_our_static_files():
     assert any("drf_spectacular_sidecar/swagger-ui-dist/swagger-ui-bundle.js" in s for s in sources)
     assert all(s.startswith(("/", "#")) for s in sources), sources  # nothing from elsewhere
     assert '"validatorUrl": null' in html  # no badge fetched from validator.swagger.io
+
+
+def test_each_server_text_pattern_matches_what_the_server_says_and_fills_its_template():
+    from web.messages import SERVER_TEXTS
+
+    said = [  # texts the core and the API send, as they send them
+        "no joint or marker is mapped to head",
+        "no joint or marker is mapped to right_foot or left_foot: marker map 'x' has no"
+        " right_foot or left_foot point (or none of its markers is in the file); name it",
+        "the waist root has no valid sample",
+        "rhand (right_hand) has no valid sample",
+        "the run has no boundaries for this part",
+        "take.bvh: the same bytes were uploaded before as capture 0b7e",
+        "13_29.amc: an AMC motion file needs its ASF skeleton (field 'asf')",
+        "big.bvh: 20 bytes is over the limit of 10 bytes",
+        "take.txt: unsupported file type '.txt'; expected one of .amc, .bvh",
+    ]
+    patterns = [(re.compile(p), str(t)) for p, t in SERVER_TEXTS]
+    for text in said:
+        hit = next(((rx, t) for rx, t in patterns if rx.match(text)), None)
+        assert hit, f"no server text pattern for {text!r}"
+    for rx, template in patterns:
+        used = {int(n) for n in re.findall(r"\{(\d)\}", template)}
+        assert used <= set(range(1, rx.groups + 1)), (rx.pattern, template)
+    with translation.override("ja"):
+        ja = [str(t) for _, t in SERVER_TEXTS]
+    assert all(re.search(r"[\u3040-\u30ff\u4e00-\u9fff]", t) for t in ja), "every one in Japanese"
