@@ -14,8 +14,9 @@ With BUYOFU_DOCS_SCREENSHOTS=1 it also saves, in both languages at 1440×900 and
 1280×720, the library, upload and 404 pages and the capture page's metadata panel under
 docs/img/ (var/test/artifacts/ otherwise).
 
-The allow-list (documented in docs/frontend.md, "Japanese"): words a Japanese page keeps
-in Latin script on purpose.
+The allow-list (documented in docs/frontend.md, "Languages"): words a Japanese page keeps
+in Latin script on purpose. A page a later branch adds and links from the header is
+walked too; a word it must keep in Latin script goes on the list with its reason.
 """
 
 from __future__ import annotations
@@ -32,56 +33,24 @@ from tests.web.test_e2e import sign_in, wait_ready
 
 pytestmark = pytest.mark.django_db(transaction=True)
 
+# fmt: off
 ALLOWED = {
     # the five Buyo-fu part codes, kept untranslated by design
-    "HD",
-    "BD",
-    "RAM",
-    "LAM",
-    "LG",
+    "HD", "BD", "RAM", "LAM", "LG",
     # units and their symbols
-    "fps",
-    "Hz",
-    "ms",
-    "mm",
-    "cm",
-    "KiB",
-    "MiB",
-    "GiB",
-    "px",
+    "fps", "Hz", "ms", "mm", "cm", "KiB", "MiB", "GiB", "px",
     # file formats and standards named as such
-    "BVH",
-    "C3D",
-    "AMC",
-    "ASF",
-    "CSV",
-    "JSON",
-    "OpenAPI",
-    "UTC",
-    "API",
-    "ID",
-    "REST",
-    "WebGL",
-    "Plotly",
+    "BVH", "C3D", "AMC", "ASF", "CSV", "JSON", "OpenAPI", "UTC", "API", "ID", "REST",
+    "WebGL", "Plotly", "ELAN", "EAF", "MPEG", "XML", "ZIP", "SHA",
     # the segmentation methods and their parameter names (the API's words)
-    "yukawa2004",
-    "speedvalley2026",
-    "thr_d",
-    "thr_v",
-    "thr_r",
-    "thr_d_s",
-    "move_prom",
-    "rest_level",
-    "min_rest_s",
+    "yukawa2004", "speedvalley2026", "thr_d", "thr_v", "thr_r", "thr_d_s", "move_prom",
+    "rest_level", "min_rest_s",
     # the score table's symbols (P, R are single letters): F1, C_n, E_n, N_d, N_c
-    "F1",
-    "C_n",
-    "E_n",
-    "N_d",
-    "N_c",
+    "F1", "C_n", "E_n", "N_d", "N_c",
     # a language menu names each language in its own language
     "English",
 }
+# fmt: on
 FILE_NAME = re.compile(r"^([\w\-]+)?\.(bvh|c3d|amc|asf|csv|json|png|svg)$", re.I)
 HEX_ID = re.compile(r"^[0-9a-f]{8}([0-9a-f-]{28})?$")
 TOKEN = re.compile(r"[A-Za-z0-9_./\-']+")
@@ -238,6 +207,20 @@ def test_every_page_in_japanese_has_no_untranslated_string(
     page.goto(f"{server}/captures/not-a-uuid/")
     page.wait_for_selector(".error-page[data-status='404']")
     check_page(page, "404", user_words, problems)
+
+    # every other page the header links to (pages other branches add are walked too)
+    walked = {"/", "/upload/", "/api/docs/"}
+    links = page.eval_on_selector_all(
+        "header.top nav a[href]", "els => els.map(e => e.getAttribute('href'))"
+    )
+    for href in links:
+        path = urlparse(href).path
+        if not path.startswith("/") or path in walked:
+            continue
+        walked.add(path)
+        page.goto(f"{server}{path}")
+        page.wait_for_load_state("networkidle")
+        check_page(page, f"page {path}", user_words, problems)
 
     page.goto(f"{server}/api/docs/")
     page.wait_for_selector("#swagger-ui .opblock", timeout=30_000)
