@@ -7,10 +7,11 @@ from typing import Any
 
 from django.contrib.auth import get_user_model
 from django.db import connection
-from django.db.models import Q
+from django.db.models import Count, Q
 from django.utils import timezone
 
-from archive.models import CAPTURE_COLUMNS, Capture, SegmentationRun
+from archive.current import current_run_ids
+from archive.models import CAPTURE_COLUMNS, Capture, Primitive, SegmentationRun
 
 LIST_COLUMNS = CAPTURE_COLUMNS
 
@@ -35,8 +36,21 @@ def _iso(value: Any) -> Any:
     return value.isoformat()
 
 
+def current_primitive_counts(capture_ids: list[Any]) -> dict[Any, int]:
+    """capture id → how many primitives its current run has (archive.current: the newest
+    succeeded automatic run; what ``/api/primitives/?current=true`` lists), in one query.
+    A capture without a current run, or whose current run has none, is absent."""
+    current = current_run_ids(Capture.objects.filter(pk__in=capture_ids))
+    return dict(
+        Primitive.objects.filter(run_id__in=current)
+        .values("capture_id")
+        .annotate(n=Count("id"))
+        .values_list("capture_id", "n")
+    )
+
+
 def list_items(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Rows of ``LIST_COLUMNS`` (+ ``owner_id``) → API items, with three more queries."""
+    """Rows of ``LIST_COLUMNS`` (+ ``owner_id``) → API items, with four more queries."""
     ids = [r["id"] for r in rows]
     owners = dict(
         get_user_model()
@@ -57,6 +71,7 @@ def list_items(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
             r["capture_id"],
             {"id": str(r["id"]), "status": r["status"], "kind": r["kind"], "method": r["method"]},
         )
+    counts = current_primitive_counts(ids)
     out = []
     for r in rows:
         item: dict[str, Any] = {"id": str(r["id"]), "owner": owners.get(r["owner_id"])}
@@ -67,5 +82,6 @@ def list_items(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
         item["updated_at"] = _iso(r["updated_at"])
         item["tags"] = tags[r["id"]]
         item["latest_run"] = latest.get(r["id"])
+        item["current_primitives"] = counts.get(r["id"])
         out.append(item)
     return out

@@ -4,6 +4,7 @@ from typing import Any
 
 from rest_framework import serializers
 
+from archive.current import current_run
 from archive.models import (
     CAPTURE_COLUMNS,
     CAPTURE_DERIVED,
@@ -26,10 +27,17 @@ class CaptureSerializer(serializers.ModelSerializer):
     owner = serializers.CharField(source="owner.username", read_only=True)
     tags = TagsField(required=False)
     latest_run = serializers.SerializerMethodField()
+    current_primitives = serializers.SerializerMethodField(
+        help_text=(
+            "how many primitives the capture's current run has (its newest succeeded"
+            " automatic run, as /api/primitives/?current=true lists them); null without one"
+            " or when it has none"
+        )
+    )
 
     class Meta:
         model = Capture
-        fields = ["id", "owner", *CAPTURE_COLUMNS[1:], "tags", "latest_run"]
+        fields = ["id", "owner", *CAPTURE_COLUMNS[1:], "tags", "latest_run", "current_primitives"]
         read_only_fields = ["id", "owner", *CAPTURE_DERIVED]
 
     def get_latest_run(self, obj: Capture) -> dict[str, Any] | None:
@@ -38,6 +46,10 @@ class CaptureSerializer(serializers.ModelSerializer):
         if run is None:
             return None
         return {"id": str(run.id), "status": run.status, "kind": run.kind, "method": run.method}
+
+    def get_current_primitives(self, obj: Capture) -> int | None:
+        run = current_run(obj)
+        return (run.primitives.count() or None) if run is not None else None
 
     def update(self, instance: Capture, validated: dict[str, Any]) -> Capture:
         tags = validated.pop("tags", None)

@@ -94,6 +94,20 @@ def _uuid_or_none(text: str) -> UUID | None:
         return None
 
 
+MAX_STRIPS = 24  # two library pages of cards
+
+
+def _pose_count(request: Request) -> int:
+    raw = request.query_params.get("n", "5")
+    try:
+        n = int(raw)
+    except ValueError:
+        raise InvalidInput("n", f"expected a whole number of poses; got {raw[:40]!r}") from None
+    if not 1 <= n <= MAX_POSES:
+        raise InvalidInput("n", f"expected 1 to {MAX_POSES} poses; got {n}")
+    return n
+
+
 EXPORT_PARAMETERS = [
     OpenApiParameter(
         "as",
@@ -300,6 +314,48 @@ class CaptureViewSet(
     @extend_schema(
         parameters=[
             OpenApiParameter(
+                "capture",
+                OpenApiTypes.UUID,
+                many=True,
+                required=True,
+                description=f"a capture's id; repeat it, up to {MAX_STRIPS} captures",
+            ),
+            OpenApiParameter(
+                "n", OpenApiTypes.INT, description=f"how many poses, 1 to {MAX_POSES} (default 5)"
+            ),
+        ],
+        responses={200: OpenApiTypes.OBJECT, 400: ERROR},
+        description=(
+            "The pose strips of several captures in one request (the library's cards):"
+            " `{results: {capture id: {capture, parents, poses}}}` as `/captures/{id}/poses/`"
+            " gives one. A capture you may not see, or one that does not exist, is left out"
+            " (the same for both)."
+        ),
+    )
+    @action(detail=False, methods=["get"], url_path="pose-strips")
+    def pose_strips(self, request: Request, *args: Any, **kwargs: Any) -> Response:
+        raw = request.query_params.getlist("capture")
+        if not raw:
+            raise InvalidInput("capture", "name at least one capture: ?capture=<id>&capture=<id>")
+        if len(raw) > MAX_STRIPS:
+            raise InvalidInput(
+                "capture", f"at most {MAX_STRIPS} captures a request; got {len(raw)}"
+            )
+        ids = []
+        for text in raw:
+            cid = _uuid_or_none(text)
+            if cid is None:
+                raise InvalidInput("capture", f"expected a capture id (a UUID); got {text[:40]!r}")
+            ids.append(cid)
+        n = _pose_count(request)
+        captures = visible_captures(request.user).filter(pk__in=ids)
+        resp = Response({"results": {str(c.id): pose_strip(c, n) for c in captures}})
+        resp["Cache-Control"] = "private, max-age=3600"
+        return resp
+
+    @extend_schema(
+        parameters=[
+            OpenApiParameter(
                 "n", OpenApiTypes.INT, description=f"how many poses, 1 to {MAX_POSES} (default 5)"
             )
         ],
@@ -313,14 +369,7 @@ class CaptureViewSet(
     @action(detail=True, methods=["get"])
     def poses(self, request: Request, pk: str | None = None, **kwargs: Any) -> Response:
         capture = self.get_object()
-        raw = request.query_params.get("n", "5")
-        try:
-            n = int(raw)
-        except ValueError:
-            raise InvalidInput("n", f"expected a whole number of poses; got {raw[:40]!r}") from None
-        if not 1 <= n <= MAX_POSES:
-            raise InvalidInput("n", f"expected 1 to {MAX_POSES} poses; got {n}")
-        resp = Response(pose_strip(capture, n))
+        resp = Response(pose_strip(capture, _pose_count(request)))
         resp["Cache-Control"] = "private, max-age=3600"
         return resp
 

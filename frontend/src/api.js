@@ -227,13 +227,15 @@ export function originalFileUrl(captureId) {
   return `/api/captures/${captureId}/file/`;
 }
 
-/** How many primitives the capture's current run has (its newest succeeded automatic run). */
-export async function currentPrimitiveCount(captureId) {
-  const q = new URLSearchParams({ current: "true", capture: captureId, page_size: "1" });
-  return (await json("GET", `/api/primitives/?${q}`)).count;
-}
-
 /** A few front-view poses across the take, for a thumbnail. */
 export function getPoses(captureId, n = 5) {
   return json("GET", `/api/captures/${captureId}/poses/?n=${n}`);
+}
+
+/** The pose strips of several captures in one request: {capture id: strip}. */
+export async function getPoseStrips(captureIds, n = 5) {
+  if (!captureIds.length) return {};
+  const q = new URLSearchParams({ n: String(n) });
+  for (const id of captureIds) q.append("capture", id);
+  return (await json("GET", `/api/captures/pose-strips/?${q}`)).results;
 }

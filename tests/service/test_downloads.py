@@ -135,3 +135,33 @@ def test_a_pose_strip_reads_a_few_frames_of_the_stored_positions(owner, other):
     assert client_for(other).get(f"/api/captures/{capture.id}/poses/").status_code == 404
     bad = client_for(owner).get(f"/api/captures/{capture.id}/poses/?n=99")
     assert bad.status_code == 400 and bad.json()["field"] == "n"
+
+
+def test_the_library_list_and_the_detail_count_the_current_runs_primitives(owner):
+    a, first = make_capture(owner, visibility="public", seed=1)
+    b, _ = make_capture(owner, visibility="public", seed=2)  # its run never ran
+    run_now(first)
+    newer = run_now(start_run(a, owner, "yukawa2004", {"thr_d_s": 0.6}, None, None))
+    create_manual_run(a, owner, {"RAM": {"boundaries": [30, 90]}})
+    c = client_for()
+    items = {i["id"]: i for i in c.get("/api/captures/").json()["results"]}
+    endpoint = c.get(f"/api/primitives/?current=true&capture={a.id}&page_size=1").json()["count"]
+    assert items[str(a.id)]["current_primitives"] == endpoint == newer.primitives.count() > 0
+    assert items[str(b.id)]["current_primitives"] is None
+    assert c.get(f"/api/captures/{a.id}/").json()["current_primitives"] == endpoint
+
+
+def test_pose_strips_of_several_captures_in_one_request(owner, other):
+    mine, _ = make_capture(owner, visibility="private", seed=1)
+    shared, _ = make_capture(owner, visibility="public", seed=2)
+    url = f"/api/captures/pose-strips/?capture={mine.id}&capture={shared.id}&n=3"
+    both = client_for(owner).get(url).json()["results"]
+    assert set(both) == {str(mine.id), str(shared.id)}
+    one = client_for(owner).get(f"/api/captures/{shared.id}/poses/?n=3").json()
+    assert both[str(shared.id)] == one
+    assert set(client_for(other).get(url).json()["results"]) == {str(shared.id)}
+    bad = client_for().get("/api/captures/pose-strips/?capture=nope")
+    assert bad.status_code == 400 and bad.json()["field"] == "capture"
+    many = "&".join(f"capture={shared.id}" for _ in range(25))
+    assert client_for().get(f"/api/captures/pose-strips/?{many}").status_code == 400
+    assert client_for().get("/api/captures/pose-strips/").status_code == 400

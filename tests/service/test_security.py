@@ -35,6 +35,8 @@ pytestmark = pytest.mark.django_db
 #   capture   a capture's own URL ({pk} = the capture)
 #   run       a run's own URL ({pk} = the run)
 #   list      a list of records (filters must not reveal private ones)
+#   capture set  records of the captures named in `?capture=` (one it may not see is left
+#             out, as one that does not exist)
 #   map       a named marker map's own URL ({pk} = the map)
 #   map list  the list of named marker maps
 #   page      an HTML page of the site (a shell: the scripts fetch the API)
@@ -48,6 +50,8 @@ ROUTES: dict[str, str] = {
     "api/auth/token/": "none",
     "api/captures/": "list",
     "api/captures.{format}": "list",
+    "api/captures/pose-strips/": "capture set",
+    "api/captures/pose-strips.{format}": "capture set",
     "api/captures/{pk}/": "capture",
     "api/captures/{pk}.{format}": "capture",
     "api/captures/{pk}/file/": "capture",
@@ -295,6 +299,26 @@ def test_lists_never_show_a_private_record_to_others(world, owner, other):
         mine = client_for(owner).get(url_for(template) + query + "&page_size=200").json()
         listed = {item["id"] for item in mine["results"]}
         assert listed & secrets, template
+
+
+def test_a_capture_set_leaves_out_a_private_capture_as_if_it_did_not_exist(world, owner, other):
+    secret, missing = str(world["secret"].id), str(uuid.uuid4())
+    checked = 0
+    for template, kind in ROUTES.items():
+        if kind != "capture set":
+            continue
+        url = url_for(template)
+        for client in (client_for(other), client_for()):
+            seen = client.get(f"{url}?capture={secret}")
+            blank = client.get(f"{url}?capture={missing}")
+            assert seen.status_code == blank.status_code == 200, url
+            assert seen.json() == blank.json() == {"results": {}}, url
+            text = seen.content.decode()
+            assert SECRET_TITLE not in text and SECRET_PERFORMER not in text, url
+            checked += 1
+        mine = client_for(owner).get(f"{url}?capture={secret}").json()
+        assert list(mine["results"]) == [secret], url  # it is there for its owner
+    assert checked >= 2
 
 
 def test_pages_and_the_other_routes_show_no_private_record(world, other):

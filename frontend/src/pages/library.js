@@ -15,38 +15,51 @@ let state = paramsToFilters(location.search);
 
 for (const [k, v] of Object.entries(state.filters)) if (form.elements[k] && v) form.elements[k].value = v;
 
-/** A small SVG of five poses across the take (drawn when its answer comes). */
+/** A small SVG for five poses across the take (drawn by drawStrip when they come). */
 function stripFor(c) {
   const svg = document.createElementNS(SVG, "svg");
   svg.setAttribute("class", "pose-strip");
   svg.setAttribute("viewBox", `0 0 ${STRIP_W} ${STRIP_H}`);
   svg.setAttribute("role", "img");
   svg.setAttribute("aria-label", t("card.poses"));
-  api
-    .getPoses(c.id, 5)
-    .then((body) => {
-      for (const pose of poseStrip(body, STRIP_W, STRIP_H)) {
-        for (const [x1, y1, x2, y2] of pose.segments) {
-          const l = document.createElementNS(SVG, "line");
-          for (const [k, v] of Object.entries({ x1, y1, x2, y2 })) l.setAttribute(k, v.toFixed(1));
-          svg.appendChild(l);
-        }
-        if (!pose.segments.length) {
-          for (const [x, y] of pose.points) {
-            const d = document.createElementNS(SVG, "circle");
-            d.setAttribute("cx", x.toFixed(1));
-            d.setAttribute("cy", y.toFixed(1));
-            d.setAttribute("r", "1.2");
-            svg.appendChild(d);
-          }
-        }
-      }
-      svg.dataset.poses = String(body.poses.length);
-    })
-    .catch(() => {
-      svg.dataset.poses = "0"; // no strip (the motion is unreadable or gone): the card stays
-    });
+  svg.dataset.capture = c.id;
   return svg;
+}
+
+function drawStrip(svg, body) {
+  if (!body) {
+    svg.dataset.poses = "0"; // no strip (the motion is unreadable or gone): the card stays
+    return;
+  }
+  for (const pose of poseStrip(body, STRIP_W, STRIP_H)) {
+    for (const [x1, y1, x2, y2] of pose.segments) {
+      const l = document.createElementNS(SVG, "line");
+      for (const [k, v] of Object.entries({ x1, y1, x2, y2 })) l.setAttribute(k, v.toFixed(1));
+      svg.appendChild(l);
+    }
+    if (!pose.segments.length) {
+      for (const [x, y] of pose.points) {
+        const d = document.createElementNS(SVG, "circle");
+        d.setAttribute("cx", x.toFixed(1));
+        d.setAttribute("cy", y.toFixed(1));
+        d.setAttribute("r", "1.2");
+        svg.appendChild(d);
+      }
+    }
+  }
+  svg.dataset.poses = String(body.poses.length);
+}
+
+/** Every card's strip from one request (the anonymous rate limit counts requests). */
+async function drawStrips(cards) {
+  const svgs = [...cards.querySelectorAll("svg.pose-strip")];
+  let strips = {};
+  try {
+    strips = await api.getPoseStrips(svgs.map((s) => s.dataset.capture), 5);
+  } catch {
+    strips = {};
+  }
+  for (const svg of svgs) drawStrip(svg, strips[svg.dataset.capture]);
 }
 
 function runText(run) {
@@ -69,7 +82,7 @@ function card(c) {
     ["performer", c.performer_name || c.performer_romanized || t("library.noPerformer")],
     ["genre", c.genre || t("library.noGenre")],
     ["duration", formatDuration(c.duration_s)],
-    ["primitives", "…"],
+    ["primitives", c.current_primitives ? t("card.primitivesCount", { n: c.current_primitives }) : t("card.noRun")],
   ];
   for (const [key, value] of rows) {
     const dt = document.createElement("dt");
@@ -79,16 +92,7 @@ function card(c) {
     dd.textContent = value;
     dl.append(dt, dd);
   }
-  const count = dl.querySelector("dd.primitives");
-  api
-    .currentPrimitiveCount(c.id)
-    .then((n) => {
-      count.textContent = n ? t("card.primitivesCount", { n }) : t("card.noRun");
-      count.dataset.count = String(n);
-    })
-    .catch(() => {
-      count.textContent = "–";
-    });
+  dl.querySelector("dd.primitives").dataset.count = String(c.current_primitives ?? 0);
   li.append(stripFor(c), h, dl);
   if (c.tags && c.tags.length) {
     const p = document.createElement("p");
@@ -117,6 +121,7 @@ async function load() {
     const body = await api.listCaptures(params);
     const cards = $("cards");
     cards.replaceChildren(...body.results.map(card));
+    drawStrips(cards);
     const pages = pageCount(body.count, PAGE_SIZE);
     status.textContent = body.count ? t("library.count", { n: body.count }) : t("library.empty");
     $("page-label").textContent = t("library.page", { page: state.page, pages });
