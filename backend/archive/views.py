@@ -192,8 +192,9 @@ class CaptureViewSet(
     def list(self, request: Request, *args: Any, **kwargs: Any) -> Response:
         """The library: the same items as `CaptureSerializer`, built from plain rows.
 
-        A list page is read with five queries whatever its size (count, the page, its
-        owners, tags and each capture's latest run) and serialized without per-field objects, so it
+        A list page is read with six queries whatever its size (count, the page, its
+        owners, tags, each capture's latest run and its current run's primitive count) and
+        serialized without per-field objects, so it
         stays fast on a large archive (see docs/benchmarks.md).
         """
         qs = self.filter_queryset(self.get_queryset())
