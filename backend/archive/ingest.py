@@ -166,3 +166,19 @@ def delete_capture(capture: Capture) -> None:
         names.append(capture.motion_file.name)
     capture.delete()
     delete_stored(names)
+
+
+def ingest_summary(capture: Capture) -> dict[str, Any]:
+    """The upload answer's short form of the ingest report (the whole one: `report`)."""
+    ingest = capture.ingest or {}
+    return {
+        "format": ingest.get("format", capture.format),
+        "fps": capture.fps,
+        "n_frames": capture.n_frames,
+        "n_points": capture.n_points,
+        "source_units": ingest.get("source_units", ""),
+        "up_axis": ingest.get("up_axis", ""),
+        "assumptions": list(ingest.get("assumptions") or []),
+        "warnings": list(ingest.get("warnings") or []),
+        "report": f"/api/captures/{capture.id}/report/",
+    }

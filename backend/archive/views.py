@@ -34,7 +34,7 @@ from archive.exports import (
     to_csv,
 )
 from archive.filters import CaptureFilter, PrimitiveFilter
-from archive.ingest import create_capture, delete_capture
+from archive.ingest import create_capture, delete_capture, ingest_summary
 from archive.listing import LIST_COLUMNS, list_items, visible_captures
 from archive.marker_maps import check_upload_choice, upload_map_file
 from archive.models import Capture, CaptureFile, Primitive, RunKind, SegmentationRun
@@ -63,22 +63,6 @@ from archive.serializers import (
 )
 
 ERROR = ErrorSerializer
-
-
-def ingest_summary(capture: Capture) -> dict[str, Any]:
-    """The upload answer's short form of the ingest report (the whole one: `report`)."""
-    ingest = capture.ingest or {}
-    return {
-        "format": ingest.get("format", capture.format),
-        "fps": capture.fps,
-        "n_frames": capture.n_frames,
-        "n_points": capture.n_points,
-        "source_units": ingest.get("source_units", ""),
-        "up_axis": ingest.get("up_axis", ""),
-        "assumptions": list(ingest.get("assumptions") or []),
-        "warnings": list(ingest.get("warnings") or []),
-        "report": f"/api/captures/{capture.id}/report/",
-    }
 
 
 # A record id in a URL: a UUID, with or without its dashes, in either case. Anything else
@@ -194,8 +178,8 @@ class CaptureViewSet(
 
         A list page is read with six queries whatever its size (count, the page, its
         owners, tags, each capture's latest run and its current run's primitive count) and
-        serialized without per-field objects, so it
-        stays fast on a large archive (see docs/benchmarks.md).
+        serialized without per-field objects, so it stays fast on a large archive (see
+        docs/benchmarks.md).
         """
         qs = self.filter_queryset(self.get_queryset())
         page = self.paginate_queryset(qs.values(*LIST_COLUMNS, "owner_id"))
