@@ -10,8 +10,8 @@ from django.db import connection
 from django.db.models import Count, Q
 from django.utils import timezone
 
-from archive.current import current_run_ids
-from archive.models import CAPTURE_COLUMNS, Capture, Primitive, SegmentationRun
+from archive.current import current_runs
+from archive.models import CAPTURE_COLUMNS, Capture, SegmentationRun
 
 LIST_COLUMNS = CAPTURE_COLUMNS
 
@@ -38,15 +38,27 @@ def _iso(value: Any) -> Any:
 
 def current_primitive_counts(capture_ids: list[Any]) -> dict[Any, int]:
     """capture id → how many primitives its current run has (archive.current: the newest
-    succeeded automatic run; what ``/api/primitives/?current=true`` lists), in one query.
-    A capture without a current run, or whose current run has none, is absent."""
-    current = current_run_ids(Capture.objects.filter(pk__in=capture_ids))
-    return dict(
-        Primitive.objects.filter(run_id__in=current)
-        .values("capture_id")
-        .annotate(n=Count("id"))
+    succeeded automatic run; what ``/api/primitives/?current=true`` lists). A capture
+    without a current run, or whose current run has none, is absent.
+
+    One plain query: the page's succeeded automatic runs, newest first, each with its
+    primitive count; the first per capture is its current run (cheaper than a correlated
+    subquery per capture on every list page).
+    """
+    out: dict[Any, int] = {}
+    seen: set[Any] = set()
+    runs = (
+        current_runs()
+        .filter(capture_id__in=capture_ids)
+        .annotate(n=Count("primitives"))
         .values_list("capture_id", "n")
     )
+    for cid, n in runs:
+        if cid not in seen:
+            seen.add(cid)
+            if n:
+                out[cid] = n
+    return out
 
 
 def list_items(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:

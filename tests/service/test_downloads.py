@@ -165,3 +165,23 @@ def test_pose_strips_of_several_captures_in_one_request(owner, other):
     many = "&".join(f"capture={shared.id}" for _ in range(25))
     assert client_for().get(f"/api/captures/pose-strips/?{many}").status_code == 400
     assert client_for().get("/api/captures/pose-strips/").status_code == 400
+
+
+def test_a_current_run_without_primitives_counts_none_not_an_older_runs(owner):
+    from archive.models import RunKind, RunStatus, SegmentationRun
+
+    a, first = make_capture(owner, visibility="public", seed=1)
+    run_now(first)
+    empty = SegmentationRun.objects.create(
+        capture=a,
+        created_by=owner,
+        method="yukawa2004",
+        algorithm_version="1.0",
+        kind=RunKind.AUTO,
+        status=RunStatus.SUCCEEDED,
+        result={"parts": {}},
+    )
+    assert current_run(a) == empty
+    item = client_for().get("/api/captures/").json()["results"][0]
+    assert item["current_primitives"] is None
+    assert client_for().get("/api/primitives/?current=true").json()["count"] == 0
