@@ -5,6 +5,7 @@ from typing import Any
 import django_filters
 from django.db.models import Q
 
+from archive.current import current_run_ids
 from archive.models import Capture, Primitive
 
 
@@ -46,6 +47,13 @@ class PrimitiveFilter(django_filters.FilterSet):
         method="filter_genre", help_text="the capture's genre code and everything under it"
     )
     performer = django_filters.CharFilter(method="filter_performer")
+    current = django_filters.BooleanFilter(
+        method="filter_current",
+        help_text=(
+            "true: only each capture's current run (its newest succeeded automatic run,"
+            " archive.current); false or absent: every run, superseded and manual ones too"
+        ),
+    )
     min_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="gte")
     max_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="lte")
     window_start = django_filters.NumberFilter(
@@ -91,6 +99,11 @@ class PrimitiveFilter(django_filters.FilterSet):
             Q(capture__performer_name__icontains=value)
             | Q(capture__performer_romanized__icontains=value)
         )
+
+    def filter_current(self, qs: Any, name: str, value: bool | None) -> Any:
+        if not value:
+            return qs
+        return qs.filter(run_id__in=current_run_ids(Capture.objects.all()))
 
     def filter_queryset(self, queryset: Any) -> Any:
         qs = super().filter_queryset(queryset)

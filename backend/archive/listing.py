@@ -7,9 +7,10 @@ from typing import Any
 
 from django.contrib.auth import get_user_model
 from django.db import connection
-from django.db.models import Q
+from django.db.models import Count, Q
 from django.utils import timezone
 
+from archive.current import current_runs
 from archive.models import CAPTURE_COLUMNS, Capture, SegmentationRun
 
 LIST_COLUMNS = CAPTURE_COLUMNS
@@ -42,8 +43,33 @@ def _iso(value: Any) -> Any:
     return value.isoformat()
 
 
+def current_primitive_counts(capture_ids: list[Any]) -> dict[Any, int]:
+    """capture id → how many primitives its current run has (archive.current: the newest
+    succeeded automatic run; what ``/api/primitives/?current=true`` lists). A capture
+    without a current run, or whose current run has none, is absent.
+
+    One plain query: the page's succeeded automatic runs, newest first, each with its
+    primitive count; the first per capture is its current run (cheaper than a correlated
+    subquery per capture on every list page).
+    """
+    out: dict[Any, int] = {}
+    seen: set[Any] = set()
+    runs = (
+        current_runs()
+        .filter(capture_id__in=capture_ids)
+        .annotate(n=Count("primitives"))
+        .values_list("capture_id", "n")
+    )
+    for cid, n in runs:
+        if cid not in seen:
+            seen.add(cid)
+            if n:
+                out[cid] = n
+    return out
+
+
 def list_items(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Rows of ``LIST_COLUMNS`` (+ ``owner_id``) → API items, with three more queries."""
+    """Rows of ``LIST_COLUMNS`` (+ ``owner_id``) → API items, with four more queries."""
     ids = [r["id"] for r in rows]
     owners = dict(
         get_user_model()
@@ -64,6 +90,7 @@ def list_items(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
             r["capture_id"],
             {"id": str(r["id"]), "status": r["status"], "kind": r["kind"], "method": r["method"]},
         )
+    counts = current_primitive_counts(ids)
     out = []
     for r in rows:
         item: dict[str, Any] = {"id": str(r["id"]), "owner": owners.get(r["owner_id"])}
@@ -74,5 +101,6 @@ def list_items(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
         item["updated_at"] = _iso(r["updated_at"])
         item["tags"] = tags[r["id"]]
         item["latest_run"] = latest.get(r["id"])
+        item["current_primitives"] = counts.get(r["id"])
         out.append(item)
     return out

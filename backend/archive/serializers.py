@@ -6,6 +6,7 @@ from django.core.exceptions import ObjectDoesNotExist
 from drf_spectacular.utils import extend_schema_field, inline_serializer
 from rest_framework import serializers
 
+from archive.current import current_run
 from archive.listing import visible_to
 from archive.models import (
     CAPTURE_COLUMNS,
@@ -32,10 +33,17 @@ class CaptureSerializer(serializers.ModelSerializer):
     owner = serializers.CharField(source="owner.username", read_only=True)
     tags = TagsField(required=False)
     latest_run = serializers.SerializerMethodField()
+    current_primitives = serializers.SerializerMethodField(
+        help_text=(
+            "how many primitives the capture's current run has (its newest succeeded"
+            " automatic run, as /api/primitives/?current=true lists them); null without one"
+            " or when it has none"
+        )
+    )
 
     class Meta:
         model = Capture
-        fields = ["id", "owner", *CAPTURE_COLUMNS[1:], "tags", "latest_run"]
+        fields = ["id", "owner", *CAPTURE_COLUMNS[1:], "tags", "latest_run", "current_primitives"]
         read_only_fields = ["id", "owner", *CAPTURE_DERIVED]
 
     def get_latest_run(self, obj: Capture) -> dict[str, Any] | None:
@@ -44,6 +52,10 @@ class CaptureSerializer(serializers.ModelSerializer):
         if run is None:
             return None
         return {"id": str(run.id), "status": run.status, "kind": run.kind, "method": run.method}
+
+    def get_current_primitives(self, obj: Capture) -> int | None:
+        run = current_run(obj)
+        return (run.primitives.count() or None) if run is not None else None
 
     def update(self, instance: Capture, validated: dict[str, Any]) -> Capture:
         tags = validated.pop("tags", None)
@@ -65,6 +77,13 @@ class CaptureDetailSerializer(CaptureSerializer):
             "ingest",
             "part_map",
         ]
+
+
+class UploadedCaptureSerializer(CaptureDetailSerializer):
+    """The capture in the upload's answer: its ingest report is at its own URL (`report`)."""
+
+    class Meta(CaptureDetailSerializer.Meta):
+        fields = [f for f in CaptureDetailSerializer.Meta.fields if f != "ingest"]
 
 
 MAX_NAME_BYTES = (

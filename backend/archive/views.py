@@ -8,7 +8,7 @@ from uuid import UUID
 from django.conf import settings
 from django.db import transaction
 from django.db.models import Prefetch
-from django.http import FileResponse, HttpResponse
+from django.http import FileResponse, HttpResponse, JsonResponse
 from django.shortcuts import get_object_or_404
 from drf_spectacular.types import OpenApiTypes
 from drf_spectacular.utils import (
@@ -24,13 +24,23 @@ from rest_framework.request import Request
 from rest_framework.response import Response
 
 from archive.errors import Conflict, InvalidInput, NotFound, ServiceError
+from archive.exports import (
+    BOUNDARY_COLUMNS,
+    PRIMITIVE_COLUMNS,
+    boundary_rows,
+    export_document,
+    file_name,
+    primitive_rows,
+    to_csv,
+)
 from archive.filters import CaptureFilter, PrimitiveFilter
-from archive.ingest import create_capture, delete_capture
+from archive.ingest import create_capture, delete_capture, ingest_summary
 from archive.listing import LIST_COLUMNS, list_items, visible_captures
 from archive.marker_maps import check_upload_choice, upload_map_file
 from archive.models import Capture, CaptureFile, Primitive, RunKind, SegmentationRun
 from archive.parsers import UNSTORABLE, FormParser, JSONParser
 from archive.permissions import OwnerOrStaffWrites
+from archive.poses import MAX_POSES, pose_strip
 from archive.runs import (
     cancel_run,
     change_part_map,
@@ -50,10 +60,13 @@ from archive.serializers import (
     RunDetailSerializer,
     RunLabelSerializer,
     RunSerializer,
+    UploadedCaptureSerializer,
     UploadSerializer,
 )
 
 ERROR = ErrorSerializer
+
+
 # A record id in a URL: a UUID, with or without its dashes, in either case. Anything else
 # is not a route at all and answers the API's JSON 404 (archive.errors.not_found).
 UUID_PATTERN = "[0-9a-fA-F]{8}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{12}"
@@ -65,6 +78,44 @@ def _uuid_or_none(text: str) -> UUID | None:
         return UUID(text)
     except ValueError:
         return None
+
+
+MAX_STRIPS = 24  # two library pages of cards
+
+
+def _pose_count(request: Request) -> int:
+    raw = request.query_params.get("n", "5")
+    try:
+        n = int(raw)
+    except ValueError:
+        raise InvalidInput("n", f"expected a whole number of poses; got {raw[:40]!r}") from None
+    if not 1 <= n <= MAX_POSES:
+        raise InvalidInput("n", f"expected 1 to {MAX_POSES} poses; got {n}")
+    return n
+
+
+EXPORT_PARAMETERS = [
+    OpenApiParameter(
+        "as",
+        OpenApiTypes.STR,
+        enum=["json", "csv"],
+        description="json (the default) or csv; either is sent as a file to download",
+    )
+]
+
+
+def _export(run: SegmentationRun, what: str, request: Request) -> HttpResponse:
+    kind = request.query_params.get("as", "json")
+    if kind not in ("json", "csv"):
+        raise InvalidInput("as", f"expected json or csv; got {kind[:40]!r}")
+    if kind == "csv":
+        rows = boundary_rows(run) if what == "boundaries" else primitive_rows(run)
+        columns = BOUNDARY_COLUMNS if what == "boundaries" else PRIMITIVE_COLUMNS
+        resp = HttpResponse(to_csv(rows, columns), content_type="text/csv; charset=utf-8")
+    else:
+        resp = JsonResponse(export_document(run, what))
+    resp["Content-Disposition"] = f'attachment; filename="{file_name(run, what, kind)}"'
+    return resp
 
 
 class ApiViewSet(viewsets.GenericViewSet):
@@ -127,9 +178,10 @@ class CaptureViewSet(
     def list(self, request: Request, *args: Any, **kwargs: Any) -> Response:
         """The library: the same items as `CaptureSerializer`, built from plain rows.
 
-        A list page is read with five queries whatever its size (count, the page, its
-        owners, tags and each capture's latest run) and serialized without per-field objects, so it
-        stays fast on a large archive (see docs/benchmarks.md).
+        A list page is read with six queries whatever its size (count, the page, its
+        owners, tags, each capture's latest run and its current run's primitive count) and
+        serialized without per-field objects, so it stays fast on a large archive (see
+        docs/benchmarks.md).
         """
         qs = self.filter_queryset(self.get_queryset())
         page = self.paginate_queryset(qs.values(*LIST_COLUMNS, "owner_id"))
@@ -147,8 +199,23 @@ class CaptureViewSet(
             201: inline_serializer(
                 "UploadResult",
                 {
-                    "capture": CaptureDetailSerializer(),
-                    "ingest": serializers.DictField(),
+                    "capture": UploadedCaptureSerializer(),
+                    "summary": inline_serializer(
+                        "IngestSummary",
+                        {
+                            "format": serializers.CharField(),
+                            "fps": serializers.FloatField(),
+                            "n_frames": serializers.IntegerField(),
+                            "n_points": serializers.IntegerField(),
+                            "source_units": serializers.CharField(),
+                            "up_axis": serializers.CharField(),
+                            "assumptions": serializers.ListField(child=serializers.CharField()),
+                            "warnings": serializers.ListField(child=serializers.CharField()),
+                            "report": serializers.CharField(
+                                help_text="the URL of the whole ingest report"
+                            ),
+                        },
+                    ),
                     "first_run": inline_serializer(
                         "FirstRun",
                         {"id": serializers.UUIDField(), "status": serializers.CharField()},
@@ -208,15 +275,90 @@ class CaptureViewSet(
             fps=fps,
         )
         capture = self.get_queryset().get(pk=capture.pk)
-        body = CaptureDetailSerializer(capture, context={"request": request}).data
+        body = UploadedCaptureSerializer(capture, context={"request": request}).data
         return Response(
             {
                 "capture": body,
-                "ingest": capture.ingest,
                 "first_run": {"id": str(run.id), "status": run.status},
+                "summary": ingest_summary(capture),
             },
             status=status.HTTP_201_CREATED,
         )
+
+    @extend_schema(
+        responses={200: OpenApiTypes.OBJECT, 404: ERROR},
+        description=(
+            "The ingest report: what the reader found and assumed (format, frame rate, units,"
+            " up axis, rotation orders, channel layout, which points feed which part, missing"
+            " samples, assumptions, warnings, and the marker map's reading for a C3D take)."
+        ),
+    )
+    @action(detail=True, methods=["get"])
+    def report(self, request: Request, pk: str | None = None, **kwargs: Any) -> Response:
+        capture = self.get_object()
+        return Response(capture.ingest)
+
+    @extend_schema(
+        parameters=[
+            OpenApiParameter(
+                "capture",
+                OpenApiTypes.UUID,
+                many=True,
+                required=True,
+                description=f"a capture's id; repeat it, up to {MAX_STRIPS} captures",
+            ),
+            OpenApiParameter(
+                "n", OpenApiTypes.INT, description=f"how many poses, 1 to {MAX_POSES} (default 5)"
+            ),
+        ],
+        responses={200: OpenApiTypes.OBJECT, 400: ERROR},
+        description=(
+            "The pose strips of several captures in one request (the library's cards):"
+            " `{results: {capture id: {capture, parents, poses}}}` as `/captures/{id}/poses/`"
+            " gives one. A capture you may not see, or one that does not exist, is left out"
+            " (the same for both)."
+        ),
+    )
+    @action(detail=False, methods=["get"], url_path="pose-strips")
+    def pose_strips(self, request: Request, *args: Any, **kwargs: Any) -> Response:
+        raw = request.query_params.getlist("capture")
+        if not raw:
+            raise InvalidInput("capture", "name at least one capture: ?capture=<id>&capture=<id>")
+        if len(raw) > MAX_STRIPS:
+            raise InvalidInput(
+                "capture", f"at most {MAX_STRIPS} captures a request; got {len(raw)}"
+            )
+        ids = []
+        for text in raw:
+            cid = _uuid_or_none(text)
+            if cid is None:
+                raise InvalidInput("capture", f"expected a capture id (a UUID); got {text[:40]!r}")
+            ids.append(cid)
+        n = _pose_count(request)
+        captures = visible_captures(request.user).filter(pk__in=ids)
+        resp = Response({"results": {str(c.id): pose_strip(c, n) for c in captures}})
+        resp["Cache-Control"] = "private, max-age=3600"
+        return resp
+
+    @extend_schema(
+        parameters=[
+            OpenApiParameter(
+                "n", OpenApiTypes.INT, description=f"how many poses, 1 to {MAX_POSES} (default 5)"
+            )
+        ],
+        responses={200: OpenApiTypes.OBJECT, 400: ERROR, 404: ERROR},
+        description=(
+            "A few poses spread over the take, seen from the front, for a thumbnail:"
+            " `{capture, parents, poses: [{frame, time_s, points: [[x, y] | null, ...]}]}`"
+            " (metres, x right, y up; `parents` joins the points into bones, -1 for none)."
+        ),
+    )
+    @action(detail=True, methods=["get"])
+    def poses(self, request: Request, pk: str | None = None, **kwargs: Any) -> Response:
+        capture = self.get_object()
+        resp = Response(pose_strip(capture, _pose_count(request)))
+        resp["Cache-Control"] = "private, max-age=3600"
+        return resp
 
     @extend_schema(
         request=CaptureUpdateSerializer,
@@ -393,6 +535,48 @@ class RunViewSet(mixins.RetrieveModelMixin, ApiViewSet):
         if run.curves is None:
             raise Conflict(f"run {run.id} is {run.status}; curves come when it succeeds")
         return Response({"run": str(run.id), "parts": run.curves})
+
+    @extend_schema(
+        operation_id="runs_boundaries_download",
+        parameters=EXPORT_PARAMETERS,
+        responses={
+            (200, "application/json"): OpenApiTypes.OBJECT,
+            (200, "text/csv"): OpenApiTypes.STR,
+            400: ERROR,
+            404: ERROR,
+            409: ERROR,
+        },
+        description=(
+            "The run's boundaries to download: one row per boundary, columns part, frame (0-based"
+            " at the capture's rate, a new primitive starts there), time_s, cases (`3+5`; 0 for"
+            " a manual boundary), filled (in a bridged gap). JSON: `{run, capture, kind,"
+            " method, fps, convention, unavailable: {PART: reason}, boundaries: [rows]}`."
+            " 409 while the run has not succeeded."
+        ),
+    )
+    @action(detail=True, methods=["get"], url_path="boundaries")
+    def boundaries(self, request: Request, pk: str | None = None, **kwargs: Any) -> HttpResponse:
+        return _export(self.get_object(), "boundaries", request)
+
+    @extend_schema(
+        operation_id="runs_primitives_download",
+        parameters=EXPORT_PARAMETERS,
+        responses={
+            (200, "application/json"): OpenApiTypes.OBJECT,
+            (200, "text/csv"): OpenApiTypes.STR,
+            400: ERROR,
+            404: ERROR,
+            409: ERROR,
+        },
+        description=(
+            "The run's primitives to download: part, index, start_frame, end_frame (exclusive),"
+            " start_s, end_s, duration_s. JSON: as for boundaries, with `primitives: [rows]`."
+            " 409 while the run has not succeeded."
+        ),
+    )
+    @action(detail=True, methods=["get"], url_path="primitives")
+    def primitives(self, request: Request, pk: str | None = None, **kwargs: Any) -> HttpResponse:
+        return _export(self.get_object(), "primitives", request)
 
     @extend_schema(
         parameters=[

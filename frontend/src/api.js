@@ -4,6 +4,8 @@
  * Every failure is an ApiError whose message is the server's own `detail` text.
  */
 
+import { serverText } from "./i18n.js";
+
 export class ApiError extends Error {
   constructor(message, status, body) {
     super(message);
@@ -44,7 +46,7 @@ async function request(method, url, { json, headers = {} } = {}) {
   try {
     resp = await fetch(url, init);
   } catch (err) {
-    throw new ApiError(`network error: ${err.message}`, 0, null);
+    throw new ApiError(serverText(`network error: ${err.message}`), 0, null);
   }
   return resp;
 }
@@ -58,7 +60,7 @@ async function json(method, url, opts) {
   } catch {
     body = text;
   }
-  if (!resp.ok) throw new ApiError(errorMessage(body, resp.status), resp.status, body);
+  if (!resp.ok) throw new ApiError(serverText(errorMessage(body, resp.status)), resp.status, body);
   return body;
 }
 
@@ -80,7 +82,7 @@ async function binaryGet(path) {
     } catch {
       body = null;
     }
-    throw new ApiError(errorMessage(body, resp.status), resp.status, body);
+    throw new ApiError(serverText(errorMessage(body, resp.status)), resp.status, body);
   }
   return resp;
 }
@@ -194,9 +196,9 @@ export function uploadCapture(formData, onProgress) {
         body = xhr.responseText;
       }
       if (xhr.status >= 200 && xhr.status < 300) resolve(body);
-      else reject(new ApiError(errorMessage(body, xhr.status), xhr.status, body));
+      else reject(new ApiError(serverText(errorMessage(body, xhr.status)), xhr.status, body));
     });
-    xhr.addEventListener("error", () => reject(new ApiError("network error", 0, null)));
+    xhr.addEventListener("error", () => reject(new ApiError(serverText("network error"), 0, null)));
     xhr.send(formData);
   });
 }
@@ -354,4 +356,46 @@ export function allCaptures(params = new URLSearchParams()) {
   const q = new URLSearchParams(params);
   q.set("page_size", "200");
   return allPages(`/api/captures/?${q}`);
+}
+
+/** Change a capture's metadata (PATCH); answers the capture. */
+export function updateCapture(id, fields) {
+  return json("PATCH", `/api/captures/${id}/`, { json: fields });
+}
+
+/** Delete a capture with its files and runs. */
+export async function deleteCapture(id) {
+  const resp = await request("DELETE", `/api/captures/${id}/`);
+  if (!resp.ok) {
+    let body = null;
+    try {
+      body = await resp.json();
+    } catch {
+      body = null;
+    }
+    throw new ApiError(serverText(errorMessage(body, resp.status)), resp.status, body);
+  }
+}
+
+/** The URL of a run's boundaries or primitives as a file: what = "boundaries" | "primitives", as = "csv" | "json". */
+export function downloadUrl(runId, what, as) {
+  return `/api/runs/${runId}/${what}/?as=${as}`;
+}
+
+/** The URL of a capture's original file. */
+export function originalFileUrl(captureId) {
+  return `/api/captures/${captureId}/file/`;
+}
+
+/** A few front-view poses across the take, for a thumbnail. */
+export function getPoses(captureId, n = 5) {
+  return json("GET", `/api/captures/${captureId}/poses/?n=${n}`);
+}
+
+/** The pose strips of several captures in one request: {capture id: strip}. */
+export async function getPoseStrips(captureIds, n = 5) {
+  if (!captureIds.length) return {};
+  const q = new URLSearchParams({ n: String(n) });
+  for (const id of captureIds) q.append("capture", id);
+  return (await json("GET", `/api/captures/pose-strips/?${q}`)).results;
 }

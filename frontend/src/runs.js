@@ -10,7 +10,7 @@ import * as api from "./api.js";
 import { diffRuns, diffSummary, formatAt, toleranceFrames } from "./model/diff.js";
 import { PARTS } from "./model/boundaries.js";
 import { isFinished, paramSummary, runLabel, runRequest, runWhat, runsSideBySide } from "./model/runs.js";
-import { partName, t } from "./i18n.js";
+import { partName, serverText, t } from "./i18n.js";
 
 /** The comparison marks: a glyph each, so shape tells them apart as well as colour. */
 export const COMPARE_GLYPHS = { added: "▲", removed: "▽", shifted: "◆" };
@@ -62,7 +62,7 @@ export function createRunsPanel(els, hub, actions) {
         els.progress.value = r.progress || 0;
         els.status.textContent = t("runs.progress", { status: t(`status.${r.status}`), pct: Math.round((r.progress || 0) * 100) });
       });
-      els.status.textContent = done.status === "failed" ? t("upload.failed", { error: done.error }) : t("runs.progress", { status: t(`status.${done.status}`), pct: 100 });
+      els.status.textContent = done.status === "failed" ? t("upload.failed", { error: serverText(done.error) }) : t("runs.progress", { status: t(`status.${done.status}`), pct: 100 });
       await actions.reloadRuns();
       if (done.status === "succeeded") await actions.showRun(done.id);
     } catch (err) {
@@ -154,7 +154,7 @@ export function createRunsPanel(els, hub, actions) {
       } else if (!isFinished(r)) {
         td.append(`${Math.round((r.progress || 0) * 100)} %`);
       } else if (r.error) {
-        td.append(r.error.slice(0, 80));
+        td.append(serverText(r.error).slice(0, 80));
       }
       if (rename) {
         const b = el("button", { type: "button", className: "run-rename" }, t("runs.rename"));

@@ -3,7 +3,7 @@ import assert from "node:assert/strict";
 import { setMessages } from "../src/i18n.js";
 import { formatParam, paramSummary, runLabel, runsSideBySide } from "../src/model/runs.js";
 
-setMessages({ "runs.defaults": "default parameters", "runs.manual": "manual", "runs.hand": "by hand", "units.share": "share" });
+setMessages({ "runs.defaults": "default parameters", "runs.manual": "manual", "source.hand": "by hand", "source.truth": "truth file {name}", "units.share": "share" });
 
 const base = { id: "0123456789ab", kind: "auto", method: "yukawa2004", created_at: "2026-12-15T06:40:12.5Z", label: "" };
 

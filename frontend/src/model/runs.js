@@ -67,6 +67,14 @@ export function isFinished(run) {
   return FINISHED.includes(run.status);
 }
 
+/** Where a manual run's boundaries came from, in the active language: "hand" or "truth file NAME". */
+export function sourceName(source) {
+  const s = source || "hand";
+  if (s === "hand") return t("source.hand");
+  const m = /^truth file ?(.*)$/.exec(s);
+  return m ? t("source.truth", { name: m[1] }).trim() : s;
+}
+
 /** A parameter's value with its unit: "0.667 s", "0.03 (share)", "speed". */
 export function formatParam(name, value) {
   const unit = PARAM_UNITS[name];
@@ -91,8 +99,7 @@ export function paramSummary(run) {
 /** What made the run: its method, or "manual (source)". */
 export function runWhat(run) {
   if (run.kind !== "manual") return run.method;
-  const source = !run.source || run.source === "hand" ? t("runs.hand") : run.source; // "hand": the API's default
-  return `${t("runs.manual")} (${source})`;
+  return `${t("runs.manual")} (${sourceName(run.source)})`;
 }
 
 /**
