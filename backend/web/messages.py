@@ -62,6 +62,10 @@ MESSAGES = {
     "lane.tick": _("boundary at {time} s (frame {frame}); {cases}"),
     "lane.filled": _("in a short gap of missing samples that was filled in: less certain"),
     "legend.filled": _("hatched: in a filled gap"),
+    "lane.select": _("Select this part: [ and ] jump to its boundaries; its limbs are highlighted"),
+    "ruler.loopHint": _("Drag here for a loop range"),
+    "ruler.frames": _("frames"),
+    "ruler.valueText": _("{from} s to {to} s shown"),
     # runs
     "status.queued": _("queued"),
     "status.running": _("running"),

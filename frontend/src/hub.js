@@ -33,6 +33,7 @@ export const SIGNAL_NAMES = [
   "selection", // {start, end} frames (end exclusive) or null: the loop selection
   "loop", // true: loop the selection (or the whole take)
   "view", // [t0, t1] seconds: the time range lanes and plots show
+  "part", // the selected part (HD, BD, RAM, LAM, LG) or null: the lane and limbs highlighted
   "edit", // null, or {boundaries: {PART: [frames]}, selected: {part, frame} | null}
   "score", // the score of the shown run against a manual run, or null
   "compare", // {a, b, diff} or null

@@ -1,7 +1,9 @@
 /**
  * Plotly plots per part: raw speed, step speed (left axis) and rotation (right axis) of
- * each representative point, boundaries as vertical lines, the shared cursor. Zooming or
- * panning one plot sets the hub's `view`; every plot and the lanes follow it.
+ * each representative point, boundaries as vertical lines, the shared cursor. The x axis
+ * is the page's one time axis: its range is the hub's `view` (set by the ruler), and its
+ * plot area is the lanes' track, pixel for pixel (`geometry` measures the track and gives
+ * Plotly the same left and right margins), so every boundary line is under its tick.
  */
 
 import { PARTS, boundaryShapes } from "./model/boundaries.js";
@@ -13,9 +15,21 @@ function sameView(a, b) {
   return Boolean(a && b) && Math.abs(a[0] - b[0]) < 1e-6 && Math.abs(a[1] - b[1]) < 1e-6;
 }
 
-export function createPlots(root, statusEl, hub) {
+export function createPlots(root, statusEl, hub, trackOf = () => null) {
   const plots = {}; // part -> {el, nShapes}
-  let applying = false;
+  let pending = 0; // one relayout per animation frame however fast the view changes
+
+  /** The plot's width and margins: the plot area is where the lanes' track is. */
+  function geometry() {
+    const width = root.clientWidth || 800;
+    const track = trackOf();
+    if (!track) return { width, l: 136, r: 8 };
+    const rr = root.getBoundingClientRect();
+    const tr = track.getBoundingClientRect();
+    const l = tr.left + track.clientLeft - rr.left;
+    const r = width - l - track.clientWidth;
+    return { width, l, r };
+  }
 
   function Plotly() {
     return window.Plotly;
@@ -71,21 +85,24 @@ export function createPlots(root, statusEl, hub) {
         if (cv.rotation) traces.push({ x, y: cv.rotation, name: `${cv.point} rotation`, yaxis: "y2", mode: "lines", line: { width: 1, color: "#b3261e" } });
       }
       const shapes = shapesFor(part);
+      const g = geometry();
       P.newPlot(
         fig,
         traces,
         {
-          title: { text: partName(part), font: { size: 13 }, x: 0.01 },
-          height: 200,
-          margin: { l: 50, r: 50, t: 28, b: 30 },
-          xaxis: { range: view, title: { text: "s" } },
-          yaxis: { title: { text: "m/s" }, fixedrange: true },
-          yaxis2: { overlaying: "y", side: "right", fixedrange: true, showgrid: false },
+          title: { text: partName(part), font: { size: 12 }, x: 0, xref: "container", xanchor: "left", y: 0.97, yref: "container" },
+          width: g.width,
+          height: 150,
+          margin: { l: g.l, r: g.r, t: 20, b: 24, pad: 0, autoexpand: false },
+          xaxis: { range: view, fixedrange: true, automargin: false, ticks: "outside", ticklen: 3 },
+          yaxis: { title: { text: "m/s", standoff: 4 }, fixedrange: true, automargin: false },
+          yaxis2: { overlaying: "y", side: "right", fixedrange: true, showgrid: false, showticklabels: false, automargin: false },
           showlegend: false,
           shapes,
-          dragmode: "zoom",
+          dragmode: false,
+          hovermode: "x",
         },
-        { displaylogo: false, responsive: true, modeBarButtonsToRemove: ["select2d", "lasso2d"] },
+        { displaylogo: false, responsive: false, displayModeBar: false },
       );
       // The time cursor is an overlay moved with a transform: a Plotly shape would redraw
       // the whole plot (hundreds of boundary lines) on every frame of playback.
@@ -96,14 +113,6 @@ export function createPlots(root, statusEl, hub) {
       fig.appendChild(cursor);
       plots[part] = { el: fig, nShapes: shapes.length, cursor };
       fig.on("plotly_afterplot", () => placeCursor(plots[part]));
-      fig.on("plotly_relayout", (ev) => {
-        if (applying) return;
-        let next = null;
-        if (ev["xaxis.autorange"]) next = fullView();
-        else if (ev["xaxis.range[0]"] !== undefined) next = [ev["xaxis.range[0]"], ev["xaxis.range[1]"]];
-        else if (Array.isArray(ev["xaxis.range"])) next = [...ev["xaxis.range"]];
-        if (next && !sameView(next, hub.state.view)) hub.set("view", next);
-      });
       fig.on("plotly_click", (ev) => {
         const p = ev.points && ev.points[0];
         const cap = hub.state.capture;
@@ -112,16 +121,32 @@ export function createPlots(root, statusEl, hub) {
     }
   }
 
-  function applyView(view) {
+  function applyView() {
+    if (pending) return;
+    pending = requestAnimationFrame(() => {
+      pending = 0;
+      const P = Plotly();
+      if (!P) return;
+      const view = hub.state.view || fullView();
+      for (const p of Object.values(plots)) {
+        const r = p.el._fullLayout && p.el._fullLayout.xaxis && p.el._fullLayout.xaxis.range;
+        if (!r || !sameView(r, view)) P.relayout(p.el, { "xaxis.range": [...view] });
+      }
+    });
+  }
+
+  /** The lanes were laid out anew (a resize): the plots take their width and margins again. */
+  function fit() {
     const P = Plotly();
-    if (!P) return;
-    applying = true;
-    try {
-      for (const p of Object.values(plots)) P.relayout(p.el, { "xaxis.range": view || fullView() });
-    } finally {
-      applying = false;
+    if (!P || !Object.keys(plots).length) return;
+    const g = geometry();
+    for (const p of Object.values(plots)) {
+      const L = p.el._fullLayout;
+      if (L && L.width === g.width && Math.abs(L.margin.l - g.l) < 0.01 && Math.abs(L.margin.r - g.r) < 0.01) continue;
+      P.relayout(p.el, { width: g.width, "margin.l": g.l, "margin.r": g.r });
     }
   }
+  new ResizeObserver(() => fit()).observe(root);
 
   function refreshShapes() {
     const P = Plotly();
@@ -129,12 +154,7 @@ export function createPlots(root, statusEl, hub) {
     for (const [part, p] of Object.entries(plots)) {
       const shapes = shapesFor(part);
       p.nShapes = shapes.length;
-      applying = true;
-      try {
-        P.relayout(p.el, { shapes });
-      } finally {
-        applying = false;
-      }
+      P.relayout(p.el, { shapes });
     }
   }
 
@@ -163,5 +183,5 @@ export function createPlots(root, statusEl, hub) {
   hub.on("edit", refreshShapes);
   hub.on("view", applyView);
   hub.on("frame", moveCursor);
-  return { plots };
+  return { plots, fit };
 }

@@ -1,13 +1,23 @@
 /**
  * One lane per part under the player: primitives as blocks, boundaries as ticks coloured
  * by case, the shared time cursor. Click a block: play that primitive; hover or focus a
- * block: its start, end and duration. In correction mode ticks can be dragged, selected
- * and deleted, and a double-click adds a boundary (the edits go through the hub's `edit`).
+ * block: its start, end and duration. In correction mode ticks can be dragged (snapping to
+ * the cursor, the loop's ends and the other parts' boundaries; Shift drags freely),
+ * selected and deleted, and a double-click adds a boundary (the edits go through the
+ * hub's `edit`).
+ *
+ * The time axis: each lane's track is a window on the hub's `view`; its content is laid
+ * out once over the whole take (percentages of the take) and moved and stretched as a
+ * whole when the view changes, so a zoom or a pan costs two style changes per lane.
  */
 
 import { CASE_COLORS, PARTS, laneOf, primitivesFrom } from "./model/boundaries.js";
+import { PART_COLORS } from "./model/parts.js";
+import { snapFrame } from "./model/timeaxis.js";
 import { nearestFrame } from "./model/time.js";
 import { partName, t } from "./i18n.js";
+
+const SNAP_PX = 6;
 
 function pct(x, view) {
   return (((x - view[0]) / (view[1] - view[0] || 1)) * 100).toFixed(4) + "%";
@@ -19,20 +29,37 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
     const lane = document.createElement("div");
     lane.className = "lane";
     lane.dataset.part = part;
+    // The label: the part's code (untranslated, in the part's colour) as its own element,
+    // then its name; a click selects the part ([ and ] jump between its boundaries).
     const label = document.createElement("div");
     label.className = "lane-label";
     label.id = `lane-label-${part}`;
-    label.textContent = partName(part);
+    label.title = t("lane.select");
+    const code = document.createElement("span");
+    code.className = "part-code";
+    code.textContent = part;
+    code.style.background = PART_COLORS[part];
+    const name = document.createElement("span");
+    name.className = "part-name";
+    name.textContent = partName(part).slice(part.length + 1);
+    label.append(code, document.createTextNode(" "), name);
+    label.addEventListener("click", () => hub.set("part", part));
     const track = document.createElement("div");
     track.className = "lane-track";
     track.setAttribute("role", "group");
     track.setAttribute("aria-labelledby", label.id);
+    const content = document.createElement("div");
+    content.className = "lane-content";
+    const shade = document.createElement("div");
+    shade.className = "loop-shade";
+    shade.hidden = true;
     const cursor = document.createElement("div");
     cursor.className = "cursor";
     cursor.setAttribute("aria-hidden", "true");
+    track.append(content, shade, cursor);
     lane.append(label, track);
     root.appendChild(lane);
-    lanes[part] = { lane, track, cursor, blocks: [], ticks: [] };
+    lanes[part] = { lane, track, content, shade, cursor, blocks: [], ticks: [] };
     track.addEventListener("dblclick", (ev) => {
       if (!hub.state.edit || ev.target.classList.contains("tick")) return;
       actions.addBoundary(part, frameAtPointer(track, ev.clientX));
@@ -58,9 +85,39 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
     legendEl.appendChild(item);
   }
 
-  function view() {
+  function fullView() {
     const cap = hub.state.capture;
-    return hub.state.view || [0, cap ? cap.n_frames / cap.fps : 1];
+    return [0, cap ? cap.n_frames / cap.fps : 1];
+  }
+
+  function view() {
+    return hub.state.view || fullView();
+  }
+
+  /** The content over the whole take, placed so that the track shows the view. */
+  function placeContent() {
+    const v = view();
+    const D = fullView()[1];
+    const span = v[1] - v[0] || 1;
+    for (const part of PARTS) {
+      const c = lanes[part].content;
+      c.style.left = `${((-v[0] / span) * 100).toFixed(6)}%`;
+      c.style.width = `${((D / span) * 100).toFixed(6)}%`;
+    }
+    placeShade(hub.state.selection);
+    moveCursor(hub.state.frame);
+  }
+
+  function placeShade(sel) {
+    const cap = hub.state.capture;
+    for (const part of PARTS) {
+      const sh = lanes[part].shade;
+      sh.hidden = !(cap && sel);
+      if (sh.hidden) continue;
+      const v = view();
+      sh.style.left = pct(sel.start / cap.fps, v);
+      sh.style.width = pct(v[0] + (sel.end - sel.start) / cap.fps, v);
+    }
   }
 
   function frameAtPointer(track, clientX) {
@@ -99,21 +156,23 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
     trackWidth = 0;
     const cap = hub.state.capture;
     if (!cap) return;
-    const v = view();
+    const v = fullView(); // the content spans the take; placeContent() shows the view
     const edit = hub.state.edit;
+    const had = document.activeElement && document.activeElement.classList.contains("tick");
     for (const part of PARTS) {
       const L = lanes[part];
-      L.track.replaceChildren();
+      L.content.replaceChildren();
       const data = hub.state.run ? laneData(part) : { available: false, reason: "", blocks: [], ticks: [] };
       L.lane.classList.toggle("unavailable", !data.available);
+      for (const old of L.track.querySelectorAll(".lane-note")) old.remove();
       if (!data.available) {
         if (hub.state.run) {
           const p = document.createElement("span");
           p.className = "lane-note";
           p.textContent = t("lane.unavailable", { reason: data.reason || "–" });
-          L.track.appendChild(p);
+          p.title = p.textContent;
+          L.track.insertBefore(p, L.shade);
         }
-        L.track.appendChild(L.cursor);
         continue;
       }
       L.blocks = data.blocks.map((b) => {
@@ -138,10 +197,11 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
         el.addEventListener("mouseenter", () => showInfo(text));
         el.addEventListener("focus", () => showInfo(text));
         el.addEventListener("click", () => {
+          hub.set("part", part);
           if (!hub.state.edit) actions.playPrimitive(b.start, b.end);
           else hub.set("frame", b.start);
         });
-        L.track.appendChild(el);
+        L.content.appendChild(el);
         return el;
       });
       L.ticks = data.ticks.map((tk) => {
@@ -168,33 +228,62 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
           el.setAttribute("aria-hidden", "true");
         }
         el.addEventListener("mouseenter", () => showInfo(text));
-        L.track.appendChild(el);
+        L.content.appendChild(el);
         return el;
       });
-      L.track.appendChild(L.cursor);
     }
     drawCompare();
-    moveCursor(hub.state.frame);
+    placeContent();
+    // keyboard editing keeps its place: the selected tick, rebuilt, gets the focus back
+    const sel = edit && edit.selected;
+    if (had && sel) {
+      const el = lanes[sel.part] && lanes[sel.part].content.querySelector(`button.tick[data-frame="${sel.frame}"]`);
+      if (el) el.focus({ preventScroll: true });
+    }
+  }
+
+  /** Where a dragged tick of `part` snaps: the cursor, the loop's ends, the other parts' boundaries. */
+  function snapCandidates(part) {
+    const out = [hub.state.frame];
+    const sel = hub.state.selection;
+    if (sel) out.push(sel.start, sel.end);
+    for (const other of PARTS) {
+      if (other === part || !hub.state.run) continue;
+      for (const tk of laneData(other).ticks) out.push(tk.frame);
+    }
+    return out;
   }
 
   function attachDrag(el, track, part, frame) {
     el.addEventListener("pointerdown", (ev) => {
       ev.preventDefault();
       ev.stopPropagation();
+      hub.set("part", part);
       actions.selectBoundary(part, frame);
       const startX = ev.clientX;
       let moved = false;
+      let target = frame;
+      const candidates = snapCandidates(part);
       const onMove = (e) => {
         if (Math.abs(e.clientX - startX) > 2) moved = true;
-        if (moved) {
-          const r = track.getBoundingClientRect();
-          el.style.left = `${(((e.clientX - r.left) / (r.width || 1)) * 100).toFixed(3)}%`;
+        if (!moved) return;
+        const cap = hub.state.capture;
+        const raw = frameAtPointer(track, e.clientX);
+        const v = view();
+        const tol = ((SNAP_PX / (track.clientWidth || 1)) * (v[1] - v[0]) * cap.fps);
+        const s = e.shiftKey ? { frame: raw, snapped: null } : snapFrame(raw, candidates, tol, frame);
+        target = s.frame;
+        // selecting rebuilt the lane: the tick under the pointer is the new one
+        const live = el.isConnected ? el : lanes[part].content.querySelector(`button.tick[data-frame="${frame}"]`);
+        if (live) {
+          live.classList.toggle("snapped", s.snapped !== null);
+          live.style.left = pct(target / cap.fps, fullView());
         }
       };
-      const onUp = (e) => {
+      const onUp = () => {
         window.removeEventListener("pointermove", onMove);
         window.removeEventListener("pointerup", onUp);
-        if (moved) actions.moveBoundary(part, frame, frameAtPointer(track, e.clientX));
+        if (moved && target !== frame) actions.moveBoundary(part, frame, target);
       };
       window.addEventListener("pointermove", onMove);
       window.addEventListener("pointerup", onUp);
@@ -218,10 +307,10 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
   function drawCompare() {
     const cap = hub.state.capture;
     const c = hub.state.compare;
-    const v = view();
+    const v = fullView();
     for (const part of PARTS) {
       const L = lanes[part];
-      for (const old of L.track.querySelectorAll(".cmp")) old.remove();
+      for (const old of L.content.querySelectorAll(".cmp")) old.remove();
       const d = cap && c && c.diff && c.diff[part];
       if (!d) continue;
       const marks = [
@@ -236,7 +325,7 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
         el.style.left = pct(frame / cap.fps, v);
         el.title = `${t(`compare.${kind}`)}: ${label}`;
         el.setAttribute("aria-hidden", "true");
-        L.track.insertBefore(el, L.cursor);
+        L.content.appendChild(el);
       }
     }
   }
@@ -255,14 +344,20 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
       c.style.transform = transform;
     }
   }
-  window.addEventListener("resize", () => {
+  new ResizeObserver(() => {
     trackWidth = 0;
     moveCursor(hub.state.frame);
-  });
+  }).observe(lanes[PARTS[0]].track);
+
+  function markPart(part) {
+    for (const p of PARTS) lanes[p].lane.classList.toggle("current", p === part);
+  }
 
   hub.on("run", build);
   hub.on("edit", build);
-  hub.on("view", build);
+  hub.on("view", placeContent);
+  hub.on("selection", placeShade);
+  hub.on("part", markPart);
   hub.on("capture", build);
   hub.on("frame", moveCursor);
   hub.on("compare", drawCompare);

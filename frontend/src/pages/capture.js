@@ -9,6 +9,7 @@ import { t } from "../i18n.js";
 import { createPlayer } from "../player.js";
 import { createTimelines } from "../timelines.js";
 import { createPlots } from "../plots.js";
+import { createRuler } from "../ruler.js";
 import { createRunsPanel } from "../runs.js";
 import { createEditor } from "../editor.js";
 import { createScorePanel } from "../score.js";
@@ -91,12 +92,35 @@ const info = document.createElement("p");
 info.id = "lane-info";
 info.className = "lane-info mono";
 info.setAttribute("aria-live", "polite");
-$("lanes").parentElement.before(info);
-createTimelines($("lanes"), info, $("legend"), hub, {
+document.querySelector(".lanes-head").appendChild(info); // hover text, beside the heading
+const timelines = createTimelines($("lanes"), info, $("legend"), hub, {
   playPrimitive: (start, end) => player.playRange(start, end),
   ...editorActions,
 });
-createPlots($("plots"), $("plots-status"), hub);
+// One time axis: the ruler sets the view; the lanes and the curves (their plot area is
+// the lanes' track, measured) follow it.
+createRuler(
+  {
+    track: $("ruler-track"),
+    zoomIn: $("zoom-in"),
+    zoomOut: $("zoom-out"),
+    zoomAll: $("zoom-all"),
+    unit: $("ruler-unit"),
+    wheelAreas: [$("lanes"), $("plots")],
+  },
+  hub,
+);
+createPlots($("plots"), $("plots-status"), hub, () => timelines.lanes.HD.track);
+
+// The first screen: the workspace (player, side panels, ruler, lanes) is as tall as the
+// window below its top, so the player and all five lanes are seen together.
+function fitWorkspace() {
+  const ws = $("workspace");
+  const top = ws.getBoundingClientRect().top + window.scrollY;
+  root.style.setProperty("--workspace-h", `${Math.max(0, window.innerHeight - top - 6)}px`);
+}
+window.addEventListener("resize", fitWorkspace);
+fitWorkspace();
 createRunsPanel(
   {
     form: $("run-form"),
@@ -125,6 +149,14 @@ async function startViewer() {
         else viewer.preset(b.dataset.camera);
       });
     }
+    $("cam-follow").addEventListener("click", () => {
+      $("cam-follow").setAttribute("aria-pressed", String(viewer.setFollow(!viewer.isFollowing())));
+    });
+    $("cam-trail").addEventListener("click", () => {
+      if (!hub.state.part) hub.set("part", "RAM");
+      $("cam-trail").setAttribute("aria-pressed", String(viewer.setTrail(!viewer.hasTrail())));
+    });
+    window.buyofu.viewer = viewer;
     return viewer;
   } catch (err) {
     $("viewport").textContent = `${t("player.noWebgl")} (${err.message})`;
@@ -186,6 +218,7 @@ async function main() {
     .join(" · ");
   hub.set("capture", capture);
   hub.set("view", [0, capture.n_frames / capture.fps]);
+  fitWorkspace(); // the title and the meta line are in: the workspace starts lower
   await startViewer();
   if (capture.format === "c3d") {
     startMarkerPanel(capture).catch((err) => {
