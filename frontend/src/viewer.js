@@ -121,8 +121,7 @@ export function createViewer(container, hub) {
     };
     pairs.forEach(([child], i) => limbs.setColorAt(i, tint(parts[child])));
     for (let i = 0; i < motion.nPoints; i += 1) balls.setColorAt(i, tint(parts[i]));
-    limbs.instanceColor.needsUpdate = true;
-    balls.instanceColor.needsUpdate = true;
+    for (const mesh of [limbs, balls]) if (mesh.instanceColor) mesh.instanceColor.needsUpdate = true;
     trailMat.color.set(sel ? PART_COLORS[sel] : "#000000");
   }
 
