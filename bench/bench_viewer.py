@@ -581,6 +581,19 @@ def profile_run(
 # cumulative diagnostic changes for the what-if ladder (profiled page only)
 WHAT_IF = [
     (
+        "the viewer's WebGL canvas display:none (no compositing of the 3-D view)",
+        "() => { document.querySelector('#viewport canvas').style.display = 'none'; }",
+    ),
+    (
+        "and the curves display:none",
+        "() => { document.getElementById('plots').style.display = 'none'; }",
+    ),
+    (
+        "and the side panels and the ruler display:none",
+        "() => { document.querySelector('.side').style.display = 'none';"
+        " document.getElementById('ruler').style.display = 'none'; }",
+    ),
+    (
         "Plotly.relayout a no-op (plots.js moveCursor redraws nothing)",
         "() => { window.Plotly.relayout = () => Promise.resolve(); }",
     ),

@@ -6,7 +6,8 @@
  * Plotly the same left and right margins), so every boundary line is under its tick.
  */
 
-import { PARTS, boundaryShapes } from "./model/boundaries.js";
+import { PARTS, caseColor } from "./model/boundaries.js";
+import { boundaryLines } from "./model/timeaxis.js";
 import { partName, t } from "./i18n.js";
 
 const CURSOR_COLOR = "#000000";
@@ -40,14 +41,25 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
     return [0, cap.n_frames / cap.fps];
   }
 
-  function shapesFor(part) {
+  /** The part's boundaries as line traces on a hidden [0, 1] axis (model/timeaxis.js). */
+  function boundaryTraces(part) {
     const run = hub.state.run;
     const cap = hub.state.capture;
     const pr = run && run.result && run.result.parts[part];
     const edit = hub.state.edit;
     const bounds = edit && edit.boundaries[part] ? edit.boundaries[part] : pr && pr.available ? pr.boundaries : [];
     const cases = edit ? bounds.map(() => []) : pr && pr.available ? pr.cases : [];
-    return boundaryShapes(bounds, cases, cap.fps);
+    return boundaryLines(bounds, cases, cap.fps, caseColor).map((g) => ({
+      x: g.x,
+      y: g.y,
+      yaxis: "y3",
+      mode: "lines",
+      line: { width: 1, color: g.color },
+      hoverinfo: "skip",
+      showlegend: false,
+      meta: { boundaries: g.frames },
+      name: "boundaries",
+    }));
   }
 
   function build() {
@@ -84,11 +96,11 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
         traces.push({ x, y: cv.speed_step, name: `${cv.point} step speed`, mode: "lines", line: { width: 1.5, color: "#1b3a5c" } });
         if (cv.rotation) traces.push({ x, y: cv.rotation, name: `${cv.point} rotation`, yaxis: "y2", mode: "lines", line: { width: 1, color: "#b3261e" } });
       }
-      const shapes = shapesFor(part);
+      const lines = boundaryTraces(part);
       const g = geometry();
       P.newPlot(
         fig,
-        traces,
+        [...lines, ...traces],
         {
           title: { text: partName(part), font: { size: 12 }, x: 0, xref: "container", xanchor: "left", y: 0.97, yref: "container" },
           width: g.width,
@@ -97,8 +109,8 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
           xaxis: { range: view, fixedrange: true, automargin: false, ticks: "outside", ticklen: 3 },
           yaxis: { title: { text: "m/s", standoff: 4 }, fixedrange: true, automargin: false },
           yaxis2: { overlaying: "y", side: "right", fixedrange: true, showgrid: false, showticklabels: false, automargin: false },
+          yaxis3: { overlaying: "y", range: [0, 1], visible: false, fixedrange: true },
           showlegend: false,
-          shapes,
           dragmode: false,
           hovermode: "x",
         },
@@ -111,7 +123,7 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
       cursor.setAttribute("aria-hidden", "true");
       cursor.style.borderLeftColor = CURSOR_COLOR;
       fig.appendChild(cursor);
-      plots[part] = { el: fig, nShapes: shapes.length, cursor };
+      plots[part] = { el: fig, nLines: lines.length, curves: traces, cursor };
       fig.on("plotly_afterplot", () => placeCursor(plots[part]));
       fig.on("plotly_click", (ev) => {
         const p = ev.points && ev.points[0];
@@ -148,13 +160,14 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
   }
   new ResizeObserver(() => fit()).observe(root);
 
-  function refreshShapes() {
+  /** A correction changed the boundaries: the boundary traces anew, the curves kept. */
+  function refreshLines() {
     const P = Plotly();
     if (!P) return;
     for (const [part, p] of Object.entries(plots)) {
-      const shapes = shapesFor(part);
-      p.nShapes = shapes.length;
-      P.relayout(p.el, { shapes });
+      const lines = boundaryTraces(part);
+      p.nLines = lines.length;
+      P.react(p.el, [...lines, ...p.curves], p.el.layout);
     }
   }
 
@@ -180,7 +193,7 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
   }
 
   hub.on("curves", build);
-  hub.on("edit", refreshShapes);
+  hub.on("edit", refreshLines);
   hub.on("view", applyView);
   hub.on("frame", moveCursor);
   return { plots, fit };

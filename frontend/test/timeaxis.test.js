@@ -133,3 +133,17 @@ test("parts: colours for the five, membership and end points from the part map",
   assert.deepEqual(shownBoundaries(run, null, "LG"), []);
   assert.deepEqual(shownBoundaries(run, { boundaries: { RAM: [6] } }, "RAM"), [6]);
 });
+
+import { boundaryLines } from "../src/model/timeaxis.js";
+
+test("boundaryLines groups boundaries by colour into gapped vertical segments", () => {
+  const colorOf = (c) => (c.length ? `c${Math.min(...c)}` : "manual");
+  const lines = boundaryLines([30, 60, 90], [[1], [2, 3], [1]], 30, colorOf);
+  assert.equal(lines.length, 2);
+  const c1 = lines.find((l) => l.color === "c1");
+  assert.deepEqual(c1.x, [1, 1, null, 3, 3, null]);
+  assert.deepEqual(c1.y, [0, 1, null, 0, 1, null]);
+  assert.deepEqual(c1.frames, [30, 90]);
+  assert.deepEqual(lines.find((l) => l.color === "c2").frames, [60]);
+  assert.deepEqual(boundaryLines([], [], 30, colorOf), []);
+});

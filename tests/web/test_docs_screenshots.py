@@ -9,7 +9,9 @@ with two short gaps of missing right-hand samples planted on boundaries (bridged
 the boundaries there are drawn hatched), (c) the shared DFKI C3D subject1_run1 with its
 marker map. Then it saves, at 1440×900 and 1280×720, in English and Japanese, under
 docs/img/ (var/test/artifacts/ without the variable at 1): the first screen of each
-capture page, the lanes of (b), one full page of (a), the upload, library and sign-in pages and the
+capture page (checked: the player and the five lanes in it), the lanes of (b), one full
+page of (a), (a) zoomed in with a loop range and the right arm's trail, the upload,
+library and sign-in pages and the
 sign-in page once throttled (429). BVH cannot carry missing samples; the sensor CSV can
 (an empty cell is a missing sample).
 """
@@ -28,6 +30,7 @@ from buyofu.segment import segment
 from buyofu.synthetic import generate, to_motion
 from tests.web.conftest import REPO, SHARED_DFKI
 from tests.web.test_e2e import assert_format_fields_laid_out, sign_in, wait_ready
+from tests.web.test_e2e_layout import assert_first_screen
 
 pytestmark = [
     pytest.mark.django_db(transaction=True),
@@ -125,6 +128,38 @@ def shots(page, shot, name: str, lang: str, ready=None, full_page: bool = False)
 def capture_ready(page) -> None:
     wait_ready(page, timeout=60_000)
     page.wait_for_selector(".lane .block", state="attached")
+    # the player and the five lanes with their cursor in the first screen, at each size
+    size = page.viewport_size
+    assert_first_screen(page, f"{page.url} {size['width']}x{size['height']}")
+
+
+def zoomed_shots(page, shot, lang: str) -> None:
+    """The BVH take zoomed in on the time axis (+ three times about the cursor), a loop
+    range dragged on the ruler, the right arm selected with its trail, mid-primitive."""
+    for w, h in SIZES:
+        page.set_viewport_size({"width": w, "height": h})
+        page.reload()
+        capture_ready(page)
+        page.click("#lane-label-RAM")
+        page.click("#cam-trail")
+        page.evaluate(
+            "() => { const h = window.buyofu.hub, c = h.state.capture;"
+            " h.set('frame', Math.round(c.n_frames * 0.42)); document.activeElement.blur(); }"
+        )
+        for _ in range(3):
+            page.keyboard.press("+")
+        page.keyboard.press("]")  # the next RAM boundary
+        page.evaluate(
+            "() => { const h = window.buyofu.hub; h.set('frame', h.state.frame + Math.round(h.state.capture.fps * 0.6)); }"
+        )
+        box = page.locator("#ruler-track").bounding_box()
+        page.mouse.move(box["x"] + box["width"] * 0.35, box["y"] + 4)
+        page.mouse.down()
+        page.mouse.move(box["x"] + box["width"] * 0.62, box["y"] + 4, steps=4)
+        page.mouse.up()
+        page.mouse.move(box["x"] + box["width"] * 0.5, box["y"] - 300)
+        page.wait_for_timeout(600)
+        shot(page, f"ui_capture_bvh_zoom_{w}_{lang}", full_page=False)
 
 
 def test_docs_screenshots(browser, server, make_user, shot, tmp_path):
@@ -181,6 +216,7 @@ def test_docs_screenshots(browser, server, make_user, shot, tmp_path):
                 assert page.locator("#legend .swatch.filled").count() == 1
             if name == "bvh":
                 shots(page, shot, "ui_capture_bvh", lang, capture_ready, full_page=True)
+                zoomed_shots(page, shot, lang)
         page.goto(f"{server}/upload/")
         page.wait_for_selector('#marker-map option:has-text("DFKI lab map")', state="attached")
         shots(page, shot, "ui_upload", lang, assert_format_fields_laid_out)

@@ -35,24 +35,35 @@ FIRST_SCREEN = """() => {
           viewport: r(document.getElementById('viewport')), ruler: r(document.getElementById('ruler')), lanes};
 }"""
 
-# For every boundary of each part in the view: its tick's x on the lane and its line's x
-# in the part's curve plot (the Plotly shape's path), in page pixels.
+# For every boundary of each part in the view: its tick's x on the lane, and every
+# boundary line Plotly drew in the part's curve plot (the "boundaries" traces' paths,
+# each segment's x through the path's screen matrix), in client pixels.
 ALIGNMENT = """() => {
   const hub = window.buyofu.hub, cap = hub.state.capture, v = hub.state.view;
   const out = {view: v, parts: {}};
   for (const fig of document.querySelectorAll('#plots .plot')) {
     const part = fig.dataset.part;
-    const ticks = [...document.querySelectorAll(`.lane[data-part="${part}"] .tick`)];
-    const rows = [];
-    ticks.forEach((tk, i) => {
+    const area = fig.querySelector('.nsewdrag').getBoundingClientRect();
+    const ticks = [];
+    for (const tk of document.querySelectorAll(`.lane[data-part="${part}"] .tick`)) {
       const t = Number(tk.dataset.frame) / cap.fps;
-      if (t < v[0] || t > v[1]) return;
-      const path = fig.querySelector(`.shapelayer path[data-index="${i}"]`);
-      const tb = tk.getBoundingClientRect();
-      const pb = path ? path.getBoundingClientRect() : null;
-      rows.push({frame: Number(tk.dataset.frame), tick: tb.left + tb.width / 2, line: pb ? pb.left + pb.width / 2 : null});
-    });
-    out.parts[part] = rows;
+      if (t < v[0] || t > v[1]) continue;
+      const b = tk.getBoundingClientRect();
+      ticks.push({frame: Number(tk.dataset.frame), x: b.left + b.width / 2});
+    }
+    const lines = [];
+    for (const g of fig.querySelectorAll('g.trace')) {
+      const cd = g.__data__, tr = cd && cd[0] && cd[0].trace;
+      if (!tr || tr.name !== 'boundaries') continue;
+      for (const path of g.querySelectorAll('path.js-line')) {
+        const m = path.getScreenCTM(), d = path.getAttribute('d') || '';
+        for (const seg of d.matchAll(/M([-0-9.e]+),([-0-9.e]+)/g)) {
+          const x = m.a * Number(seg[1]) + m.c * Number(seg[2]) + m.e;
+          if (x >= area.left - 0.5 && x <= area.right + 0.5) lines.push(x);
+        }
+      }
+    }
+    out.parts[part] = {ticks, lines, area: [area.left, area.right]};
   }
   return out;
 }"""
@@ -100,15 +111,22 @@ def assert_first_screen(page, where: str) -> None:
 
 
 def assert_aligned(page, where: str) -> int:
+    """Every tick in the view has a drawn line within 1 px, and every drawn line a tick."""
     page.wait_for_timeout(400)  # the plots relayout once per animation frame
     at = page.evaluate(ALIGNMENT)
     n = 0
     assert set(at["parts"]) == set(PARTS), (where, list(at["parts"]))
-    for part, rows in at["parts"].items():
-        for row in rows:
-            assert row["line"] is not None, (where, part, row)
-            assert abs(row["tick"] - row["line"]) <= 1.0, (where, at["view"], part, row)
-            n += 1
+    for part, got in at["parts"].items():
+        lines = sorted(got["lines"])
+        ticks = got["ticks"]
+        for tk in ticks:
+            near = min((abs(x - tk["x"]) for x in lines), default=None)
+            assert near is not None and near <= 1.0, (where, at["view"], part, tk, near)
+        for x in lines:
+            near = min(abs(x - tk["x"]) for tk in ticks)
+            assert near <= 1.0, (where, at["view"], part, x, near)
+        assert len(lines) == len(ticks), (where, part, len(lines), len(ticks))
+        n += len(ticks)
     assert n > 0, (where, at["view"])
     return n
 
@@ -139,18 +157,27 @@ def test_layout_one_time_axis_ruler_keys_and_figure(browser, server, make_user, 
             # the marker map is there, below the curves: it does not push the lanes down
             page.wait_for_selector("#markers-panel:not([hidden])", state="attached")
             lanes_bottom = page.eval_on_selector("#lanes", "e => e.getBoundingClientRect().bottom")
-            panel_top = page.eval_on_selector("#markers-panel", "e => e.getBoundingClientRect().top")
+            panel_top = page.eval_on_selector(
+                "#markers-panel", "e => e.getBoundingClientRect().top"
+            )
             assert panel_top > lanes_bottom
 
     page.set_viewport_size({"width": 1440, "height": 900})
     open_capture(page, server, bvh)
-    page.wait_for_selector("#plots .plot .shapelayer path", state="attached")
+    page.wait_for_selector("#plots .plot .scatterlayer path.js-line", state="attached")
     fps = page.evaluate("window.buyofu.hub.state.capture.fps")
-    duration = page.evaluate("(() => { const c = window.buyofu.hub.state.capture; return c.n_frames / c.fps; })()")
+    duration = page.evaluate(
+        "(() => { const c = window.buyofu.hub.state.capture; return c.n_frames / c.fps; })()"
+    )
 
     # The figure is framed: the pose fills a good part of the view's height, inside it
     box = page.evaluate("window.buyofu.viewer.screenBox()")
-    assert box["y0"] >= 0 and box["y1"] <= box["height"] and box["x0"] >= 0 and box["x1"] <= box["width"], box
+    assert (
+        box["y0"] >= 0
+        and box["y1"] <= box["height"]
+        and box["x0"] >= 0
+        and box["x1"] <= box["width"]
+    ), box
     assert box["y1"] - box["y0"] >= 0.5 * box["height"], box
     page.click('[data-camera="side"]')
     side = page.evaluate("window.buyofu.viewer.screenBox()")
@@ -159,7 +186,9 @@ def test_layout_one_time_axis_ruler_keys_and_figure(browser, server, make_user, 
     # Every tick over its curve line, at three zoom levels
     n_all = assert_aligned(page, "whole take")
     page.evaluate("document.activeElement.blur()")
-    page.evaluate("window.buyofu.hub.set('frame', Math.round(window.buyofu.hub.state.capture.n_frames / 2))")
+    page.evaluate(
+        "window.buyofu.hub.set('frame', Math.round(window.buyofu.hub.state.capture.n_frames / 2))"
+    )
     for _ in range(3):
         page.keyboard.press("+")
     v = page.evaluate(STATE, "view")
@@ -210,7 +239,7 @@ def test_layout_one_time_axis_ruler_keys_and_figure(browser, server, make_user, 
     run_id = page.evaluate("window.buyofu.hub.state.run.id")
     run = page.request.get(f"{server}/api/runs/{run_id}/").json()
     ram = run["result"]["parts"]["RAM"]["boundaries"]
-    page.click('#lane-label-RAM')
+    page.click("#lane-label-RAM")
     assert page.evaluate(STATE, "part") == "RAM"
     assert page.locator('.lane[data-part="RAM"].current').count() == 1
     page.evaluate("window.buyofu.hub.set('frame', 0)")

@@ -139,3 +139,25 @@ export function loopFromDrag(t0, t1, fps, nFrames) {
   const b = Math.max(a + 1, Math.min(nFrames, Math.round(Math.max(t0, t1) * fps)));
   return { start: a, end: b };
 }
+
+/**
+ * The boundaries of a curve plot as a few line traces, one per case colour: x = [t, t,
+ * null, …], y = [0, 1, null, …] on an axis of range [0, 1]. One SVG path per colour
+ * instead of one shape per boundary (thousands on a long take): the page paints and
+ * composites a handful of elements per plot while playing.
+ * @param {(cases: number[]) => string} colorOf the colour of a boundary's cases
+ * @returns {Array<{color: string, x: Array<number|null>, y: Array<number|null>, frames: number[]}>}
+ */
+export function boundaryLines(boundaries, cases, fps, colorOf) {
+  const by = new Map();
+  boundaries.forEach((b, i) => {
+    const color = colorOf(cases ? cases[i] || [] : []);
+    if (!by.has(color)) by.set(color, { color, x: [], y: [], frames: [] });
+    const g = by.get(color);
+    const t = b / fps;
+    g.x.push(t, t, null);
+    g.y.push(0, 1, null);
+    g.frames.push(b);
+  });
+  return [...by.values()];
+}
