@@ -74,6 +74,7 @@ export function createPlayer(els, hub) {
 
   hub.on("playing", (on) => {
     unschedule();
+    if (!on) readout(hub.state.frame);
     els.play.textContent = on ? t("player.pause") : t("player.play");
     els.play.setAttribute("aria-pressed", on ? "true" : "false");
     if (on) {
@@ -82,11 +83,28 @@ export function createPlayer(els, hub) {
     }
   });
 
-  hub.on("frame", (f) => {
-    if (!hub.state.playing) position = f;
+  // The read-outs (frame label, scrub slider) repaint the page; while playing they are
+  // updated about 8 times a second, so that most frames change only composited layers
+  // (the 3-D view, the cursors moved by a transform) and the page is not repainted.
+  const READOUT_MS = 125;
+  let lastReadout = 0;
+  function readout(f) {
     els.scrub.value = String(f);
     const m = hub.state.motion;
     if (m) els.frameLabel.textContent = `${t("player.frame", { frame: f, last: m.nFrames - 1 })} · ${(f / m.fps).toFixed(2)} s`;
+  }
+
+  hub.on("frame", (f) => {
+    if (!hub.state.playing) {
+      position = f;
+      readout(f);
+      return;
+    }
+    const now = performance.now();
+    if (now - lastReadout >= READOUT_MS) {
+      lastReadout = now;
+      readout(f);
+    }
   });
 
   hub.on("motion", (m) => {

@@ -144,7 +144,7 @@ export function createRuler(els, hub) {
     const share = (frame / c.fps - v[0]) / (v[1] - v[0]);
     cursor.style.display = share >= 0 && share <= 1 ? "" : "none";
     cursor.style.transform = `translateX(${(share * width).toFixed(1)}px)`;
-    track.setAttribute("aria-valuenow", (frame / c.fps).toFixed(2));
+    if (!hub.state.playing) track.setAttribute("aria-valuenow", (frame / c.fps).toFixed(2));
   }
 
   // Pointer: the upper band draws a loop range; below it a drag pans, a click seeks.
@@ -270,6 +270,9 @@ export function createRuler(els, hub) {
   hub.on("capture", draw);
   hub.on("selection", placeBand);
   hub.on("loop", () => placeBand(hub.state.selection));
+  hub.on("playing", (on) => {
+    if (!on) moveCursor(hub.state.frame);
+  });
   new ResizeObserver(() => {
     width = 0;
     draw();

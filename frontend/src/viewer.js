@@ -43,9 +43,9 @@ export function createViewer(container, hub) {
   const grid = new THREE.GridHelper(10, 20, 0x999999, 0xd4d0c8);
   scene.add(grid);
 
-  const limbGeom = new THREE.CylinderGeometry(1, 1, 1, 10, 1, false);
+  const limbGeom = new THREE.CylinderGeometry(1, 1, 1, 8, 1, false);
   limbGeom.translate(0, 0.5, 0); // from the parent (y = 0) to the child (y = 1)
-  const jointGeom = new THREE.SphereGeometry(1, 12, 8);
+  const jointGeom = new THREE.SphereGeometry(1, 10, 6);
   const solid = new THREE.MeshLambertMaterial({ color: 0xffffff });
   const shadowMat = new THREE.MeshBasicMaterial({ color: 0x2b2924, transparent: true, opacity: 0.16, depthWrite: false });
 

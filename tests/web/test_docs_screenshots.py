@@ -116,6 +116,7 @@ def shots(page, shot, name: str, lang: str, ready=None, full_page: bool = False)
     """``name`` at both sizes: reloaded at each size (the lanes lay out on load)."""
     for w, h in SIZES:
         page.set_viewport_size({"width": w, "height": h})
+        page.evaluate("window.scrollTo(0, 0)")  # a reload would restore the scroll
         page.reload()
         page.wait_for_selector(f"html[lang={lang}]", state="attached")
         if ready:
@@ -138,6 +139,7 @@ def zoomed_shots(page, shot, lang: str) -> None:
     range dragged on the ruler, the right arm selected with its trail, mid-primitive."""
     for w, h in SIZES:
         page.set_viewport_size({"width": w, "height": h})
+        page.evaluate("window.scrollTo(0, 0)")
         page.reload()
         capture_ready(page)
         page.click("#lane-label-RAM")
@@ -205,6 +207,7 @@ def test_docs_screenshots(browser, server, make_user, shot, tmp_path):
                 # the lanes at the top of the screen: the hatched ticks and their legend
                 for w, h in SIZES:
                     page.set_viewport_size({"width": w, "height": h})
+                    page.evaluate("window.scrollTo(0, 0)")
                     page.reload()
                     capture_ready(page)
                     page.eval_on_selector("#lanes-h", "e => e.scrollIntoView({block: 'start'})")
