@@ -18,10 +18,28 @@ export const CAMERA_PRESETS = ["front", "side", "back", "top"];
 
 const TRAIL_MAX = 4000; // samples of the trail (a longer primitive is drawn decimated)
 
+/** True when WebGL runs on a software rasteriser (the renderer's unmasked name). */
+function softwareRenderer(renderer) {
+  try {
+    const gl = renderer.getContext();
+    const info = gl.getExtension("WEBGL_debug_renderer_info");
+    const name = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+    return /swiftshader|llvmpipe|softpipe|software/i.test(String(name));
+  } catch {
+    return false;
+  }
+}
+
 export function createViewer(container, hub) {
   let renderer;
   try {
     renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    // Without a GPU (a software rasteriser: SwiftShader, llvmpipe) multisampling costs
+    // more than the whole figure: the limbs are drawn without it there.
+    if (softwareRenderer(renderer)) {
+      renderer.dispose();
+      renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+    }
   } catch (err) {
     return { ok: false, error: err };
   }
