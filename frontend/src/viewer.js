@@ -37,6 +37,7 @@ export function createViewer(container, hub) {
     // Without a GPU (a software rasteriser: SwiftShader, llvmpipe) multisampling costs
     // more than the whole figure: the limbs are drawn without it there.
     if (softwareRenderer(renderer)) {
+      renderer.forceContextLoss(); // free the first context now, not at collection
       renderer.dispose();
       renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
     }
