@@ -151,7 +151,6 @@ export function createRuler(els, hub) {
   track.addEventListener("pointerdown", (ev) => {
     if (ev.button !== 0 || !cap()) return;
     ev.preventDefault();
-    track.focus({ preventScroll: true });
     const r = track.getBoundingClientRect();
     const inBand = ev.clientY - r.top < LOOP_BAND_PX + track.clientTop;
     const t0 = timeAt(ev.clientX);
