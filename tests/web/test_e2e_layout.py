@@ -3,8 +3,8 @@
 cursor are in the first screen without scrolling, for a BVH and a C3D take; every
 boundary's tick is over its curve line (≤ 1 px) at three zoom levels; the ruler zooms,
 pans and drags a loop range; [ and ] jump between the selected part's boundaries; a
-dragged tick snaps to the cursor; Space plays and pauses when nothing is focused; the
-figure is framed."""
+dragged tick snaps to the cursor and a focused one moves a frame a press; Space plays and
+pauses when nothing is focused; the figure is framed."""
 
 from __future__ import annotations
 
@@ -288,6 +288,14 @@ def test_layout_one_time_axis_ruler_keys_and_figure(browser, server, make_user, 
     assert len(landed) == 1 and tick_frame not in edited, (landed, tick_frame)
     assert landed[0] in others | {cursor_frame}, (landed, cursor_frame)
     assert abs(landed[0] - (cursor_frame + 3 / tw * duration * fps)) <= tol + 1
+    # ←/→ on a focused tick: one frame a press, the tick keeps the focus (5 presses, 5 frames)
+    start = landed[0]
+    page.focus(f'.lane[data-part="RAM"] button.tick[data-frame="{start}"]')
+    for _ in range(5):
+        page.keyboard.press("ArrowRight")
+    edited = page.evaluate("window.buyofu.hub.state.edit.boundaries.RAM")
+    assert start + 5 in edited and start not in edited, (start, edited)
+    assert page.evaluate("document.activeElement.dataset.frame") == str(start + 5)
     page.uncheck("#edit-mode")
 
     # Follow and trail are toggles of the view
