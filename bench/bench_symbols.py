@@ -300,6 +300,10 @@ def main() -> None:
     series, wins, rot = world.pop("series"), world.pop("wins"), world.pop("rot")
     user, runs = world.pop("user"), world.pop("runs")
     out.update(world)
+    from django.db import connection
+
+    with connection.cursor() as cur:  # as autovacuum would after such a load
+        cur.execute("ANALYZE")
     out["exact_formula_max_error"] = check_exact_formula(series, wins, rot)  # type: ignore[arg-type]
 
     # 1. build

@@ -130,11 +130,11 @@ class Shape(models.Model):
     # PrimitiveShape.window_vectors: (n_windows, D) float32, the pieces a partial match
     # compares; indexed beside the vector
     windows = models.BinaryField(default=b"")
-    indexed = models.BooleanField(default=False)  # in its part's SimilarIndex
     created_at = models.DateTimeField(auto_now_add=True)
 
     class Meta:
-        indexes = [models.Index(fields=["part", "indexed"])]
+        # the shapes described since an index update: a range, never an UPDATE of the rows
+        indexes = [models.Index(fields=["part", "created_at"])]
 
 
 class SimilarIndex(models.Model):
@@ -151,5 +151,7 @@ class SimilarIndex(models.Model):
     blob = models.BinaryField()
     primitive_ids = models.BinaryField()
     built_at = models.DateTimeField(null=True, blank=True)
+    # the newest Shape.created_at it holds; newer shapes are searched exactly beside it
+    covered_until = models.DateTimeField(null=True, blank=True)
     updated_at = models.DateTimeField(auto_now=True)
     timings = models.JSONField(default=dict)

@@ -11,7 +11,8 @@ faiss). A worker builds it (``build_index``) and adds each newly described run t
 (``update_index``), under a row lock on the part's ``SimilarIndex``, so two workers never
 write it at once; it is rebuilt when a fifth of its entries are gone (deleted captures or
 runs) or its version is not the shapes'. Shapes described since the last update
-(``Shape.indexed`` false) are searched exactly beside it, so a new run is similar-searchable
+(``Shape.created_at`` after the index's ``covered_until``, less a margin for transactions
+that committed late) are searched exactly beside it, so a new run is similar-searchable
 at once. A web process keeps the part's index in memory and reloads it when the row's
 ``generation`` changes.
 
@@ -25,6 +26,7 @@ from __future__ import annotations
 import threading
 import time
 import uuid
+from datetime import timedelta
 from typing import Any
 
 import numpy as np
@@ -45,6 +47,9 @@ MIN_CANDIDATES = 100  # entries asked of the index per query vector: max(100, 5 
 RERANK_MIN = 40  # candidates re-ranked by the exact distance: max(40, 3 k)
 REBUILD_DEAD_SHARE = 0.2
 MAX_FRESH = 5_000  # unindexed shapes searched exactly (the worker indexes them at once)
+# the worker looks at shapes this much older than the index's newest again (a transaction
+# that committed after the index read the table), skipping those it holds
+FRESH_MARGIN = timedelta(seconds=120)
 
 _lock = threading.Lock()
 _cache: dict[str, tuple[Any, Any, np.ndarray]] = {}
@@ -99,9 +104,14 @@ def _save(row: SimilarIndex, index: Any, ids: np.ndarray, timings: dict[str, flo
     row.save()
 
 
-def _mark_indexed(part: str, pks: list[Any]) -> None:
-    for i in range(0, len(pks), 5000):
-        Shape.objects.filter(part=part, primitive_id__in=pks[i : i + 5000]).update(indexed=True)
+def _fresh(part: str, covered_until: Any, margin: timedelta = timedelta(0)) -> Any:
+    """The shapes of the current version newer than what the index covers (less
+    ``margin``: the worker looks further back, for transactions that committed late; a
+    query does not, the describe task of such a run adds it right after its commit)."""
+    qs = Shape.objects.filter(part=part, version=core().VERSION)
+    if covered_until is not None:
+        qs = qs.filter(created_at__gt=covered_until - margin)
+    return qs
 
 
 def _locked_row(part: str) -> SimilarIndex:
@@ -116,11 +126,12 @@ def build_index(part: str) -> SimilarIndex:
     row = _locked_row(part)
     t0 = time.perf_counter()
     version = core().VERSION
-    rows = list(
+    found = list(
         Shape.objects.filter(part=part, version=version)
         .order_by("primitive_id")
-        .values_list("primitive_id", "vector", "windows")
+        .values_list("primitive_id", "vector", "windows", "created_at")
     )
+    rows = [r[:3] for r in found]
     ids, vecs = _vectors(rows)
     t_load = time.perf_counter()
     index = _new_index(vecs.shape[1] if len(rows) else 1)
@@ -129,8 +140,8 @@ def build_index(part: str) -> SimilarIndex:
     t_build = time.perf_counter()
     row.version = version
     row.built_at = timezone.now()
+    row.covered_until = max((r[3] for r in found), default=None)
     _save(row, index, ids, {"load_s": t_load - t0, "build_s": t_build - t_load})
-    _mark_indexed(part, [r[0] for r in rows])
     return row
 
 
@@ -140,12 +151,16 @@ def update_index(part: str) -> SimilarIndex:
     version = core().VERSION
     with transaction.atomic():
         row = _locked_row(part)
-        live = Shape.objects.filter(part=part, version=version, indexed=True).count()
-        fresh = list(
-            Shape.objects.filter(part=part, version=version, indexed=False).values_list(
-                "primitive_id", "vector", "windows"
+        old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
+        held = {bytes(label[:16]) for label in old[old[:, 16] == 0]}
+        fresh = [
+            r
+            for r in _fresh(part, row.covered_until, FRESH_MARGIN).values_list(
+                "primitive_id", "vector", "windows", "created_at"
             )
-        )
+            if uuid.UUID(str(r[0])).bytes not in held
+        ]
+        live = Shape.objects.filter(part=part, version=version).count() - len(fresh)
         stale = (
             row.version != version
             or row.n_items == 0
@@ -158,21 +173,26 @@ def update_index(part: str) -> SimilarIndex:
             t0 = time.perf_counter()
             faiss = _faiss()
             index = faiss.deserialize_index(np.frombuffer(bytes(row.blob), dtype=np.uint8))
-            old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
-            ids, vecs = _vectors(fresh)
+            ids, vecs = _vectors([r[:3] for r in fresh])
             index.add(vecs)
+            newest = max(r[3] for r in fresh)
+            row.covered_until = max(row.covered_until or newest, newest)
             _save(row, index, np.concatenate([old, ids]), {"add_s": time.perf_counter() - t0})
-            _mark_indexed(part, [r[0] for r in fresh])
             return row
     return build_index(part)
 
 
+def _index_info(part: str) -> dict[str, Any] | None:
+    return (
+        SimilarIndex.objects.filter(part=part, version=core().VERSION)
+        .values("generation", "updated_at", "n_items", "covered_until")
+        .first()
+    )
+
+
 def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
     """The part's index, from this process's cache while its generation is current."""
-    meta = SimilarIndex.objects.filter(part=part, version=core().VERSION).values(
-        "generation", "updated_at", "n_items"
-    )
-    info = meta.first()
+    info = _index_info(part)
     if info is None or not info["n_items"]:
         return None
     with _lock:
@@ -238,9 +258,10 @@ def candidates(
         total += len(ids)
         d2, found = index.search(q, min(n, len(ids)))
         take(ids, found, d2)
+    info = _index_info(part) if loaded is not None else None
     fresh = list(
-        Shape.objects.filter(part=part, version=core().VERSION, indexed=False)
-        .order_by()
+        _fresh(part, info["covered_until"] if info else None)
+        .order_by("-created_at")
         .values_list("primitive_id", "vector", "windows")[:MAX_FRESH]
     )
     if fresh:
@@ -310,9 +331,7 @@ def index_run(run_id: str) -> dict[str, int]:
     describe_run(run, todo)
     parts = sorted(
         {p.part for p in todo}
-        | set(
-            Shape.objects.filter(primitive__run=run, indexed=False).values_list("part", flat=True)
-        )
+        | set(Shape.objects.filter(primitive__run=run).values_list("part", flat=True).distinct())
     )
     for part in parts:
         update_index(part)

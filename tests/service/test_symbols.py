@@ -455,8 +455,9 @@ def test_a_run_not_yet_indexed_is_found_at_once(owner, takes):
     assert r.status_code == 200
     found = {x["primitive"]["id"] for x in r.json()}
     assert found & {p for c, _ in takes for p in prims(c)}  # the indexed ones
+    before = SimilarIndex.objects.get(part=PART).n_items
     index_run(str(run.id))  # the worker catches up: now in the index
-    assert not Shape.objects.filter(part=PART, indexed=False).exists()
+    assert SimilarIndex.objects.get(part=PART).n_items == before + len(fresh)
     r2 = client_for(owner).get(f"/api/primitives/{fresh[0]}/similar/?k=100")
     assert [x["primitive"]["id"] for x in r2.json()][:5] == [
         x["primitive"]["id"] for x in r.json()
