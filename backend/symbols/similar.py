@@ -45,6 +45,7 @@ EF_CONSTRUCTION = 40
 EF_SEARCH = 128
 MIN_CANDIDATES = 100  # entries asked of the index per query vector: max(100, 5 k)
 RERANK_MIN = 40  # candidates re-ranked by the exact distance: max(40, 3 k)
+EXACT_BELOW = 5_000  # a reader who sees at most this many of a part's shapes: exact search
 REBUILD_DEAD_SHARE = 0.2
 MAX_FRESH = 5_000  # unindexed shapes searched exactly (the worker indexes them at once)
 # the worker looks at shapes this much older than the index's newest again (a transaction
@@ -298,11 +299,24 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
         )
         if len(rows) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
             break
+        visible = Shape.objects.filter(
+            part=primitive.part, version=s.VERSION, primitive__capture__in=seen
+        ).exclude(primitive_id=primitive.pk)
+        if visible.count() <= EXACT_BELOW:  # the reader sees few of the part: all of them
+            rows = list(visible.order_by().values_list("primitive_id", "data"))
+            return _ranked(s, query, rows, len(rows), k)
         n *= 4
     rows.sort(key=lambda r: approx[r[0]])
+    return _ranked(s, query, rows, max(RERANK_MIN, 3 * k), k)
+
+
+def _ranked(
+    s: Any, query: Any, rows: list[tuple[Any, bytes]], rerank: int, k: int
+) -> list[tuple[Primitive, float]]:
+    """The first ``rerank`` of ``rows`` by the exact distance, the ``k`` nearest."""
     scored = sorted(
         (float(s.distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
-        for pk, data in rows[: max(RERANK_MIN, 3 * k)]
+        for pk, data in rows[:rerank]
     )[:k]
     prims = {
         str(p.pk): p

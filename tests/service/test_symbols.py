@@ -322,6 +322,22 @@ def test_similar_lists_never_show_a_private_capture_to_others(owner, other, mixe
         assert seen.status_code == blank.status_code == 404
 
 
+def test_a_reader_who_sees_few_gets_the_exact_nearest_among_them(owner, other, mixed, monkeypatch):
+    """However few candidates the index is asked for (at archive scale the nearest may all
+    be private), the answer is the exact nearest among what the reader sees."""
+    from symbols import similar
+
+    monkeypatch.setattr(similar, "MIN_CANDIDATES", 2)
+    query = prims(mixed["public"])[0]
+    visible = prims(mixed["public"])[1:] + prims(mixed["theirs"])
+    shapes = load_shapes([query, *visible])
+    exact = sorted((distance(shapes[uuid.UUID(query)], shapes[uuid.UUID(p)]), p) for p in visible)[
+        :5
+    ]
+    got = client_for(other).get(f"/api/primitives/{query}/similar/?k=5").json()
+    assert [x["primitive"]["id"] for x in got] == [p for _, p in exact]
+
+
 # --- suggestions (the worker's code, in this process) -------------------------------
 
 
