@@ -191,7 +191,7 @@ def _index_info(part: str) -> dict[str, Any] | None:
     )
 
 
-def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
+def _loaded(part: str) -> tuple[Any, np.ndarray, Any] | None:
     """The part's index, from this process's cache while its generation is current."""
     info = _index_info(part)
     if info is None or not info["n_items"]:
@@ -199,7 +199,7 @@ def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
     with _lock:
         hit = _cache.get(part)
         if hit and hit[0] == (info["generation"], info["updated_at"]):
-            return hit[1], hit[2]
+            return hit[1], hit[2], info["covered_until"]
         blob, raw_ids, gen, at = SimilarIndex.objects.values_list(
             "blob", "primitive_ids", "generation", "updated_at"
         ).get(part=part)
@@ -209,7 +209,7 @@ def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
         index.hnsw.efSearch = EF_SEARCH
         ids = np.frombuffer(bytes(raw_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
         _cache[part] = ((gen, at), index, ids)
-        return index, ids
+        return index, ids, info["covered_until"]
 
 
 def _shape_of(primitive: Primitive) -> Any:
@@ -237,31 +237,27 @@ def candidates(
     partial distance (the same value when both shapes have the same channels); and how
     many entries there are in all (asking for more finds no more)."""
     penalty = _penalty()
-    best: dict[uuid.UUID, float] = {}
+    hit_labels: list[np.ndarray] = []
+    hit_dists: list[np.ndarray] = []
     total = 0
     q = np.ascontiguousarray(queries, dtype=np.float32)
 
     def take(labels: np.ndarray, found: np.ndarray, d2: np.ndarray) -> None:
-        for qi in range(found.shape[0]):
-            for i, dd in zip(found[qi], d2[qi], strict=True):
-                if i < 0:
-                    continue
-                label = labels[i]
-                factor = penalty if (qi > 0 or label[16]) else 1.0
-                d = factor * float(np.sqrt(max(float(dd), 0.0) / n_samples))
-                pk = _primitive(label)
-                if d < best.get(pk, np.inf):
-                    best[pk] = d
+        ok = found >= 0
+        rows = labels[found[ok]]  # (hits, 17)
+        window = (np.arange(len(q))[:, None] > 0).repeat(found.shape[1], axis=1)[ok]
+        factor = np.where(window | (rows[:, 16] > 0), penalty, 1.0)
+        hit_labels.append(rows[:, :16])
+        hit_dists.append(factor * np.sqrt(np.maximum(d2[ok], 0.0) / n_samples))
 
     loaded = _loaded(part)
     if loaded is not None:
-        index, ids = loaded
+        index, ids, _ = loaded
         total += len(ids)
         d2, found = index.search(q, min(n, len(ids)))
         take(ids, found, d2)
-    info = _index_info(part) if loaded is not None else None
     fresh = list(
-        _fresh(part, info["covered_until"] if info else None)
+        _fresh(part, loaded[2] if loaded is not None else None)
         .order_by("-created_at")
         .values_list("primitive_id", "vector", "windows")[:MAX_FRESH]
     )
@@ -271,6 +267,14 @@ def candidates(
         d2 = np.array([((vecs - one) ** 2).sum(axis=1) for one in q])
         found = np.argsort(d2, axis=1, kind="stable")[:, :n]
         take(labels, found, np.take_along_axis(d2, found, axis=1))
+    if not hit_labels:
+        return {}, total
+    keys = np.ascontiguousarray(np.concatenate(hit_labels)).view("V16").reshape(-1)
+    dists = np.concatenate(hit_dists)
+    order = np.lexsort((dists, keys))  # by primitive, nearest first
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = keys[order][1:] != keys[order][:-1]
+    best = {uuid.UUID(bytes=keys[i].tobytes()): float(dists[i]) for i in order[first]}
     return best, total
 
 
@@ -287,17 +291,12 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
     while True:
         approx, total = candidates(primitive.part, vectors, n, len(query.series))
         approx.pop(primitive.pk, None)
-        rows = list(  # the visible ones, in one query
-            Shape.objects.filter(
-                primitive_id__in=list(approx),
-                part=primitive.part,
-                version=s.VERSION,
-                primitive__capture__in=seen,
-            )
+        shown = set(  # the visible ones
+            Primitive.objects.filter(pk__in=list(approx), part=primitive.part, capture__in=seen)
             .order_by()
-            .values_list("primitive_id", "data")
+            .values_list("pk", flat=True)
         )
-        if len(rows) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
+        if len(shown) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
             break
         visible = Shape.objects.filter(
             part=primitive.part, version=s.VERSION, primitive__capture__in=seen
@@ -306,8 +305,13 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
             rows = list(visible.order_by().values_list("primitive_id", "data"))
             return _ranked(s, query, rows, len(rows), k)
         n *= 4
-    rows.sort(key=lambda r: approx[r[0]])
-    return _ranked(s, query, rows, max(RERANK_MIN, 3 * k), k)
+    best = sorted(shown, key=lambda pk: approx[pk])[: max(RERANK_MIN, 3 * k)]
+    rows = list(
+        Shape.objects.filter(primitive_id__in=best, version=s.VERSION)
+        .order_by()
+        .values_list("primitive_id", "data")
+    )
+    return _ranked(s, query, rows, len(rows), k)
 
 
 def _ranked(
@@ -322,6 +326,7 @@ def _ranked(
         str(p.pk): p
         for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored])
         .select_related("capture", "symbol_member__symbol")
+        .defer("capture__skeleton", "capture__ingest", "capture__part_map")
         .order_by()
     }
     return [(prims[pk], d) for d, pk in scored if pk in prims]
