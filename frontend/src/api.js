@@ -141,6 +141,11 @@ export function getRun(id) {
   return json("GET", `/api/runs/${id}/`);
 }
 
+/** Name a run (the capture's owner); "" removes the name. */
+export function renameRun(id, label) {
+  return json("PATCH", `/api/runs/${id}/`, { json: { label } });
+}
+
 export function getCurves(id) {
   return json("GET", `/api/runs/${id}/curves/`);
 }
@@ -194,4 +199,47 @@ export function uploadCapture(formData, onProgress) {
     xhr.addEventListener("error", () => reject(new ApiError("network error", 0, null)));
     xhr.send(formData);
   });
+}
+
+// --- notations (舞踊譜) ----------------------------------------------------------
+
+export function listNotations(params = new URLSearchParams()) {
+  return json("GET", `/api/notations/?${params}`);
+}
+
+export function getNotation(id) {
+  return json("GET", `/api/notations/${id}/`);
+}
+
+export function createNotation(body) {
+  return json("POST", "/api/notations/", { json: body });
+}
+
+export function updateNotation(id, body) {
+  return json("PATCH", `/api/notations/${id}/`, { json: body });
+}
+
+/** The symbols one may place: [{id, code, part, titles, example, length, usable, refusal}]. */
+export function notationPalette(params = new URLSearchParams()) {
+  return json("GET", `/api/notations/palette/?${params}`);
+}
+
+/** The generated motion, in the capture motion endpoint's format. */
+export async function getNotationMotion(id) {
+  const resp = await binaryGet(`/api/notations/${id}/motion/`);
+  return {
+    nFrames: parseInt(resp.headers.get("X-Buyofu-Frames"), 10),
+    nPoints: parseInt(resp.headers.get("X-Buyofu-Points"), 10),
+    fps: parseFloat(resp.headers.get("X-Buyofu-Fps")),
+    buffer: await resp.arrayBuffer(),
+  };
+}
+
+/** Where the browser downloads the BVH of a notation's generated motion. */
+export function notationBvhUrl(id) {
+  return `/api/notations/${id}/bvh/`;
+}
+
+export function transcribeCapture(body) {
+  return json("POST", "/api/notations/transcribe/", { json: body });
 }

@@ -30,7 +30,7 @@ from buyofu.symbols.similar import DEFAULT_METRIC, PENALTY, condensed_distances
 VERSION_BASE = "2"
 MAX_K = 40
 MIN_CLUSTER_SIZE = 3
-THRESHOLD = 0.4
+THRESHOLD = 0.375
 Progress = Callable[[float], None] | None
 
 
@@ -213,7 +213,11 @@ def suggest(
         d = condensed_distances(shapes, progress=lambda x: report(0.6 * x))
     else:
         d = np.asarray(matrix, dtype=np.float64)
+        if n >= 2 and (d.ndim not in (1, 2) or _n_of(d) != n or (d.ndim == 2 and d.shape[1] != n)):
+            raise ValueError(f"matrix: distances of {n} shapes expected, got shape {d.shape}")
     report(0.6)
+    if n < 2:
+        d = np.zeros((n, n))  # a condensed array cannot tell one shape from none
     report(0.8)
     params: dict[str, Any] = {"metric": DEFAULT_METRIC, "penalty": PENALTY, **shape_params()}
     if n == 0:
