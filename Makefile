@@ -4,8 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-
-.PHONY: setup test lint services frontend browser nginx accuracy symbols bench bench-service bench-symbols load fuzz run clean
+.PHONY: setup test lint services frontend browser nginx accuracy symbols bench bench-transcribe bench-service bench-symbols load fuzz run clean
 
 # The suite's real services (PostgreSQL, Redis); a throw-away media folder per run.
 TEST_ENV = DATABASE_URL=postgres://$${PGUSER:-postgres}@127.0.0.1:5432/buyofu_ci \

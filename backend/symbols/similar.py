@@ -11,7 +11,8 @@ faiss). A worker builds it (``build_index``) and adds each newly described run t
 (``update_index``), under a row lock on the part's ``SimilarIndex``, so two workers never
 write it at once; it is rebuilt when a fifth of its entries are gone (deleted captures or
 runs) or its version is not the shapes'. Shapes described since the last update
-(``Shape.indexed`` false) are searched exactly beside it, so a new run is similar-searchable
+(``Shape.created_at`` after the index's ``covered_until``, less a margin for transactions
+that committed late) are searched exactly beside it, so a new run is similar-searchable
 at once. A web process keeps the part's index in memory and reloads it when the row's
 ``generation`` changes.
 
@@ -25,6 +26,7 @@ from __future__ import annotations
 import threading
 import time
 import uuid
+from datetime import timedelta
 from typing import Any
 
 import numpy as np
@@ -43,8 +45,12 @@ EF_CONSTRUCTION = 40
 EF_SEARCH = 128
 MIN_CANDIDATES = 100  # entries asked of the index per query vector: max(100, 5 k)
 RERANK_MIN = 40  # candidates re-ranked by the exact distance: max(40, 3 k)
+EXACT_BELOW = 5_000  # a reader who sees at most this many of a part's shapes: exact search
 REBUILD_DEAD_SHARE = 0.2
 MAX_FRESH = 5_000  # unindexed shapes searched exactly (the worker indexes them at once)
+# the worker looks at shapes this much older than the index's newest again (a transaction
+# that committed after the index read the table), skipping those it holds
+FRESH_MARGIN = timedelta(seconds=120)
 
 _lock = threading.Lock()
 _cache: dict[str, tuple[Any, Any, np.ndarray]] = {}
@@ -99,9 +105,14 @@ def _save(row: SimilarIndex, index: Any, ids: np.ndarray, timings: dict[str, flo
     row.save()
 
 
-def _mark_indexed(part: str, pks: list[Any]) -> None:
-    for i in range(0, len(pks), 5000):
-        Shape.objects.filter(part=part, primitive_id__in=pks[i : i + 5000]).update(indexed=True)
+def _fresh(part: str, covered_until: Any, margin: timedelta = timedelta(0)) -> Any:
+    """The shapes of the current version newer than what the index covers (less
+    ``margin``: the worker looks further back, for transactions that committed late; a
+    query does not, the describe task of such a run adds it right after its commit)."""
+    qs = Shape.objects.filter(part=part, version=core().VERSION)
+    if covered_until is not None:
+        qs = qs.filter(created_at__gt=covered_until - margin)
+    return qs
 
 
 def _locked_row(part: str) -> SimilarIndex:
@@ -116,11 +127,12 @@ def build_index(part: str) -> SimilarIndex:
     row = _locked_row(part)
     t0 = time.perf_counter()
     version = core().VERSION
-    rows = list(
+    found = list(
         Shape.objects.filter(part=part, version=version)
         .order_by("primitive_id")
-        .values_list("primitive_id", "vector", "windows")
+        .values_list("primitive_id", "vector", "windows", "created_at")
     )
+    rows = [r[:3] for r in found]
     ids, vecs = _vectors(rows)
     t_load = time.perf_counter()
     index = _new_index(vecs.shape[1] if len(rows) else 1)
@@ -129,8 +141,8 @@ def build_index(part: str) -> SimilarIndex:
     t_build = time.perf_counter()
     row.version = version
     row.built_at = timezone.now()
+    row.covered_until = max((r[3] for r in found), default=None)
     _save(row, index, ids, {"load_s": t_load - t0, "build_s": t_build - t_load})
-    _mark_indexed(part, [r[0] for r in rows])
     return row
 
 
@@ -140,12 +152,16 @@ def update_index(part: str) -> SimilarIndex:
     version = core().VERSION
     with transaction.atomic():
         row = _locked_row(part)
-        live = Shape.objects.filter(part=part, version=version, indexed=True).count()
-        fresh = list(
-            Shape.objects.filter(part=part, version=version, indexed=False).values_list(
-                "primitive_id", "vector", "windows"
+        old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
+        held = {bytes(label[:16]) for label in old[old[:, 16] == 0]}
+        fresh = [
+            r
+            for r in _fresh(part, row.covered_until, FRESH_MARGIN).values_list(
+                "primitive_id", "vector", "windows", "created_at"
             )
-        )
+            if uuid.UUID(str(r[0])).bytes not in held
+        ]
+        live = Shape.objects.filter(part=part, version=version).count() - len(fresh)
         stale = (
             row.version != version
             or row.n_items == 0
@@ -158,27 +174,32 @@ def update_index(part: str) -> SimilarIndex:
             t0 = time.perf_counter()
             faiss = _faiss()
             index = faiss.deserialize_index(np.frombuffer(bytes(row.blob), dtype=np.uint8))
-            old = np.frombuffer(bytes(row.primitive_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
-            ids, vecs = _vectors(fresh)
+            ids, vecs = _vectors([r[:3] for r in fresh])
             index.add(vecs)
+            newest = max(r[3] for r in fresh)
+            row.covered_until = max(row.covered_until or newest, newest)
             _save(row, index, np.concatenate([old, ids]), {"add_s": time.perf_counter() - t0})
-            _mark_indexed(part, [r[0] for r in fresh])
             return row
     return build_index(part)
 
 
-def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
-    """The part's index, from this process's cache while its generation is current."""
-    meta = SimilarIndex.objects.filter(part=part, version=core().VERSION).values(
-        "generation", "updated_at", "n_items"
+def _index_info(part: str) -> dict[str, Any] | None:
+    return (
+        SimilarIndex.objects.filter(part=part, version=core().VERSION)
+        .values("generation", "updated_at", "n_items", "covered_until")
+        .first()
     )
-    info = meta.first()
+
+
+def _loaded(part: str) -> tuple[Any, np.ndarray, Any] | None:
+    """The part's index, from this process's cache while its generation is current."""
+    info = _index_info(part)
     if info is None or not info["n_items"]:
         return None
     with _lock:
         hit = _cache.get(part)
         if hit and hit[0] == (info["generation"], info["updated_at"]):
-            return hit[1], hit[2]
+            return hit[1], hit[2], info["covered_until"]
         blob, raw_ids, gen, at = SimilarIndex.objects.values_list(
             "blob", "primitive_ids", "generation", "updated_at"
         ).get(part=part)
@@ -188,7 +209,7 @@ def _loaded(part: str) -> tuple[Any, np.ndarray] | None:
         index.hnsw.efSearch = EF_SEARCH
         ids = np.frombuffer(bytes(raw_ids), dtype=np.uint8).reshape(-1, ID_BYTES)
         _cache[part] = ((gen, at), index, ids)
-        return index, ids
+        return index, ids, info["covered_until"]
 
 
 def _shape_of(primitive: Primitive) -> Any:
@@ -216,31 +237,28 @@ def candidates(
     partial distance (the same value when both shapes have the same channels); and how
     many entries there are in all (asking for more finds no more)."""
     penalty = _penalty()
-    best: dict[uuid.UUID, float] = {}
+    hit_labels: list[np.ndarray] = []
+    hit_dists: list[np.ndarray] = []
     total = 0
     q = np.ascontiguousarray(queries, dtype=np.float32)
 
     def take(labels: np.ndarray, found: np.ndarray, d2: np.ndarray) -> None:
-        for qi in range(found.shape[0]):
-            for i, dd in zip(found[qi], d2[qi], strict=True):
-                if i < 0:
-                    continue
-                label = labels[i]
-                factor = penalty if (qi > 0 or label[16]) else 1.0
-                d = factor * float(np.sqrt(max(float(dd), 0.0) / n_samples))
-                pk = _primitive(label)
-                if d < best.get(pk, np.inf):
-                    best[pk] = d
+        ok = found >= 0
+        rows = labels[found[ok]]  # (hits, 17)
+        window = (np.arange(len(q))[:, None] > 0).repeat(found.shape[1], axis=1)[ok]
+        factor = np.where(window | (rows[:, 16] > 0), penalty, 1.0)
+        hit_labels.append(rows[:, :16])
+        hit_dists.append(factor * np.sqrt(np.maximum(d2[ok], 0.0) / n_samples))
 
     loaded = _loaded(part)
     if loaded is not None:
-        index, ids = loaded
+        index, ids, _ = loaded
         total += len(ids)
         d2, found = index.search(q, min(n, len(ids)))
         take(ids, found, d2)
     fresh = list(
-        Shape.objects.filter(part=part, version=core().VERSION, indexed=False)
-        .order_by()
+        _fresh(part, loaded[2] if loaded is not None else None)
+        .order_by("-created_at")
         .values_list("primitive_id", "vector", "windows")[:MAX_FRESH]
     )
     if fresh:
@@ -249,6 +267,14 @@ def candidates(
         d2 = np.array([((vecs - one) ** 2).sum(axis=1) for one in q])
         found = np.argsort(d2, axis=1, kind="stable")[:, :n]
         take(labels, found, np.take_along_axis(d2, found, axis=1))
+    if not hit_labels:
+        return {}, total
+    keys = np.ascontiguousarray(np.concatenate(hit_labels)).view("V16").reshape(-1)
+    dists = np.concatenate(hit_dists)
+    order = np.lexsort((dists, keys))  # by primitive, nearest first
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = keys[order][1:] != keys[order][:-1]
+    best = {uuid.UUID(bytes=keys[i].tobytes()): float(dists[i]) for i in order[first]}
     return best, total
 
 
@@ -265,28 +291,42 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
     while True:
         approx, total = candidates(primitive.part, vectors, n, len(query.series))
         approx.pop(primitive.pk, None)
-        rows = list(  # the visible ones, in one query
-            Shape.objects.filter(
-                primitive_id__in=list(approx),
-                part=primitive.part,
-                version=s.VERSION,
-                primitive__capture__in=seen,
-            )
+        shown = set(  # the visible ones
+            Primitive.objects.filter(pk__in=list(approx), part=primitive.part, capture__in=seen)
             .order_by()
-            .values_list("primitive_id", "data")
+            .values_list("pk", flat=True)
         )
-        if len(rows) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
+        if len(shown) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
             break
+        visible = Shape.objects.filter(
+            part=primitive.part, version=s.VERSION, primitive__capture__in=seen
+        ).exclude(primitive_id=primitive.pk)
+        if visible.count() <= EXACT_BELOW:  # the reader sees few of the part: all of them
+            rows = list(visible.order_by().values_list("primitive_id", "data"))
+            return _ranked(s, query, rows, len(rows), k)
         n *= 4
-    rows.sort(key=lambda r: approx[r[0]])
+    best = sorted(shown, key=lambda pk: approx[pk])[: max(RERANK_MIN, 3 * k)]
+    rows = list(
+        Shape.objects.filter(primitive_id__in=best, version=s.VERSION)
+        .order_by()
+        .values_list("primitive_id", "data")
+    )
+    return _ranked(s, query, rows, len(rows), k)
+
+
+def _ranked(
+    s: Any, query: Any, rows: list[tuple[Any, bytes]], rerank: int, k: int
+) -> list[tuple[Primitive, float]]:
+    """The first ``rerank`` of ``rows`` by the exact distance, the ``k`` nearest."""
     scored = sorted(
         (float(s.distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
-        for pk, data in rows[: max(RERANK_MIN, 3 * k)]
+        for pk, data in rows[:rerank]
     )[:k]
     prims = {
         str(p.pk): p
         for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored])
         .select_related("capture", "symbol_member__symbol")
+        .defer("capture__skeleton", "capture__ingest", "capture__part_map")
         .order_by()
     }
     return [(prims[pk], d) for d, pk in scored if pk in prims]
@@ -310,9 +350,7 @@ def index_run(run_id: str) -> dict[str, int]:
     describe_run(run, todo)
     parts = sorted(
         {p.part for p in todo}
-        | set(
-            Shape.objects.filter(primitive__run=run, indexed=False).values_list("part", flat=True)
-        )
+        | set(Shape.objects.filter(primitive__run=run).values_list("part", flat=True).distinct())
     )
     for part in parts:
         update_index(part)

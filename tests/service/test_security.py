@@ -93,6 +93,17 @@ ROUTES: dict[str, str] = {
     "api/marker-maps/{pk}.{format}": "map",
     "api/marker-maps/{pk}/download/": "map",
     "api/marker-maps/{pk}/download.{format}": "map",
+    "api/primitives/{pk}/similar/": "primitive",
+    "api/symbols/": "symbol list",
+    "api/symbols/{pk}/": "symbol",
+    "api/symbols/{pk}/members/": "symbol",
+    "api/symbols/{pk}/split/": "symbol",
+    "api/symbols/{pk}/merge/": "symbol",
+    "api/symbols/{pk}/history/": "symbol",
+    "api/suggestions/": "suggestion list",
+    "api/suggestions/{pk}/": "suggestion",
+    "api/suggestions/{pk}/cancel/": "suggestion",
+    "api/suggestions/{pk}/confirm/": "suggestion",
     "api/notations/": "notation list",
     "api/notations.{format}": "notation list",
     "api/notations/transcribe/": "notation list",
@@ -106,17 +117,6 @@ ROUTES: dict[str, str] = {
     "api/notations/{pk}/bvh/": "notation",
     "api/notations/{pk}/bvh.{format}": "notation",
     "notations/{notation_id}/": "page",
-    "api/primitives/{pk}/similar/": "primitive",
-    "api/symbols/": "symbol list",
-    "api/symbols/{pk}/": "symbol",
-    "api/symbols/{pk}/members/": "symbol",
-    "api/symbols/{pk}/split/": "symbol",
-    "api/symbols/{pk}/merge/": "symbol",
-    "api/symbols/{pk}/history/": "symbol",
-    "api/suggestions/": "suggestion list",
-    "api/suggestions/{pk}/": "suggestion",
-    "api/suggestions/{pk}/cancel/": "suggestion",
-    "api/suggestions/{pk}/confirm/": "suggestion",
     "": "page",
     "upload/": "page",
     "captures/{capture_id}/": "page",
@@ -436,6 +436,54 @@ def test_a_private_marker_map_answers_others_as_if_it_did_not_exist(owner, other
     assert secret.description == SECRET_TITLE and secret.visibility == "private"
 
 
+def test_a_private_notation_answers_others_as_if_it_did_not_exist(world, owner, other):
+    from notations.models import Notation, NotationItem
+    from symbols.models import Symbol, SymbolMember
+
+    prim = Primitive.objects.filter(capture=world["public"], part="LG").first()
+    sym = Symbol.objects.create(owner=owner, part="LG", code="LG-x", exemplar=prim)
+    SymbolMember.objects.create(symbol=sym, primitive=prim)
+    secret = Notation.objects.create(owner=owner, title=SECRET_TITLE, visibility="private")
+    NotationItem.objects.create(notation=secret, part="LG", start=0, length=30, symbol=sym)
+    mine, theirs, anon = client_for(owner), client_for(other), client_for()
+    checked = 0
+    for template, kind in ROUTES.items():
+        if kind != "notation":
+            continue
+        (pattern,) = patterns()[template]
+        url, missing = url_for(template, pk=str(secret.id)), url_for(template, pk=str(uuid.uuid4()))
+        for method in methods_of(pattern):
+            for who, client in (("other", theirs), ("anonymous", anon)):
+                seen = answer(_send(client, method, url))
+                blank = answer(_send(client, method, missing))
+                assert seen == blank, (who, method.upper(), url, seen, blank)
+                want = {404} if who == "other" else {401, 404}
+                assert seen[0] in want, (who, method.upper(), url, seen)
+                checked += 1
+        assert mine.get(url).status_code == 200, url  # it does exist
+    assert checked >= 10
+    assert Notation.objects.get(pk=secret.pk).title == SECRET_TITLE
+    for template, kind in ROUTES.items():
+        if kind != "notation list" or "transcribe" in template or "palette" in template:
+            continue
+        for query in ("", "?search=Secret", "?mine=true", "?ordering=title"):
+            for client in (theirs, anon):
+                text = client.get(url_for(template) + query).content.decode()
+                assert str(secret.id) not in text and SECRET_TITLE not in text, query
+        assert str(secret.id) in mine.get(url_for(template)).content.decode()
+    # drafting from a private capture: the same answer as from a missing one
+    for client in (theirs,):
+        seen = answer(
+            client.post(
+                "/api/notations/transcribe/", {"capture": str(world["secret"].id)}, format="json"
+            )
+        )
+        blank = answer(
+            client.post("/api/notations/transcribe/", {"capture": str(uuid.uuid4())}, format="json")
+        )
+        assert seen == blank and seen[0] == 400
+
+
 def _symbol_world(world, owner):
     """A private symbol of the owner's (a secret primitive its exemplar), and a
     suggestion of the owner's over the secret capture, finished by the worker's code."""
@@ -506,51 +554,3 @@ def test_symbol_and_suggestion_lists_never_show_a_private_record_to_others(world
                 assert SECRET_TITLE not in text, (template, query)
         text = client_for(owner).get(url_for(template)).content.decode()
         assert str(symbol.id) in text or str(suggestion.id) in text, template  # not vacuous
-
-
-def test_a_private_notation_answers_others_as_if_it_did_not_exist(world, owner, other):
-    from notations.models import Notation, NotationItem
-    from symbols.models import Symbol, SymbolMember
-
-    prim = Primitive.objects.filter(capture=world["public"], part="LG").first()
-    sym = Symbol.objects.create(owner=owner, part="LG", code="LG-x", exemplar=prim)
-    SymbolMember.objects.create(symbol=sym, primitive=prim)
-    secret = Notation.objects.create(owner=owner, title=SECRET_TITLE, visibility="private")
-    NotationItem.objects.create(notation=secret, part="LG", start=0, length=30, symbol=sym)
-    mine, theirs, anon = client_for(owner), client_for(other), client_for()
-    checked = 0
-    for template, kind in ROUTES.items():
-        if kind != "notation":
-            continue
-        (pattern,) = patterns()[template]
-        url, missing = url_for(template, pk=str(secret.id)), url_for(template, pk=str(uuid.uuid4()))
-        for method in methods_of(pattern):
-            for who, client in (("other", theirs), ("anonymous", anon)):
-                seen = answer(_send(client, method, url))
-                blank = answer(_send(client, method, missing))
-                assert seen == blank, (who, method.upper(), url, seen, blank)
-                want = {404} if who == "other" else {401, 404}
-                assert seen[0] in want, (who, method.upper(), url, seen)
-                checked += 1
-        assert mine.get(url).status_code == 200, url  # it does exist
-    assert checked >= 10
-    assert Notation.objects.get(pk=secret.pk).title == SECRET_TITLE
-    for template, kind in ROUTES.items():
-        if kind != "notation list" or "transcribe" in template or "palette" in template:
-            continue
-        for query in ("", "?search=Secret", "?mine=true", "?ordering=title"):
-            for client in (theirs, anon):
-                text = client.get(url_for(template) + query).content.decode()
-                assert str(secret.id) not in text and SECRET_TITLE not in text, query
-        assert str(secret.id) in mine.get(url_for(template)).content.decode()
-    # drafting from a private capture: the same answer as from a missing one
-    for client in (theirs,):
-        seen = answer(
-            client.post(
-                "/api/notations/transcribe/", {"capture": str(world["secret"].id)}, format="json"
-            )
-        )
-        blank = answer(
-            client.post("/api/notations/transcribe/", {"capture": str(uuid.uuid4())}, format="json")
-        )
-        assert seen == blank and seen[0] == 400

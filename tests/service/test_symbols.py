@@ -322,6 +322,22 @@ def test_similar_lists_never_show_a_private_capture_to_others(owner, other, mixe
         assert seen.status_code == blank.status_code == 404
 
 
+def test_a_reader_who_sees_few_gets_the_exact_nearest_among_them(owner, other, mixed, monkeypatch):
+    """However few candidates the index is asked for (at archive scale the nearest may all
+    be private), the answer is the exact nearest among what the reader sees."""
+    from symbols import similar
+
+    monkeypatch.setattr(similar, "MIN_CANDIDATES", 2)
+    query = prims(mixed["public"])[0]
+    visible = prims(mixed["public"])[1:] + prims(mixed["theirs"])
+    shapes = load_shapes([query, *visible])
+    exact = sorted((distance(shapes[uuid.UUID(query)], shapes[uuid.UUID(p)]), p) for p in visible)[
+        :5
+    ]
+    got = client_for(other).get(f"/api/primitives/{query}/similar/?k=5").json()
+    assert [x["primitive"]["id"] for x in got] == [p for _, p in exact]
+
+
 # --- suggestions (the worker's code, in this process) -------------------------------
 
 
@@ -455,8 +471,9 @@ def test_a_run_not_yet_indexed_is_found_at_once(owner, takes):
     assert r.status_code == 200
     found = {x["primitive"]["id"] for x in r.json()}
     assert found & {p for c, _ in takes for p in prims(c)}  # the indexed ones
+    before = SimilarIndex.objects.get(part=PART).n_items
     index_run(str(run.id))  # the worker catches up: now in the index
-    assert not Shape.objects.filter(part=PART, indexed=False).exists()
+    assert SimilarIndex.objects.get(part=PART).n_items == before + len(fresh)
     r2 = client_for(owner).get(f"/api/primitives/{fresh[0]}/similar/?k=100")
     assert [x["primitive"]["id"] for x in r2.json()][:5] == [
         x["primitive"]["id"] for x in r.json()
