@@ -7,13 +7,14 @@ domain errors are recorded on the run by the service and never retried.
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 
 from celery import shared_task
 from celery.exceptions import SoftTimeLimitExceeded
 from django.conf import settings
 from django.db import InterfaceError, OperationalError
 
-from archive.dispatch import SEGMENT_RUN
+from archive.dispatch import EXPORT_ARCHIVE, IMPORT_ARCHIVE, SEGMENT_RUN
 from archive.execution import claim_run, execute_run, fail_run, worker_name
 
 log = logging.getLogger(__name__)
@@ -48,3 +49,70 @@ def segment_run(self, run_id: str) -> str:  # type: ignore[no-untyped-def]
         log.exception("run %s failed", run_id)
         fail_run(run_id, worker, f"internal error ({type(exc).__name__})")
         return "failed"
+
+
+def _job_task(model_label: str, run: Callable[[str, str], None], job_id: str, delivery: str) -> str:
+    """Claim an archive job, run its service, record the outcome (``archive.jobs``)."""
+    from django.apps import apps
+
+    from archive import jobs
+    from archive.errors import Canceled, ServiceError
+
+    model = apps.get_model(model_label)
+    worker = worker_name(delivery)
+    if not jobs.claim(model, job_id, worker):
+        return "skipped"
+    try:
+        run(job_id, worker)
+        return "succeeded"
+    except Canceled:
+        jobs.canceled(model, job_id, worker)
+        return "canceled"
+    except ServiceError as exc:
+        jobs.fail(model, job_id, worker, exc.message)
+        return "failed"
+    except SoftTimeLimitExceeded:
+        jobs.fail(
+            model,
+            job_id,
+            worker,
+            f"time limit of {settings.BUYOFU_TASK_SOFT_TIME_LIMIT} s exceeded",
+        )
+        return "failed"
+    except (OperationalError, InterfaceError):
+        raise
+    except Exception as exc:
+        log.exception("%s %s failed", model_label, job_id)
+        jobs.fail(model, job_id, worker, f"internal error ({type(exc).__name__})")
+        return "failed"
+
+
+_JOB_TASK = dict(
+    bind=True,
+    acks_late=True,
+    reject_on_worker_lost=True,
+    autoretry_for=(OperationalError, InterfaceError),
+    retry_backoff=2,
+    retry_backoff_max=120,
+    retry_jitter=True,
+    max_retries=8,
+    soft_time_limit=settings.BUYOFU_TASK_SOFT_TIME_LIMIT,
+    time_limit=settings.BUYOFU_TASK_TIME_LIMIT,
+)
+
+
+@shared_task(name=EXPORT_ARCHIVE, **_JOB_TASK)
+def export_archive(self, export_id: str) -> str:  # type: ignore[no-untyped-def]
+    from exchange.export import run_export
+
+    return _job_task("exchange.Export", run_export, export_id, self.request.id)
+
+
+@shared_task(name=IMPORT_ARCHIVE, **_JOB_TASK)
+def import_archive(self, import_id: str) -> str:  # type: ignore[no-untyped-def]
+    from exchange.importer import discard_upload, run_import
+
+    outcome = _job_task("exchange.Import", run_import, import_id, self.request.id)
+    if outcome != "skipped":
+        discard_upload(import_id)  # finished either way: the uploaded file is not kept
+    return outcome

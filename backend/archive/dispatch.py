@@ -38,8 +38,10 @@ log = logging.getLogger(__name__)
 
 # Task names: the worker registers its tasks under these (workers/tasks.py imports them).
 SEGMENT_RUN = "workers.tasks.segment_run"
+EXPORT_ARCHIVE = "workers.tasks.export_archive"  # exchange.export (an Export's id)
+IMPORT_ARCHIVE = "workers.tasks.import_archive"  # exchange.importer (an Import's id)
 
-TASK_NAMES = (SEGMENT_RUN,)
+TASK_NAMES = (SEGMENT_RUN, EXPORT_ARCHIVE, IMPORT_ARCHIVE)
 
 
 @cache

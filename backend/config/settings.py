@@ -280,6 +280,11 @@ BUYOFU_SWEEP_SECONDS = env_float("BUYOFU_SWEEP_SECONDS", 30.0, minimum=0.1)
 # test can kill a worker mid-run. 0 (no sleep) everywhere else.
 BUYOFU_RUN_PART_DELAY_SECONDS = env_float("BUYOFU_RUN_PART_DELAY_SECONDS", 0.0, minimum=0.0)
 BUYOFU_DEMO_LOGIN = env_bool("BUYOFU_DEMO_LOGIN", False)
+# Archive imports (exchange.importer): a member larger than this uncompressed, or members
+# adding up to more (a decompression bomb), and archives of more members are refused.
+BUYOFU_ARCHIVE_MAX_MEMBER_BYTES = env_int("BUYOFU_ARCHIVE_MAX_MEMBER_BYTES", 2 * 1024**3, minimum=1)
+BUYOFU_ARCHIVE_MAX_TOTAL_BYTES = env_int("BUYOFU_ARCHIVE_MAX_TOTAL_BYTES", 8 * 1024**3, minimum=1)
+BUYOFU_ARCHIVE_MAX_MEMBERS = env_int("BUYOFU_ARCHIVE_MAX_MEMBERS", 100_000, minimum=1)
 BUYOFU_SCORE_DEFAULT_TOLERANCE_S = env_float(
     "BUYOFU_SCORE_DEFAULT_TOLERANCE_S", 10 / 30, minimum=0.0
 )

@@ -15,13 +15,12 @@ from __future__ import annotations
 
 import json
 import uuid
-from datetime import date, datetime
+from datetime import UTC, date, datetime
 from functools import cache
 from pathlib import Path
 from typing import Any
 
 from django.db import models
-from django.utils import timezone
 
 FORMAT = "buyofu-archive"
 FORMAT_VERSION = 1
@@ -47,7 +46,7 @@ def iso(value: datetime | None) -> str | None:
     """A timestamp as ISO 8601 in UTC with a ``Z`` (microseconds kept)."""
     if value is None:
         return None
-    text = value.astimezone(timezone.UTC).isoformat()
+    text = value.astimezone(UTC).isoformat()
     return text[:-6] + "Z" if text.endswith("+00:00") else text
 
 
@@ -120,3 +119,27 @@ def user_names(record: dict[str, Any], model: type[models.Model]) -> dict[str, s
         and f.related_model._meta.label == "auth.User"
         and record.get(f.name)
     }
+
+
+def dumps(manifest: dict[str, Any]) -> bytes:
+    """The manifest as UTF-8 JSON (non-ASCII kept as it is, for the Japanese fields)."""
+    return json.dumps(manifest, ensure_ascii=False, indent=1, allow_nan=False).encode("utf-8")
+
+
+def schema_errors(manifest: Any) -> list[str]:
+    """Where and why ``manifest`` fails the schema (``captures[0].fps: ...``), at most 5."""
+    from jsonschema import Draft202012Validator
+
+    validator = Draft202012Validator(schema())
+    out = []
+    for err in sorted(validator.iter_errors(manifest), key=lambda e: list(e.absolute_path))[:5]:
+        where = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in err.absolute_path)
+        out.append(f"{where.lstrip('.') or '(root)'}: {err.message[:300]}")
+    return out
+
+
+def validate(manifest: Any) -> None:
+    """Raise ValueError naming the first places where ``manifest`` fails the schema."""
+    errors = schema_errors(manifest)
+    if errors:
+        raise ValueError("manifest.json fails the schema: " + "; ".join(errors))
