@@ -38,6 +38,8 @@ class _OwnJobs(mixins.ListModelMixin, mixins.RetrieveModelMixin, ApiViewSet):
     model: Any = None
 
     def get_queryset(self) -> Any:
+        if getattr(self, "swagger_fake_view", False):  # the schema generator has no user
+            return self.model.objects.none()
         return self.model.objects.filter(owner=self.request.user).order_by("-created_at", "-id")
 
     @extend_schema(

@@ -37,6 +37,8 @@ pytestmark = pytest.mark.django_db
 #   list      a list of records (filters must not reveal private ones)
 #   map       a named marker map's own URL ({pk} = the map)
 #   map list  the list of named marker maps
+#   job       an archive export's or import's own URL ({pk} = the job; its requester's only)
+#   job list  the requester's own exports or imports (POST starts one)
 #   page      an HTML page of the site (a shell: the scripts fetch the API)
 #   none      serves no archive record (schema, docs, sign-in, static files, languages)
 # Patterns under admin/ are Django's admin (staff only) and are checked by one rule.
@@ -74,6 +76,21 @@ ROUTES: dict[str, str] = {
     "api/marker-maps/{pk}.{format}": "map",
     "api/marker-maps/{pk}/download/": "map",
     "api/marker-maps/{pk}/download.{format}": "map",
+    "api/archive-schema/": "none",
+    "api/exports/": "job list",
+    "api/exports.{format}": "job list",
+    "api/exports/{pk}/": "job",
+    "api/exports/{pk}.{format}": "job",
+    "api/exports/{pk}/cancel/": "job",
+    "api/exports/{pk}/cancel.{format}": "job",
+    "api/exports/{pk}/download/": "job",
+    "api/exports/{pk}/download.{format}": "job",
+    "api/imports/": "job list",
+    "api/imports.{format}": "job list",
+    "api/imports/{pk}/": "job",
+    "api/imports/{pk}.{format}": "job",
+    "api/imports/{pk}/cancel/": "job",
+    "api/imports/{pk}/cancel.{format}": "job",
     "": "page",
     "upload/": "page",
     "captures/{capture_id}/": "page",
@@ -365,3 +382,56 @@ def test_a_private_marker_map_answers_others_as_if_it_did_not_exist(owner, other
         assert str(secret.id) in mine.get(url_for(template)).content.decode(), template
     secret.refresh_from_db()
     assert secret.description == SECRET_TITLE and secret.visibility == "private"
+
+
+def test_an_archive_job_answers_others_as_if_it_did_not_exist(world, owner, other, tmp_path):
+    """Exports and imports are their requester's: to anyone else every method of every
+    job URL answers exactly as for a job that does not exist, and lists leave them out."""
+    from exchange.export import build_archive, start_export
+    from exchange.models import Export, Import
+
+    export = start_export(owner, [str(world["secret"].id)])
+    path = tmp_path / "a.zip"
+    build_archive(owner, [world["secret"].id], path)
+    Export.objects.filter(pk=export.pk).update(status="succeeded", archive="exports/none.zip")
+    job = Import.objects.create(owner=owner, kind="archive", original_name="a.zip")
+    ids = {"exports": str(export.id), "imports": str(job.id)}
+    checked = 0
+    for template, kind in ROUTES.items():
+        if kind != "job":
+            continue
+        base = template.split("/")[1]
+        for p in patterns()[template]:
+            for method in methods_of(p):
+                real = url_for(template, pk=ids[base])
+                missing = url_for(template, pk=str(uuid.uuid4()))
+                for client in (client_for(other), client_for()):
+                    got = answer(_send(client, method, real))
+                    none = answer(_send(client, method, missing))
+                    assert got == none, (method, real, got, none)
+                    assert got[0] in (401, 404, 405), (method, real, got)
+                    checked += 1
+    assert checked >= 16
+    # and the owner does see them (the checks above are not vacuous)
+    assert client_for(owner).get(f"/api/exports/{export.id}/").status_code == 200
+    assert client_for(owner).get(f"/api/imports/{job.id}/").status_code == 200
+    for template, kind in ROUTES.items():
+        if kind != "job list" or "{format}" in template:
+            continue
+        body = client_for(other).get(url_for(template)).json()
+        assert body["results"] == [], template
+        mine = client_for(owner).get(url_for(template)).json()
+        assert {r["id"] for r in mine["results"]} & set(ids.values()), template
+
+
+def test_an_export_of_a_capture_one_cannot_read_answers_as_a_missing_one(world, other):
+    secret = client_for(other).post(
+        "/api/exports/", {"captures": [str(world["secret"].id)]}, format="json"
+    )
+    missing = client_for(other).post(
+        "/api/exports/", {"captures": [str(uuid.uuid4())]}, format="json"
+    )
+    assert secret.status_code == missing.status_code == 400
+    assert secret.json()["field"] == missing.json()["field"] == "captures[0]"
+    assert secret.json()["detail"].startswith("captures[0]: no capture with id")
+    assert SECRET_TITLE not in secret.content.decode()
