@@ -50,8 +50,9 @@ from archive.models import (
     RunStatus,
     SegmentationRun,
 )
-from archive.storage import store_file, temp_folder
+from archive.storage import motion_of, store_file, temp_folder
 from buyofu.body import PARTS
+from buyofu.writers.bvh import bvh_refusal, bvh_text
 from exchange import manifest as mf
 from exchange.eaf import write_eaf
 from exchange.models import Export
@@ -233,12 +234,35 @@ def _derived_files(
 def _clips(
     w: _Writer, capture: Capture, members: list[SymbolMember], prim_by_id: dict[Any, Primitive]
 ) -> tuple[list[dict[str, Any]], str | None]:
-    """A BVH clip per primitive of this capture that belongs to a symbol. Not yet: the
-    BVH writer (``buyofu.writers.bvh``) is not in this tree; the reason is recorded."""
-    mine = [m for m in members if prim_by_id[m.primitive_id].capture_id == capture.id]
+    """A BVH clip (``buyofu.writers.bvh``) per primitive of this capture that belongs to
+    a symbol: the primitive's frames of the whole skeleton, at the take's rate. A
+    marker-only capture (C3D) has no joint rotations: no clip is written, and the reason
+    is recorded (``clips_skipped``); so is a clip whose frames have missing samples."""
+    mine = sorted(
+        (m for m in members if prim_by_id[m.primitive_id].capture_id == capture.id),
+        key=lambda m: (prim_by_id[m.primitive_id].part, prim_by_id[m.primitive_id].start_frame),
+    )
     if not mine:
         return [], None
-    return [], "not yet: BVH clips need buyofu.writers.bvh, which this installation lacks"
+    try:
+        motion = motion_of(capture)
+    except ServiceError as exc:
+        return [], f"no BVH clips: the capture could not be read again ({exc.message})"
+    reason = bvh_refusal(motion)
+    if reason:
+        return [], f"no BVH clips: {reason}"
+    clips, skipped = [], []
+    for m in mine:
+        p = prim_by_id[m.primitive_id]
+        try:
+            text = bvh_text(motion, frames=slice(p.start_frame, p.end_frame))
+        except ValueError as exc:
+            skipped.append(f"primitive {p.id}: {exc}")
+            continue
+        path = f"captures/{capture.id}/clips/{p.id}.bvh"
+        w.add_bytes(path, text.encode("utf-8"))
+        clips.append({"primitive": str(p.id), "symbol": str(m.symbol_id), "path": path})
+    return clips, ("; ".join(skipped)[:2000] if skipped else None)
 
 
 def build_archive(

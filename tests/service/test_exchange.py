@@ -14,6 +14,7 @@ import sys
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import psycopg
 import pytest
 from django.conf import settings
@@ -141,6 +142,23 @@ def test_the_archive_holds_the_manifest_the_originals_and_the_derived_files(worl
     ] == ["created", "renamed"]
     assert len(syms["1.6.40-kikuyo-2004-sagari-0001"]["members"]) == 3
     assert manifest["notations"] == []
+    # a BVH clip per primitive that belongs to a symbol, reading back as that stretch
+    from buyofu.readers import read_motion
+
+    clips = rec["exports"]["clips"]
+    assert len(clips) == 6 and rec["exports"]["clips_skipped"] is None
+    member_prims = {str(m.primitive_id) for m in SymbolMember.objects.filter(primitive__capture=a)}
+    assert {c["primitive"] for c in clips} == member_prims
+    full = read_motion(Path(settings.MEDIA_ROOT, a.files.get(role="main").file.name))
+    with zipfile.ZipFile(path) as zf:
+        for clip in clips:
+            p = Primitive.objects.get(pk=clip["primitive"])
+            (tmp_path / "clip.bvh").write_bytes(zf.read(clip["path"]))
+            back = read_motion(tmp_path / "clip.bvh")
+            assert back.n_frames == p.end_frame - p.start_frame
+            assert np.allclose(
+                back.positions, full.positions[p.start_frame : p.end_frame], atol=1e-4
+            )
 
 
 def test_the_schema_names_every_column_of_every_exported_model():
@@ -640,3 +658,25 @@ def test_an_archive_imports_with_the_same_ids_and_no_new_run(world, owner, other
     assert cap.owner == other and cap.created_at == created
     assert set(SegmentationRun.objects.filter(capture=cap).values_list("id", flat=True)) == run_ids
     assert not SegmentationRun.objects.filter(capture=cap, status="queued").exists()
+
+
+def test_a_marker_only_capture_gets_no_bvh_clips_and_says_why(owner, tmp_path, shared_data):
+    from archive.ingest import create_capture
+
+    c3d, markers = shared_data / "dfki" / "subject1_run3.c3d", shared_data / "dfki" / "markers.json"
+    with c3d.open("rb") as f, markers.open("rb") as m:
+        capture, run = create_capture(owner, f, c3d.name, markers=m, markers_name=markers.name)
+    run = run_now(run)
+    prim = Primitive.objects.filter(run=run, part="RAM").first()
+    sym = Symbol.objects.create(owner=owner, part="RAM", code="1.9-dfki-reach-0001")
+    SymbolMember.objects.create(symbol=sym, primitive=prim)
+    path = export(owner, [capture], tmp_path)
+    with zipfile.ZipFile(path) as zf:
+        rec = json.loads(zf.read("manifest.json"))["captures"][0]
+        assert not [n for n in zf.namelist() if n.endswith(".bvh")]
+        assert f"captures/{capture.id}/subject1_run3.eaf" in zf.namelist()
+        assert {f["role"] for f in rec["files"]} == {"main", "markers"}
+    assert rec["exports"]["clips"] == []
+    # the writer's reason (buyofu.writers.bvh.bvh_refusal): the markers carry no joint rotations
+    assert rec["exports"]["clips_skipped"].startswith("no BVH clips: ")
+    assert "rotation" in rec["exports"]["clips_skipped"]
