@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from django.contrib.auth import get_user_model
+from django.core.files.storage import default_storage
 from django.db import transaction
 from django.db.models import Q
 from django.utils import timezone
@@ -404,8 +405,11 @@ def run_export(export_id: str, worker: str) -> None:
             path,
             step=lambda share: jobs.step(Export, export_id, worker, share),
         )
+        target = f"exports/{export.id}.zip"
+        if default_storage.exists(target):  # an attempt whose worker was killed after storing
+            default_storage.delete(target)
         with path.open("rb") as f:
-            name = store_file(f"exports/{export.id}.zip", f)
+            name = store_file(target, f)
     try:
         if not jobs.finish(
             Export,

@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from django.conf import settings
+from django.core.files.storage import default_storage
 from django.db import IntegrityError, transaction
 from django.utils import timezone
 
@@ -236,6 +237,18 @@ def _stored_name(prefix: str, capture_id: str, role: str, name: str) -> str:
     return f"{prefix}/{now:%Y}/{now:%m}/{capture_id}.{role}{suffix}"
 
 
+def _store_fresh(name: str, fobj: Any) -> str:
+    """Store under ``name``; a file already there that no record points at is the
+    leftover of an attempt whose worker was killed, and is replaced, not kept beside."""
+    if (
+        default_storage.exists(name)
+        and not CaptureFile.objects.filter(file=name).exists()
+        and not Capture.objects.filter(motion_file=name).exists()
+    ):
+        default_storage.delete(name)
+    return store_file(name, fobj)
+
+
 def _counts() -> dict[str, int]:
     return {"captures": 0, "runs": 0, "primitives": 0, "symbols": 0, "symbol_members": 0,
             "symbol_events": 0, "notations": 0}  # fmt: skip
@@ -279,14 +292,14 @@ def import_archive(
             for c in plan["new_captures"]:
                 for f in c["files"]:
                     with files[f["path"]].open("rb") as fobj:
-                        stored = store_file(
+                        stored = _store_fresh(
                             _stored_name("captures", c["id"], f["role"], f["original_name"]), fobj
                         )
                     saved.append(stored)
                     f["_stored"] = stored
                 if c["motion"] is not None:
                     with files[c["motion"]["path"]].open("rb") as fobj:
-                        stored = store_file(
+                        stored = _store_fresh(
                             _stored_name("motion", c["id"], "motion", "x.f32"), fobj
                         )
                     saved.append(stored)

@@ -126,6 +126,31 @@ MESSAGES = {
     "markers.applied": _("Map saved; the run is going. The page reloads when it is done."),
     "markers.nameFirst": _("Give the map a name first."),
     "markers.savedNamed": _("Saved as the named map {name}."),
+    # archives (export, import)
+    "archives.noCaptures": _("No captures you may read yet."),
+    "archives.pickFirst": _("Select at least one capture."),
+    "archives.noFile": _("Choose an archive (.zip) or an ELAN file (.eaf) first."),
+    "archives.eafNeedsCapture": _("An ELAN file imports as a manual run: choose its capture."),
+    "archives.exportQueued": _("Export queued…"),
+    "archives.exportRunning": _("Exporting… {pct} %"),
+    "archives.exportDone": _(
+        "Done: {size}, {captures} captures, {runs} runs, {primitives} primitives, {symbols} symbols."
+    ),
+    "archives.failed": _("Failed: {error}"),
+    "archives.canceled": _("Canceled."),
+    "archives.sending": _("Uploading… {pct} %"),
+    "archives.importQueued": _("Import queued…"),
+    "archives.importRunning": _("Importing… {pct} %"),
+    "archives.nothingAdded": _("Done: nothing added, every record of the archive is here already."),
+    "archives.added": _(
+        "Done: added {captures} captures, {runs} runs, {primitives} primitives, {symbols} symbols."
+    ),
+    "archives.addedRun": _("Done: added the manual run {run}."),
+    "archives.export": _("export"),
+    "archives.import": _("import of {name}"),
+    "archives.job": _("{kind}, {when}: {status}"),
+    "archives.download": _("download"),
+    "archives.none": _("None yet."),
     # generic
     "error.network": _("The server did not answer (network error)."),
     "error.status": _("The server answered {status}."),

@@ -6,6 +6,7 @@ from web import views
 urlpatterns = [
     path("", views.library, name="library"),
     path("upload/", views.upload, name="upload"),
+    path("archives/", views.archives, name="archives"),
     path("captures/<uuid:capture_id>/", views.capture, name="capture"),
     # set_language: the language switch, kept in the django_language cookie (URLs unchanged)
     path("i18n/", include("django.conf.urls.i18n")),

@@ -37,6 +37,13 @@ def upload(request: HttpRequest) -> HttpResponse:
     return render(request, "web/upload.html", _context(request, "upload"))
 
 
+@login_required
+def archives(request: HttpRequest) -> HttpResponse:
+    """Export and import archives (docs/archives.md); the script calls /api/exports/ and
+    /api/imports/."""
+    return render(request, "web/archives.html", _context(request, "archives"))
+
+
 def capture(request: HttpRequest, capture_id: uuid.UUID) -> HttpResponse:
     return render(
         request,

@@ -159,23 +159,19 @@ export function getScore(runId, againstId, tolerance) {
 }
 
 /** Poll a run until it is finished; onProgress(run) after every answer. */
-export async function waitForRun(id, onProgress, intervalMs = 500) {
-  for (;;) {
-    const run = await getRun(id);
-    if (onProgress) onProgress(run);
-    if (["succeeded", "failed", "canceled"].includes(run.status)) return run;
-    await new Promise((r) => setTimeout(r, intervalMs));
-  }
+export function waitForRun(id, onProgress, intervalMs = 500) {
+  return waitForJob(getRun, id, onProgress, intervalMs);
 }
 
 /**
- * Upload a take (multipart). XMLHttpRequest, because fetch has no upload progress:
- * onProgress(share 0..1) while the bytes go out. Resolves with the server's 201 body.
+ * POST a multipart form with upload progress. XMLHttpRequest, because fetch has no
+ * upload progress: onProgress(share 0..1) while the bytes go out. Resolves with the
+ * server's body.
  */
-export function uploadCapture(formData, onProgress) {
+function uploadForm(url, formData, onProgress) {
   return new Promise((resolve, reject) => {
     const xhr = new XMLHttpRequest();
-    xhr.open("POST", "/api/captures/");
+    xhr.open("POST", url);
     xhr.setRequestHeader("X-CSRFToken", csrfToken());
     xhr.setRequestHeader("Accept", "application/json");
     xhr.upload.addEventListener("progress", (ev) => {
@@ -194,4 +190,49 @@ export function uploadCapture(formData, onProgress) {
     xhr.addEventListener("error", () => reject(new ApiError("network error", 0, null)));
     xhr.send(formData);
   });
+}
+
+/** Upload a take (multipart, with upload progress). Resolves with the server's 201 body. */
+export function uploadCapture(formData, onProgress) {
+  return uploadForm("/api/captures/", formData, onProgress);
+}
+
+// --- archives (docs/archives.md) -----------------------------------------------------
+
+/** Start an export of captures: {id, status}. */
+export function startExport(captureIds) {
+  return json("POST", "/api/exports/", { json: { captures: captureIds } });
+}
+
+export function getExport(id) {
+  return json("GET", `/api/exports/${id}/`);
+}
+
+export function getImport(id) {
+  return json("GET", `/api/imports/${id}/`);
+}
+
+/** Your newest exports and imports (first page of each). */
+export async function listArchiveJobs() {
+  const [exports, imports] = await Promise.all([
+    json("GET", "/api/exports/?page_size=10"),
+    json("GET", "/api/imports/?page_size=10"),
+  ]);
+  return { exports: exports.results, imports: imports.results };
+}
+
+/** Poll a run, an export or an import (`get`: getRun, getExport, getImport) until it is
+ * finished; onProgress(job) after every answer. */
+export async function waitForJob(get, id, onProgress, intervalMs = 500) {
+  for (;;) {
+    const job = await get(id);
+    if (onProgress) onProgress(job);
+    if (["succeeded", "failed", "canceled"].includes(job.status)) return job;
+    await new Promise((r) => setTimeout(r, intervalMs));
+  }
+}
+
+/** Upload an archive or ELAN file to import (multipart, with upload progress): {id, status}. */
+export function uploadImport(formData, onProgress) {
+  return uploadForm("/api/imports/", formData, onProgress);
 }

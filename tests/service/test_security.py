@@ -93,6 +93,7 @@ ROUTES: dict[str, str] = {
     "api/imports/{pk}/cancel.{format}": "job",
     "": "page",
     "upload/": "page",
+    "archives/": "page",
     "captures/{capture_id}/": "page",
     "i18n/setlang/": "none",
     "static/{path}": "none",
