@@ -173,3 +173,39 @@ def test_what_can_be_refused_before_reading_is_refused_at_once(
 def test_an_import_needs_a_file(owner):
     r = client_for(owner).post("/api/imports/", {}, format="multipart")
     assert r.status_code == 400 and r.json()["field"] == "file"
+
+
+def test_an_export_whose_worker_died_is_sent_again_by_the_sweep_and_finished(
+    worker_process, owner, shared_data
+):
+    from datetime import timedelta
+
+    from django.utils import timezone
+
+    from archive import jobs
+    from exchange.models import Export
+
+    assert {k.model_label for k in jobs.kinds()} >= {"exchange.Export", "exchange.Import"}
+    c = token_client("owner", "owner-pass")
+    r = post_file(c, shared_data / "cmu" / "13_29.bvh")
+    cid = r.json()["capture"]["id"]
+    wait_for_run(c, r.json()["first_run"]["id"])
+    past = timezone.now() - timedelta(hours=1)
+    # as a worker killed mid-export leaves it: running, its lease expired, one attempt
+    export = Export.objects.create(
+        owner=owner,
+        captures=[cid],
+        status="running",
+        worker="another-host:4242:lost-delivery",
+        lease_until=past,
+        attempts=1,
+        sent_at=past,
+        started_at=past,
+    )
+    counts = jobs.sweep()
+    assert counts["sent"] >= 1
+    done = wait_for(c, f"/api/exports/{export.id}/")
+    assert done["status"] == "succeeded", done
+    export.refresh_from_db()
+    assert export.attempts == 2 and export.worker != "another-host:4242:lost-delivery"
+    assert done["summary"]["captures"] == 1
