@@ -95,6 +95,8 @@ def check_members(zf: zipfile.ZipFile) -> dict[str, zipfile.ZipInfo]:
             raise ArchiveRefused(shown, "not a plain file (a device, pipe or socket)")
         if info.is_dir():
             continue
+        if info.flag_bits & 0x1:
+            raise ArchiveRefused(shown, "an encrypted member; archives are not encrypted")
         if name in out:
             raise ArchiveRefused(shown, "the same member name twice")
         if info.file_size > settings.BUYOFU_ARCHIVE_MAX_MEMBER_BYTES:
@@ -132,7 +134,7 @@ def read_manifest(zf: zipfile.ZipFile, members: dict[str, zipfile.ZipInfo]) -> d
         manifest = json.loads(_read_capped(zf, info, MAX_MANIFEST_BYTES).decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ArchiveRefused(MANIFEST, f"not UTF-8 JSON ({exc})") from None
-    except (zipfile.BadZipFile, EOFError, OSError) as exc:
+    except (zipfile.BadZipFile, EOFError, OSError, NotImplementedError, RuntimeError) as exc:
         raise ArchiveRefused(MANIFEST, f"cannot be read ({exc})") from None
     if not isinstance(manifest, dict) or manifest.get("format") != mf.FORMAT:
         got = manifest.get("format") if isinstance(manifest, dict) else None
@@ -219,7 +221,7 @@ def extract(
                         )
                     h.update(chunk)
                     dst.write(chunk)
-        except (zipfile.BadZipFile, EOFError, OSError, NotImplementedError) as exc:
+        except (zipfile.BadZipFile, EOFError, OSError, NotImplementedError, RuntimeError) as exc:
             raise ArchiveRefused(entry["path"], f"cannot be extracted ({exc})") from None
         if h.hexdigest() != entry["sha256"] or size != entry["size_bytes"]:
             raise ArchiveRefused(

@@ -588,10 +588,34 @@ def _hostile(kind: str, good: Path, tmp: Path, world) -> tuple[Path, str, str]:
             return [(name, data)]
 
         return _rewrite(good, dst, change), "take21.bvh", "SHA-256"
+    if kind == "unlisted":
+        return (
+            _rewrite(
+                good,
+                dst,
+                lambda n, d: [(n, d)] + ([("extra.txt", b"x")] if n == "manifest.json" else []),
+            ),
+            "extra.txt",
+            "not listed in the manifest",
+        )
+    if kind == "truncated":
+        dst.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+        return dst, "truncated.zip", "not a zip archive"
     raise AssertionError(kind)
 
 
-HOSTILE = ["dotdot", "absolute", "link", "member_too_large", "bomb", "schema", "version", "sha"]
+HOSTILE = [
+    "dotdot",
+    "absolute",
+    "link",
+    "member_too_large",
+    "bomb",
+    "schema",
+    "version",
+    "sha",
+    "unlisted",
+    "truncated",
+]
 
 
 @pytest.mark.parametrize("kind", HOSTILE)
