@@ -58,6 +58,8 @@ from exchange import manifest as mf
 from exchange.eaf import write_eaf
 from exchange.models import Export
 from exchange.mpeg7 import Mpeg7Document, Segment, to_xml
+from notations.models import Notation
+from notations.services import base_capture, bvh_document, visible_notations
 from symbols.models import Symbol, SymbolEvent, SymbolMember
 
 MAX_CAPTURES = 500
@@ -266,6 +268,70 @@ def _clips(
     return clips, ("; ".join(skipped)[:2000] if skipped else None)
 
 
+def notations_of(user: Any, captures: list[Capture], runs: list[SegmentationRun],
+                 prim_ids: Iterable[Any], symbol_ids: Iterable[Any]) -> list[Notation]:  # fmt: skip
+    """The scores (notations) ``user`` may read that rest on the archive: an item places
+    one of its symbols or primitives, or it was transcribed from one of its captures."""
+    return list(
+        visible_notations(user)
+        .filter(
+            Q(items__symbol_id__in=list(symbol_ids))
+            | Q(items__primitive_id__in=list(prim_ids))
+            | Q(source_capture__in=captures)
+            | Q(transcribed_from__in=runs)
+        )
+        .distinct()
+        .order_by("created_at", "id")
+    )
+
+
+def _notation_record(
+    w: _Writer, notation: Notation, users: dict[Any, str], author: str, readable: set[Any]
+) -> dict[str, Any]:
+    """A score's record and items; its MPEG-7 (lanes as parts, placed items as segments,
+    docs/archives.md) and its generated motion as BVH, or why there is none."""
+    rec = mf.record_of(notation, users)
+    items = list(
+        notation.items.select_related("symbol", "primitive").order_by("part", "start", "id")
+    )
+    rec["items"] = [mf.record_of(i, users) for i in items]
+    base = f"notations/{notation.id}/{safe_name(notation.title, 'notation')}"
+    segments: dict[str, list[Segment]] = {}
+    for part in PARTS:
+        for item in (i for i in items if i.part == part):
+            start_s, end_s = item.start / notation.fps, (item.start + item.length) / notation.fps
+            if item.symbol is not None and item.symbol_id in readable:
+                sym = item.symbol
+                seg = Segment(
+                    sym.code, start_s, end_s, sym.title_en or sym.title_ja,
+                    sym.description_en or sym.description_ja,
+                )  # fmt: skip
+            elif item.primitive_id is not None:
+                seg = Segment(str(item.primitive_id), start_s, end_s, is_code=False)
+            else:
+                continue  # an unknown span with nothing placed
+            segments.setdefault(part, []).append(seg)
+    capture = base_capture(notation)
+    owner = notation.owner
+    doc = Mpeg7Document(
+        author=author,
+        tool=TOOL,
+        sensors=capture.n_points if capture is not None else 0,
+        title=notation.title,
+        creator_given=owner.first_name,
+        creator_family=owner.last_name or owner.username,
+        parts=segments,
+    )
+    exports: dict[str, Any] = {"mpeg7": None, "bvh": None, "bvh_skipped": None}
+    exports["mpeg7"] = w.add_bytes(f"{base}.mpeg7.xml", to_xml(doc))["path"]
+    try:
+        exports["bvh"] = w.add_bytes(f"{base}.bvh", bvh_document(notation).encode("utf-8"))["path"]
+    except ServiceError as exc:
+        exports["bvh_skipped"] = f"no generated motion: {exc.message}"[:2000]
+    rec["exports"] = exports
+    return rec
+
+
 def build_archive(
     user: Any,
     capture_ids: list[str] | list[uuid.UUID],
@@ -363,6 +429,10 @@ def build_archive(
                 ]
                 rec["events"] = [mf.record_of(e, users) for e in events if e.symbol_uuid == sym.id]
                 symbol_records.append(rec)
+            notation_records = [
+                _notation_record(w, n, users, author, set(symbols))
+                for n in notations_of(user, captures, runs, prim_by_id, symbols)
+            ]
             manifest = {
                 "format": mf.FORMAT,
                 "format_version": mf.FORMAT_VERSION,
@@ -373,7 +443,7 @@ def build_archive(
                 "runs": [mf.record_of(r, users) for r in runs],
                 "primitives": [mf.record_of(p, users) for p in prims],
                 "symbols": symbol_records,
-                "notations": [],
+                "notations": notation_records,
                 "members": w.members,
             }
             mf.validate(manifest)  # never write an archive our own importer would refuse
@@ -383,7 +453,7 @@ def build_archive(
         "runs": len(runs),
         "primitives": len(prims),
         "symbols": len(symbol_records),
-        "notations": 0,
+        "notations": len(notation_records),
         "files": len(w.members) + 1,
         "size_bytes": out_path.stat().st_size,
         "seconds": round(time.perf_counter() - t0, 3),

@@ -52,6 +52,7 @@ from archive.storage import delete_stored, store_file, temp_folder
 from exchange import manifest as mf
 from exchange.eaf import boundaries_from_eaf
 from exchange.models import Import, Provenance
+from notations.models import Notation, NotationItem
 from symbols.models import Suggestion, Symbol, SymbolEvent, SymbolMember
 
 MANIFEST = "manifest.json"
@@ -193,6 +194,15 @@ def _check_consistent(manifest: dict[str, Any], members: dict[str, zipfile.ZipIn
             raise ArchiveRefused(
                 MANIFEST, f"primitives[{i}]: run {p['run']} is not a run of capture {p['capture']}"
             )
+    seen_notes = [n["id"] for n in manifest["notations"]]
+    if len(set(seen_notes)) != len(seen_notes):
+        raise ArchiveRefused(MANIFEST, "notations: the same id twice")
+    for i, n in enumerate(manifest["notations"]):
+        for j, item in enumerate(n["items"]):
+            if item["notation"] != n["id"]:
+                raise ArchiveRefused(
+                    MANIFEST, f"notations[{i}].items[{j}].notation: not its notation {n['id']}"
+                )
     for i, s in enumerate(manifest["symbols"]):
         for j, m in enumerate(s["members"]):
             if m["primitive"] not in ids["primitives"]:
@@ -392,8 +402,14 @@ def _plan(manifest: dict[str, Any], user: Any) -> dict[str, Any]:
         str(e) for e in SymbolEvent.objects.filter(pk__in=event_ids).values_list("pk", flat=True)
     )
     existing["symbol_events"] = len(events_here)
+    note_ids = [uuid.UUID(n["id"]) for n in manifest["notations"]]
+    notes_here = set(
+        str(n) for n in Notation.objects.filter(pk__in=note_ids).values_list("pk", flat=True)
+    )
+    existing["notations"] = len(notes_here)
     return {
         "existing": existing,
+        "notes_here": notes_here,
         "new_captures": new_captures,
         "new_runs": new_runs,
         "new_primitives": new_prims,
@@ -510,8 +526,57 @@ def _write(
             )
             _provenance(prov, job, manifest, "symbol_event", e, SymbolEvent)
             added["symbol_events"] += 1
+    _write_notations(manifest, plan, user, job, prov, added)
     Provenance.objects.bulk_create(prov, ignore_conflicts=True)
     return added
+
+
+def _here(model: Any, ids: set[str]) -> set[str]:
+    wanted = [uuid.UUID(i) for i in ids if i]
+    return {str(pk) for pk in model.objects.filter(pk__in=wanted).values_list("pk", flat=True)}
+
+
+def _write_notations(
+    manifest: dict[str, Any],
+    plan: dict[str, Any],
+    user: Any,
+    job: Import | None,
+    prov: list[Provenance],
+    added: dict[str, int],
+) -> None:
+    """New scores with their items; a reference to a record that is neither in the
+    archive nor here (a symbol not exported, say) becomes null, as for an exemplar."""
+    new = [n for n in manifest["notations"] if n["id"] not in plan["notes_here"]]
+    if not new:
+        return
+    items = [i for n in new for i in n["items"]]
+    symbols = _here(Symbol, {i["symbol"] for i in items})
+    prims = _here(Primitive, {i["primitive"] for i in items})
+    captures = _here(Capture, {n["source_capture"] for n in new})
+    runs = _here(SegmentationRun, {n["transcribed_from"] for n in new})
+    rows = []
+    for n in new:
+        fields = mf.fields_of(Notation, n, user)
+        if n["source_capture"] not in captures:
+            fields["source_capture_id"] = None
+        if n["transcribed_from"] not in runs:
+            fields["transcribed_from_id"] = None
+        notation = Notation(**fields)
+        notation.save(force_insert=True)
+        Notation.objects.filter(pk=notation.pk).update(
+            created_at=mf._in(Notation._meta.get_field("created_at"), n["created_at"]),
+            updated_at=mf._in(Notation._meta.get_field("updated_at"), n["updated_at"]),
+        )
+        for i in n["items"]:
+            f = mf.fields_of(NotationItem, i, user)
+            if i["symbol"] not in symbols:
+                f["symbol_id"] = None
+            if i["primitive"] not in prims:
+                f["primitive_id"] = None
+            rows.append(NotationItem(**f))
+        _provenance(prov, job, manifest, "notation", n, Notation)
+        added["notations"] += 1
+    NotationItem.objects.bulk_create(rows, batch_size=2000)
 
 
 def import_eaf(user: Any, capture: Capture, data: bytes, name: str) -> SegmentationRun:

@@ -28,6 +28,7 @@ from exchange import manifest as mf
 from exchange.export import build_archive
 from exchange.importer import ArchiveRefused, import_archive, import_eaf
 from exchange.mpeg7 import NS, RATE, read_mpeg7, xml_id
+from notations.models import Notation, NotationItem
 from symbols.models import Symbol, SymbolEvent, SymbolMember
 from tests.service.conftest import REPO, uses_real_services
 from tests.service.test_api import make_capture, run_now
@@ -91,7 +92,34 @@ def world(owner):
     b, run_b = make_capture(owner, "internal", seed=22, title="second")
     run_b = run_now(run_b)
     symbols = make_symbols(owner, run_a)
-    return {"a": a, "b": b, "run_a": run_a, "manual": manual, "run_b": run_b, "symbols": symbols}
+    notation = make_notation(owner, symbols, run_a)
+    return {
+        "a": a,
+        "b": b,
+        "run_a": run_a,
+        "manual": manual,
+        "run_b": run_b,
+        "symbols": symbols,
+        "notation": notation,
+    }
+
+
+def make_notation(owner, symbols: list[Symbol], run: SegmentationRun) -> Notation:
+    """A score: the legs symbol twice (the second stretched), the arm symbol, a single
+    primitive on the head lane."""
+    ram, lg = symbols
+    head = Primitive.objects.filter(run=run, part="HD").order_by("index").first()
+    n = Notation.objects.create(owner=owner, visibility="internal", title="藤娘 score", fps=30.0)
+    for part, start, length, sym, prim in (
+        ("LG", 0, 30, lg, None),
+        ("LG", 30, 45, lg, None),
+        ("RAM", 5, 40, ram, None),
+        ("HD", 0, 20, None, head),
+    ):
+        NotationItem.objects.create(
+            notation=n, part=part, start=start, length=length, symbol=sym, primitive=prim
+        )
+    return n
 
 
 def export(user, captures, tmp_path: Path, name="archive.zip") -> Path:
@@ -141,7 +169,15 @@ def test_the_archive_holds_the_manifest_the_originals_and_the_derived_files(worl
         e["kind"] for e in syms["1.6.40-kikuyo-2004-sagari-0001"]["events"]
     ] == ["created", "renamed"]
     assert len(syms["1.6.40-kikuyo-2004-sagari-0001"]["members"]) == 3
-    assert manifest["notations"] == []
+    (score,) = manifest["notations"]
+    assert score["id"] == str(world["notation"].id) and score["title"] == "藤娘 score"
+    assert [(i["part"], i["start"], i["length"]) for i in score["items"]] == [
+        ("HD", 0, 20),
+        ("LG", 0, 30),
+        ("LG", 30, 45),
+        ("RAM", 5, 40),
+    ]
+    assert score["exports"]["mpeg7"] in names
     # a BVH clip per primitive that belongs to a symbol, reading back as that stretch
     from buyofu.readers import read_motion
 
@@ -364,6 +400,8 @@ TABLES = {
     "symbols_symbol": ("id", {"owner_id": "importer", "suggestion_id": "null"}),
     "symbols_symbolmember": ("primitive_id", {"id": "auto", "added_by_id": "importer"}),
     "symbols_symbolevent": ("id", {"actor_id": "importer"}),
+    "notations_notation": ("id", {"owner_id": "importer"}),
+    "notations_notationitem": ("id", {}),
 }
 
 
@@ -433,6 +471,7 @@ def test_an_archive_imported_into_a_second_installation_has_every_record_field_f
     assert r.returncode == 0, r.stderr[-2000:]
     first = json.loads(r.stdout.strip().splitlines()[-1])
     assert first["added"]["captures"] == 2 and first["added"]["symbols"] == 2
+    assert first["added"]["notations"] == 1
     with psycopg.connect(dbname=name, **admin) as there, connection.cursor() as here:
         # JSON columns as PostgreSQL's text of them, as Django's cursor gives them
         there.adapters.register_loader("jsonb", TextLoader)
@@ -704,3 +743,29 @@ def test_a_marker_only_capture_gets_no_bvh_clips_and_says_why(owner, tmp_path, s
     # the writer's reason (buyofu.writers.bvh.bvh_refusal): the markers carry no joint rotations
     assert rec["exports"]["clips_skipped"].startswith("no BVH clips: ")
     assert "rotation" in rec["exports"]["clips_skipped"]
+
+
+def test_a_score_maps_onto_mpeg7_and_carries_its_generated_bvh(world, owner, tmp_path):
+    from buyofu.readers import read_motion
+
+    n = world["notation"]
+    path = export(owner, [world["a"]], tmp_path)
+    with zipfile.ZipFile(path) as zf:
+        score = json.loads(zf.read("manifest.json"))["notations"][0]
+        back = read_mpeg7(zf.read(score["exports"]["mpeg7"]))
+        bvh = score["exports"]["bvh"]
+        assert bvh, score["exports"]["bvh_skipped"]
+        (tmp_path / "score.bvh").write_bytes(zf.read(bvh))
+    assert back["title"] == "藤娘 score" and back["rate"] == RATE
+    assert back["sensors"] == world["a"].n_points  # the skeleton the motion is made on
+    assert list(back["parts"]) == ["HD", "RAM", "LG"]
+    lg = back["parts"]["LG"]
+    assert [(s["code"], s["start"], s["length"]) for s in lg] == [
+        ("1.6.40-kikuyo-2004-fumi-0001", 0, 30),
+        ("1.6.40-kikuyo-2004-fumi-0001", 30, 45),
+    ]
+    assert back["parts"]["HD"][0]["primitive"] == str(
+        NotationItem.objects.get(notation=n, part="HD").primitive_id
+    )
+    motion = read_motion(tmp_path / "score.bvh")
+    assert motion.n_frames == 75  # the legs lane: 30 + 45 frames at 30 fps
