@@ -207,6 +207,8 @@ def test_the_schema_names_every_column_of_every_exported_model():
         (Primitive, "primitive"),
         (Symbol, "symbol"),
         (SymbolEvent, "symbol_event"),
+        (Notation, "notation"),
+        (NotationItem, "notation_item"),
     ):
         props = set(defs[name]["properties"])
         missing = {f.name for f in mf.plain_fields(model)} - props
