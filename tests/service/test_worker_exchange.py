@@ -1,5 +1,8 @@
 """The archive API end to end with a real Celery worker on Redis: export, download with a
-token, import (twice), an ELAN file, refusals; the statuses are the runs'."""
+token, import (twice), an ELAN file, refusals; the statuses are the runs'.
+
+Named to run after test_execution.py: the session's worker (its sweeper) must not be up
+while that file races claims on runs whose leases it expires on purpose."""
 
 from __future__ import annotations
 
