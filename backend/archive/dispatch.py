@@ -41,8 +41,10 @@ SEGMENT_RUN = "workers.tasks.segment_run"
 # symbols: describe a succeeded run's primitives (shapes, similar index); suggest symbols
 DESCRIBE_RUN = "workers.tasks.describe_run"
 SUGGEST_SYMBOLS = "workers.tasks.suggest_symbols"
+EXPORT_ARCHIVE = "workers.tasks.export_archive"  # exchange.export (an Export's id)
+IMPORT_ARCHIVE = "workers.tasks.import_archive"  # exchange.importer (an Import's id)
 
-TASK_NAMES = (SEGMENT_RUN, DESCRIBE_RUN, SUGGEST_SYMBOLS)
+TASK_NAMES = (SEGMENT_RUN, DESCRIBE_RUN, SUGGEST_SYMBOLS, EXPORT_ARCHIVE, IMPORT_ARCHIVE)
 
 
 @cache

@@ -6,6 +6,7 @@ from web import views
 urlpatterns = [
     path("", views.library, name="library"),
     path("upload/", views.upload, name="upload"),
+    path("archives/", views.archives, name="archives"),
     path("captures/<uuid:capture_id>/", views.capture, name="capture"),
     path("notations/<uuid:notation_id>/", views.notation, name="notation"),
     path("primitives/", views.primitives, name="primitives"),

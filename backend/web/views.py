@@ -57,6 +57,13 @@ def symbol(request: HttpRequest, symbol_id: uuid.UUID) -> HttpResponse:
     )
 
 
+@login_required
+def archives(request: HttpRequest) -> HttpResponse:
+    """Export and import archives (docs/archives.md); the script calls /api/exports/ and
+    /api/imports/."""
+    return render(request, "web/archives.html", _context(request, "archives"))
+
+
 def capture(request: HttpRequest, capture_id: uuid.UUID) -> HttpResponse:
     return render(
         request,
