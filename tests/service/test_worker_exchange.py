@@ -50,9 +50,17 @@ def upload_archive(client: APIClient, data: bytes, name: str = "archive.zip", **
     return client.post("/api/imports/", {"file": f, **extra}, format="multipart")
 
 
-def imports_left() -> list[str]:
+def imports_left(wait_s: float = 20.0) -> list[str]:
+    """The uploaded archives still stored. The worker removes an import's upload right
+    after it records the job's outcome (so a retry of a lost job still has it): a test
+    that has just seen the outcome waits for the removal, up to ``wait_s``."""
     folder = Path(settings.MEDIA_ROOT) / "imports"
-    return sorted(p.name for p in folder.iterdir()) if folder.is_dir() else []
+    deadline = time.monotonic() + wait_s
+    while True:
+        left = sorted(p.name for p in folder.iterdir()) if folder.is_dir() else []
+        if not left or time.monotonic() > deadline:
+            return left
+        time.sleep(0.1)
 
 
 def test_export_download_and_import_through_the_api_and_the_worker(

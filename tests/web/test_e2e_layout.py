@@ -296,6 +296,7 @@ def test_layout_one_time_axis_ruler_keys_and_figure(browser, server, make_user, 
     edited = page.evaluate("window.buyofu.hub.state.edit.boundaries.RAM")
     assert start + 5 in edited and start not in edited, (start, edited)
     assert page.evaluate("document.activeElement.dataset.frame") == str(start + 5)
+    page.once("dialog", lambda d: d.accept())  # turning correction off discards the edits: yes
     page.uncheck("#edit-mode")
 
     # Follow and trail are toggles of the view

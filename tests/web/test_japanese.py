@@ -41,7 +41,7 @@ ALLOWED = {
     "fps", "Hz", "ms", "mm", "cm", "KiB", "MiB", "GiB", "px",
     # file formats and standards named as such
     "BVH", "C3D", "AMC", "ASF", "CSV", "JSON", "OpenAPI", "UTC", "API", "ID", "REST",
-    "WebGL", "Plotly", "ELAN", "EAF", "MPEG", "XML", "ZIP", "SHA",
+    "WebGL", "Plotly", "ELAN", "EAF", "MPEG", "MPEG-7", "XML", "ZIP", "SHA", "zip", "eaf",
     # the segmentation methods and their parameter names (the API's words)
     "yukawa2004", "speedvalley2026", "thr_d", "thr_v", "thr_r", "thr_d_s", "move_prom",
     "rest_level", "min_rest_s",
@@ -49,10 +49,12 @@ ALLOWED = {
     "F1", "C_n", "E_n", "N_d", "N_c",
     # a language menu names each language in its own language
     "English",
+    # key names as printed on the keys (a Japanese keyboard prints them so too)
+    "Ctrl", "Shift", "Alt", "Esc", "Enter", "Home", "End", "Space",
 }
 # fmt: on
-FILE_NAME = re.compile(r"^([\w\-]+)?\.(bvh|c3d|amc|asf|csv|json|png|svg)$", re.I)
-HEX_ID = re.compile(r"^[0-9a-f]{8}([0-9a-f-]{28})?$")
+FILE_NAME = re.compile(r"^([\w\-]+)?\.(bvh|c3d|amc|asf|csv|json|png|svg|zip|eaf|xml)$", re.I)
+HEX_ID = re.compile(r"^[0-9a-f]{6,8}([0-9a-f-]{28})?$")  # an id, whole or its first 6-8
 TOKEN = re.compile(r"[A-Za-z0-9_./\-']+")
 LATIN_WORD = re.compile(r"[A-Za-z]{2,}")
 # Swagger UI's own interface and the schema it shows are the API's reference, in English
