@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
+from typing import Any
 
 from celery import shared_task
 from celery.exceptions import SoftTimeLimitExceeded
@@ -30,9 +31,9 @@ from symbols.suggestions import execute_suggestion
 
 log = logging.getLogger(__name__)
 
-
-@shared_task(
-    name=SEGMENT_RUN,  # archive.dispatch sends it by this name
+# Every task's delivery options: acknowledged after it ran (a killed worker's message is
+# delivered again), transient database errors retried with backoff, the time limits.
+_TASK: dict[str, Any] = dict(
     bind=True,
     acks_late=True,
     reject_on_worker_lost=True,
@@ -44,6 +45,9 @@ log = logging.getLogger(__name__)
     soft_time_limit=settings.BUYOFU_TASK_SOFT_TIME_LIMIT,
     time_limit=settings.BUYOFU_TASK_TIME_LIMIT,
 )
+
+
+@shared_task(name=SEGMENT_RUN, **_TASK)  # archive.dispatch sends it by this name
 def segment_run(self, run_id: str) -> str:  # type: ignore[no-untyped-def]
     # the process that runs this delivery, named now (a pool child, not the parent)
     worker = worker_name(self.request.id)
@@ -62,19 +66,7 @@ def segment_run(self, run_id: str) -> str:  # type: ignore[no-untyped-def]
         return "failed"
 
 
-@shared_task(
-    name=DESCRIBE_RUN,
-    bind=True,
-    acks_late=True,
-    reject_on_worker_lost=True,
-    autoretry_for=(OperationalError, InterfaceError),
-    retry_backoff=2,
-    retry_backoff_max=120,
-    retry_jitter=True,
-    max_retries=8,
-    soft_time_limit=settings.BUYOFU_TASK_SOFT_TIME_LIMIT,
-    time_limit=settings.BUYOFU_TASK_TIME_LIMIT,
-)
+@shared_task(name=DESCRIBE_RUN, **_TASK)
 def describe_run(self, run_id: str) -> str:  # type: ignore[no-untyped-def]
     """A succeeded run's primitive shapes and its parts' similar indexes. Idempotent (a
     duplicate delivery finds the shapes made); lost, the suggestion worker and the
@@ -89,19 +81,7 @@ def describe_run(self, run_id: str) -> str:  # type: ignore[no-untyped-def]
     return f"described {sum(done.values())}"
 
 
-@shared_task(
-    name=SUGGEST_SYMBOLS,
-    bind=True,
-    acks_late=True,
-    reject_on_worker_lost=True,
-    autoretry_for=(OperationalError, InterfaceError),
-    retry_backoff=2,
-    retry_backoff_max=120,
-    retry_jitter=True,
-    max_retries=8,
-    soft_time_limit=settings.BUYOFU_TASK_SOFT_TIME_LIMIT,
-    time_limit=settings.BUYOFU_TASK_TIME_LIMIT,
-)
+@shared_task(name=SUGGEST_SYMBOLS, **_TASK)
 def suggest_symbols(self, suggestion_id: str) -> str:  # type: ignore[no-untyped-def]
     worker = worker_name(self.request.id)
     if not jobs.claim(Suggestion, suggestion_id, worker):
@@ -156,28 +136,14 @@ def _job_task(model_label: str, run: Callable[[str, str], None], job_id: str, de
         return "failed"
 
 
-_JOB_TASK = dict(
-    bind=True,
-    acks_late=True,
-    reject_on_worker_lost=True,
-    autoretry_for=(OperationalError, InterfaceError),
-    retry_backoff=2,
-    retry_backoff_max=120,
-    retry_jitter=True,
-    max_retries=8,
-    soft_time_limit=settings.BUYOFU_TASK_SOFT_TIME_LIMIT,
-    time_limit=settings.BUYOFU_TASK_TIME_LIMIT,
-)
-
-
-@shared_task(name=EXPORT_ARCHIVE, **_JOB_TASK)
+@shared_task(name=EXPORT_ARCHIVE, **_TASK)
 def export_archive(self, export_id: str) -> str:  # type: ignore[no-untyped-def]
     from exchange.export import run_export
 
     return _job_task("exchange.Export", run_export, export_id, self.request.id)
 
 
-@shared_task(name=IMPORT_ARCHIVE, **_JOB_TASK)
+@shared_task(name=IMPORT_ARCHIVE, **_TASK)
 def import_archive(self, import_id: str) -> str:  # type: ignore[no-untyped-def]
     from exchange.importer import discard_upload, run_import
 
