@@ -16,15 +16,20 @@ from archive.models import CAPTURE_COLUMNS, Capture, SegmentationRun
 LIST_COLUMNS = CAPTURE_COLUMNS
 
 
-def visible_captures(user: Any) -> Any:
-    """Staff see every capture; a user their own and the internal and public ones;
-    anonymous visitors the public ones."""
-    qs = Capture.objects.all()
+def visible(qs: Any, user: Any) -> Any:
+    """The records of ``qs`` (any model with ``owner`` and ``visibility``: captures,
+    marker maps, symbols, notations) that ``user`` may read: staff all; a user their own
+    and the internal and public ones; anonymous visitors the public ones."""
     if user is not None and user.is_authenticated:
         if user.is_staff:
             return qs
         return qs.filter(Q(owner=user) | Q(visibility__in=["internal", "public"]))
     return qs.filter(visibility="public")
+
+
+def visible_captures(user: Any) -> Any:
+    """The captures ``user`` may read (``visible``)."""
+    return visible(Capture.objects.all(), user)
 
 
 def visible_to(user: Any, owner_id: Any, visibility: str) -> bool:

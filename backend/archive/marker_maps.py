@@ -20,9 +20,9 @@ from uuid import UUID
 import numpy as np
 from django.core.files.base import ContentFile
 from django.db import IntegrityError, transaction
-from django.db.models import Q
 
 from archive.errors import Conflict, InvalidInput, ServiceError
+from archive.listing import visible
 from archive.models import Capture, CaptureFile, LabMarkerMap, RunStatus, SegmentationRun
 from archive.runs import queue_auto_run
 from archive.storage import delete_stored, read_upload, sha256_of
@@ -36,14 +36,8 @@ from buyofu.segment import DEFAULT_METHOD
 
 
 def visible_marker_maps(user: Any) -> Any:
-    """As for captures: staff see all; a user their own and the internal and public
-    ones; anonymous visitors the public ones."""
-    qs = LabMarkerMap.objects.all()
-    if user is not None and user.is_authenticated:
-        if user.is_staff:
-            return qs
-        return qs.filter(Q(owner=user) | Q(visibility__in=["internal", "public"]))
-    return qs.filter(visibility="public")
+    """The lab's named maps ``user`` may read, as for captures (``archive.listing.visible``)."""
+    return visible(LabMarkerMap.objects.all(), user)
 
 
 def _field_of(where: str) -> str:

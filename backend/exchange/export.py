@@ -61,20 +61,11 @@ from exchange.mpeg7 import Mpeg7Document, Segment, to_xml
 from notations.models import Notation
 from notations.services import base_capture, bvh_document, visible_notations
 from symbols.models import Symbol, SymbolEvent, SymbolMember
+from symbols.services import visible_symbols
 
 MAX_CAPTURES = 500
 TOOL = f"Buyo-fu Archive {buyofu.__version__}"
 _UNSAFE = re.compile(r"[^\w.-]", re.UNICODE)
-
-
-def visible_symbols(user: Any) -> Any:
-    """Symbols a user may read: their own and internal or public ones; staff all."""
-    qs = Symbol.objects.all()
-    if user is not None and user.is_authenticated:
-        if user.is_staff:
-            return qs
-        return qs.filter(Q(owner=user) | Q(visibility__in=["internal", "public"]))
-    return qs.filter(visibility="public")
 
 
 def safe_name(name: str, fallback: str) -> str:

@@ -25,7 +25,7 @@ from django.db import transaction
 from django.db.models import Count, Q
 
 from archive.errors import InvalidInput
-from archive.listing import visible_captures
+from archive.listing import visible, visible_captures
 from archive.models import Capture, Primitive
 from archive.storage import motion_of
 from buyofu.body import PARTS, PartMap
@@ -33,6 +33,7 @@ from buyofu.motion import Motion
 from buyofu.notation.generate import Clip, Generated, NotationError, Placement, generate
 from notations.models import Notation, NotationItem
 from symbols.models import Symbol
+from symbols.services import visible_symbols
 
 # Capture formats whose motion carries joint rotations (a kinematic tree)
 ROTATION_FORMATS = {"bvh", "asf_amc"}
@@ -41,21 +42,8 @@ MAX_FRAMES = 30 * 60 * 30  # 30 minutes at 30 fps: the longest notation generate
 
 
 def visible_notations(user: Any) -> Any:
-    qs = Notation.objects.all()
-    if user is not None and user.is_authenticated:
-        if user.is_staff:
-            return qs
-        return qs.filter(Q(owner=user) | Q(visibility__in=["internal", "public"]))
-    return qs.filter(visibility="public")
-
-
-def visible_symbols(user: Any) -> Any:
-    qs = Symbol.objects.all()
-    if user is not None and user.is_authenticated:
-        if user.is_staff:
-            return qs
-        return qs.filter(Q(owner=user) | Q(visibility__in=["internal", "public"]))
-    return qs.filter(visibility="public")
+    """The notations ``user`` may read, as for captures (``archive.listing.visible``)."""
+    return visible(Notation.objects.all(), user)
 
 
 def example_of(symbol: Symbol) -> Primitive | None:

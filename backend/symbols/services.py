@@ -18,7 +18,7 @@ from django.db.models import Count, Q, QuerySet
 from django.utils.translation import gettext as _
 
 from archive.errors import Conflict, InvalidInput, NotFound
-from archive.listing import visible_captures
+from archive.listing import visible, visible_captures
 from archive.models import Primitive, Visibility
 from buyofu.body import PARTS
 from symbols.codes import check_code, derive_code
@@ -34,14 +34,8 @@ def _user(user: Any) -> Any:
 
 
 def visible_symbols(user: Any) -> QuerySet[Symbol]:
-    """As for captures: staff see all; a user their own, internal and public ones;
-    anonymous visitors the public ones."""
-    qs = Symbol.objects.all()
-    if user is not None and user.is_authenticated:
-        if user.is_staff:
-            return qs
-        return qs.filter(Q(owner=user) | Q(visibility__in=["internal", "public"]))
-    return qs.filter(visibility="public")
+    """The symbols ``user`` may read, as for captures (``archive.listing.visible``)."""
+    return visible(Symbol.objects.all(), user)
 
 
 def visible_primitives(user: Any) -> QuerySet[Primitive]:
