@@ -4,6 +4,7 @@ and a real Celery worker process. Personas: owner, another user, anonymous."""
 from __future__ import annotations
 
 import os
+import re
 import time
 from pathlib import Path
 
@@ -74,6 +75,39 @@ def worker_process(django_db_setup, django_db_blocker, tmp_path_factory):
     proc = start_worker(env, log)
     yield proc, log
     stop(proc)
+
+
+_TASK_LINE = re.compile(r"Task [\w.]+\[([0-9a-f-]+)\] (received|succeeded|failed|raised|retry)")
+
+
+def wait_worker_idle(log: Path, timeout: float = 60.0) -> bool:
+    """Until the session worker has finished every task it received and the queue is
+    empty, twice in a row (tasks sent on commit, such as a run's ``describe_run``, may
+    still run when a test has seen what it waited for); False after ``timeout``."""
+    import redis
+
+    queue = redis.Redis.from_url(settings.CELERY_BROKER_URL)
+    deadline = time.monotonic() + timeout
+    quiet = 0
+    while time.monotonic() < deadline:
+        pending: set[str] = set()
+        for task_id, what in _TASK_LINE.findall(log.read_text(errors="replace")):
+            (pending.add if what == "received" else pending.discard)(task_id)
+        quiet = quiet + 1 if not pending and queue.llen("celery") == 0 else 0
+        if quiet >= 2:
+            return True
+        time.sleep(0.2)
+    return False
+
+
+@pytest.fixture(autouse=True)
+def _worker_idle_at_the_end(request):
+    """A test that used the session worker ends when the worker is idle: its tasks must
+    not write while the test database is flushed (a TRUNCATE then deadlocks with them)."""
+    yield
+    if "worker_process" in request.fixturenames:
+        _, log = request.getfixturevalue("worker_process")
+        wait_worker_idle(log)
 
 
 def wait_for_run(client: APIClient, run_id: str, timeout: float = 120.0) -> dict:
