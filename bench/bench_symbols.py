@@ -132,7 +132,11 @@ def windows_of(series: np.ndarray) -> np.ndarray:
     return out
 
 
-def synthetic_series(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, tuple[bool, ...]]:
+def synthetic_series(
+    n: int, seed: int
+) -> tuple[np.ndarray, np.ndarray, tuple[bool, ...], np.ndarray]:
+    """Series, their windows, the rotation layout, and relative durations
+    (``PrimitiveShape.tempo``): a prototype's own and a little spread."""
     (t, c), rot = layout()
     rng = np.random.default_rng(seed)
     n_proto = max(1, n // 5)  # about five members each: the 10 nearest cross prototypes
@@ -144,7 +148,8 @@ def synthetic_series(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, tuple[b
         if not has:
             mask[4 * r + 3] = False
     series[:, :, ~mask] = 0.0
-    return series, windows_of(series), rot
+    tempos = rng.normal(-0.3, 0.4, size=n_proto)[which] + rng.normal(0.0, 0.1, size=n)
+    return series, windows_of(series), rot, tempos
 
 
 def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
@@ -158,7 +163,7 @@ def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
     from symbols.models import Shape
 
     user = get_user_model().objects.create_user("bench", password="bench-pass")
-    series, wins, rot = synthetic_series(n, seed)
+    series, wins, rot, tempos = synthetic_series(n, seed)
     t0 = time.perf_counter()
     n_runs = n // per_run
     captures, runs = [], []
@@ -206,7 +211,16 @@ def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
                 duration_s=40 / 30,
             )
             s = PrimitiveShape(
-                PART, p.start_frame, p.end_frame, 30.0, series[k], rot, 1.33, 1.0, windows=wins[k]
+                PART,
+                p.start_frame,
+                p.end_frame,
+                30.0,
+                series[k],
+                rot,
+                1.33,
+                1.0,
+                windows=wins[k],
+                tempo=float(tempos[k]),
             )
             prims.append(p)
             shapes.append(
@@ -230,18 +244,20 @@ def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
         "populate_s": round(time.perf_counter() - t0, 1),
         "series": series,
         "wins": wins,
+        "tempos": tempos,
         "rot": rot,
         "user": user,
         "runs": runs,
     }
 
 
-def exact_distances(series: np.ndarray, wins: np.ndarray, q: int) -> np.ndarray:
-    """The core's exact distance (``buyofu.symbols.distance``, the partial one: the least
-    of whole to whole, and ``PENALTY`` times whole to a piece of the other or a piece to
-    the other whole; RMS over samples; here all shapes have the same channels) from
-    shape ``q`` to every shape, vectorised."""
-    from buyofu.symbols.similar import PENALTY
+def exact_distances(series: np.ndarray, wins: np.ndarray, tempos: np.ndarray, q: int) -> np.ndarray:
+    """The core's exact distance of similar lists (``buyofu.symbols.similar_distance``:
+    the partial distance, the least of whole to whole, and ``PENALTY`` times whole to a
+    piece of the other or a piece to the other whole, RMS over samples, here all shapes
+    with the same channels; and ``TEMPO_WEIGHT`` times the difference of the relative
+    durations, in quadrature) from shape ``q`` to every shape, vectorised."""
+    from buyofu.symbols.similar import PENALTY, TEMPO_WEIGHT
 
     t = series.shape[1]
     flat = series.reshape(len(series), -1)
@@ -250,24 +266,31 @@ def exact_distances(series: np.ndarray, wins: np.ndarray, q: int) -> np.ndarray:
     to_piece = ((wflat - flat[q][None, None, :]) ** 2).sum(axis=2).min(axis=1)
     from_piece = np.min([((flat - w) ** 2).sum(axis=1) for w in wflat[q]], axis=0)
     d = np.minimum(np.sqrt(whole / t), PENALTY * np.sqrt(np.minimum(to_piece, from_piece) / t))
+    d = np.hypot(d, TEMPO_WEIGHT * np.abs(tempos - tempos[q]))
     d[q] = np.inf
     return d
 
 
-def check_exact_formula(series: np.ndarray, wins: np.ndarray, rot: tuple[bool, ...]) -> float:
+def check_exact_formula(
+    series: np.ndarray, wins: np.ndarray, tempos: np.ndarray, rot: tuple[bool, ...]
+) -> float:
     """The largest difference between ``exact_distances`` and the core's distance."""
-    from buyofu.symbols import PrimitiveShape, distance
+    from buyofu.symbols import PrimitiveShape, similar_distance
 
     rng = np.random.default_rng(0)
     worst = 0.0
     for i in rng.integers(0, len(series), size=20):
-        d = exact_distances(series, wins, int(i))
-        a = PrimitiveShape(PART, 0, 1, 30.0, series[i], rot, 1.0, 1.0, windows=wins[i])
+        d = exact_distances(series, wins, tempos, int(i))
+        a = PrimitiveShape(
+            PART, 0, 1, 30.0, series[i], rot, 1.0, 1.0, windows=wins[i], tempo=float(tempos[i])
+        )
         for j in rng.integers(0, len(series), size=10):
             if j == i:
                 continue
-            b = PrimitiveShape(PART, 0, 1, 30.0, series[j], rot, 1.0, 1.0, windows=wins[j])
-            worst = max(worst, abs(float(d[j]) - distance(a, b)))
+            b = PrimitiveShape(
+                PART, 0, 1, 30.0, series[j], rot, 1.0, 1.0, windows=wins[j], tempo=float(tempos[j])
+            )
+            worst = max(worst, abs(float(d[j]) - similar_distance(a, b)))
     return worst
 
 
@@ -298,13 +321,14 @@ def main() -> None:
     out: dict[str, object] = {}
     world = populate(args.n, args.per_run, args.seed)
     series, wins, rot = world.pop("series"), world.pop("wins"), world.pop("rot")
+    tempos = world.pop("tempos")
     user, runs = world.pop("user"), world.pop("runs")
     out.update(world)
     from django.db import connection
 
     with connection.cursor() as cur:  # as autovacuum would after such a load
         cur.execute("ANALYZE")
-    out["exact_formula_max_error"] = check_exact_formula(series, wins, rot)  # type: ignore[arg-type]
+    out["exact_formula_max_error"] = check_exact_formula(series, wins, tempos, rot)  # type: ignore[arg-type]
 
     # 1. build
     rss0 = rss_kib()
@@ -331,7 +355,7 @@ def main() -> None:
     queries = rng.choice(len(pos), size=args.queries, replace=False)
     hits, t_service, cpu_service = 0, [], []
     for q in queries:
-        d = exact_distances(series, wins, int(q))  # type: ignore[arg-type]
+        d = exact_distances(series, wins, tempos, int(q))  # type: ignore[arg-type]
         truth = {by_pos[int(i)] for i in np.argsort(d, kind="stable")[:10]}
         prim = Primitive.objects.select_related("run", "capture").get(pk=by_pos[int(q)])
         t1, c1 = time.perf_counter(), time.process_time()

@@ -49,7 +49,7 @@ from buyofu.symbols.cluster import (  # noqa: E402
     cluster_threshold,
 )
 from buyofu.symbols.shape import WINDOWS  # noqa: E402
-from buyofu.symbols.similar import PENALTY  # noqa: E402
+from buyofu.symbols.similar import PENALTY, TEMPO_WEIGHT, with_tempo  # noqa: E402
 
 TASKS = (
     "approach_forward",
@@ -145,6 +145,70 @@ def first_similar(
         j = int(np.argmin(row))
         ok.append(s.labels[j] == s.labels[i] or (pieces and s.pieces[j] == s.labels[i]))
     return float(np.mean(ok))
+
+
+TEMPO_GRID = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5)
+
+
+def _first_ok(d: np.ndarray, s: Set, rows: np.ndarray, query: np.ndarray) -> list[bool]:
+    """For each scored primitive of ``query`` (indices), whether its nearest primitive of
+    another run among ``rows`` (indices) has the same label."""
+    ok = []
+    for i in query:
+        if not s.scored[i]:
+            continue
+        cand = rows[s.runs[rows] != s.runs[i]]
+        j = int(cand[np.argmin(d[i, cand])])
+        ok.append(bool(s.labels[j] == s.labels[i]))
+    return ok
+
+
+def first_similar_loo(d: np.ndarray, shapes: list[Any], s: Set) -> dict[str, Any]:
+    """First similar of the similar lists (the shape distance and the relative duration,
+    ``with_tempo``), the weight picked in each leave-one-run-out fold: the weight of
+    :data:`TEMPO_GRID` with the best first similar among the other eight runs alone
+    (ties: the smaller weight), then the held-out run's primitives against all others."""
+    mats = {w: with_tempo(d, shapes, w) for w in TEMPO_GRID}
+    everyone = np.arange(len(s.runs))
+    ok: list[bool] = []
+    picks: list[float] = []
+    for held in sorted(set(s.runs)):
+        train = np.flatnonzero(s.runs != held)
+        best = max(
+            TEMPO_GRID,
+            key=lambda w: (np.mean(_first_ok(mats[w], s, train, train)), -w),
+        )
+        picks.append(best)
+        ok += _first_ok(mats[best], s, everyone, np.flatnonzero(s.runs == held))
+    return {
+        "first": float(np.mean(ok)),
+        "picks": Counter(picks),
+        "grid": {w: first_similar(m, s) for w, m in mats.items()},
+    }
+
+
+def first_similar_joint(sources: list[tuple[np.ndarray, list[Any], Set]]) -> dict[str, Any]:
+    """:func:`first_similar_loo` with the weight picked on several sources together (the
+    mean first similar over truth and speedvalley2026 on the other eight runs), as the
+    clustering's defaults are picked."""
+    mats = [{w: with_tempo(d, sh, w) for w in TEMPO_GRID} for d, sh, _ in sources]
+    sets = [s for _, _, s in sources]
+    ok: list[list[bool]] = [[] for _ in sources]
+    picks: list[float] = []
+    for held in sorted(set(sets[0].runs)):
+
+        def score(w: float, held: str = held) -> float:
+            figs = []
+            for m, s in zip(mats, sets, strict=True):
+                train = np.flatnonzero(s.runs != held)
+                figs.append(np.mean(_first_ok(m[w], s, train, train)))
+            return float(np.mean(figs))
+
+        best = max(TEMPO_GRID, key=lambda w: (score(w), -w))
+        picks.append(best)
+        for k, (m, s) in enumerate(zip(mats, sets, strict=True)):
+            ok[k] += _first_ok(m[best], s, np.arange(len(s.runs)), np.flatnonzero(s.runs == held))
+    return {"first": [float(np.mean(x)) for x in ok], "picks": Counter(picks)}
 
 
 def cluster(method: str, d: np.ndarray, value: Any) -> np.ndarray:
@@ -442,18 +506,49 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
         " | most folds' pick | its ARI | k | ARI with the library's defaults | k |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
+    tempo_lines = [
+        "",
+        "### Similar lists: the shape distance and the relative duration",
+        "",
+        "The similar-primitive lists (`buyofu suggest`'s `neighbours`, the API's similar"
+        " primitives) rank by the shape distance and the primitive's duration relative to"
+        " its take's (`tempo`: log of the duration over the upper quartile of the take's"
+        " primitive durations), weighted and added in quadrature; the clustering above"
+        " uses the shape distance alone. First similar from another run by weight (all"
+        " nine runs), and held out: the weight picked in each leave-one-run-out fold by"
+        " the first similar among the other eight runs alone.",
+        "",
+        "| primitives | "
+        + " | ".join(f"weight {w}" for w in TEMPO_GRID)
+        + " | held out (weight in the folds) | picks | (a piece counts), the library's"
+        f" weight {TEMPO_WEIGHT} |",
+        "|---|" + "---|" * (len(TEMPO_GRID) + 3),
+    ]
     sources = [truth] + [
         Set(m, method_spans(recs, motions, m), recs) for m in ("speedvalley2026", "yukawa2004")
     ]
+    for_joint: list[tuple[np.ndarray, list[Any], Set]] = []
     for s in sources:
+        src_shapes = s.shapes(motions)
         d = (
             matrices[(PARAMETRISATION, DEFAULT_METRIC)]
             if s is truth
-            else distance_matrix(s.shapes(motions), metric=DEFAULT_METRIC)
+            else distance_matrix(src_shapes, metric=DEFAULT_METRIC)
         )
         res = loo(DEFAULT_CLUSTER_METHOD, d, s)
         fs = first_similar(d, s)
         fsp = first_similar(d, s, pieces=True)
+        tl = first_similar_loo(d, src_shapes, s)
+        lib_sim = with_tempo(d, src_shapes)
+        tempo_lines.append(
+            f"| {s.name} | "
+            + " | ".join(f"{tl['grid'][w]:.1%}" for w in TEMPO_GRID)
+            + f" | **{tl['first']:.1%}** | "
+            + ", ".join(f"{w}×{c}" for w, c in sorted(tl["picks"].items()))
+            + f" | {first_similar(lib_sim, s, pieces=True):.1%} |"
+        )
+        summary[f"similar/{s.name}"] = tl
+        for_joint.append((d, src_shapes, s))
         lib_pred = cluster(DEFAULT_CLUSTER_METHOD, d, LIBRARY_DEFAULTS[DEFAULT_CLUSTER_METHOD])
         lib_ari = ari(s.labels, lib_pred, s.scored)
         lib_k = len(set(lib_pred[lib_pred >= 0].tolist()))
@@ -463,6 +558,18 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
             f" | {res['default_ari']:.3f} | {res['default_k']} | {lib_ari:.3f} | {lib_k} |"
         )
         summary[f"default/{s.name}"] = res | {"first": fs, "first_pieces": fsp}
+    fj = first_similar_joint(for_joint[:2])
+    tempo_lines += [
+        "",
+        "The weight picked in each fold on truth and speedvalley2026 together (the mean"
+        " first similar over both on the other eight runs, as the clustering's penalty and"
+        " threshold are picked), held out: truth"
+        f" **{fj['first'][0]:.1%}**, speedvalley2026 **{fj['first'][1]:.1%}**; picks:"
+        f" {', '.join(f'{w}×{c}' for w, c in sorted(fj['picks'].items()))}. The library's"
+        f" weight ({TEMPO_WEIGHT}) is the pick most folds made.",
+    ]
+    summary["similar/joint"] = fj
+    lines += tempo_lines
     jt = joint(sources[:2], motions)
     lines += [
         "",
@@ -490,6 +597,7 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
     base = truth.shapes(motions)
     moved = truth.shapes(others)
     d0, d1 = distance_matrix(base), distance_matrix(moved)
+    t0_, t1_ = with_tempo(d0, base), with_tempo(d1, moved)
     p0 = suggest(base, matrix=d0).labels
     p1 = suggest(moved, matrix=d1).labels
     index = {r.name: k % 3 for k, r in enumerate(recs)}
@@ -507,7 +615,11 @@ def run(data: Path) -> tuple[list[str], dict[str, Any]]:
         f" {first_similar(d0, truth):.1%} and {first_similar(d1, truth):.1%} (from another"
         f" performer: {first_similar(d1, truth, performer):.1%}); the largest"
         f" change of any distance {np.abs(d1 - d0).max():.2g} body sizes"
-        f" (median distance {np.median(d0):.2f}).",
+        f" (median distance {np.median(d0):.2f}). The similar lists' distance (relative"
+        f" duration weighted {TEMPO_WEIGHT}): first similar {first_similar(t0_, truth):.1%}"
+        f" as recorded and {first_similar(t1_, truth):.1%} transformed (from another"
+        f" performer: {first_similar(t1_, truth, performer):.1%}); the largest change of"
+        f" any such distance {np.abs(t1_ - t0_).max():.2g} body sizes.",
     ]
     lines += ["", f"Computed in {time.perf_counter() - t0:.0f} s by `make symbols`.", ""]
     return lines, summary

@@ -1,7 +1,8 @@
 """Similar primitives at archive scale: one approximate nearest-neighbour index per part
 over the shapes' fixed-length vectors (``PrimitiveShape.vector``) and their windows'
 (``window_vectors``: the pieces the core's partial distance compares a whole primitive
-with), the core's exact ``distance`` re-ranking the candidates it returns. A query asks
+with), the core's exact ``similar_distance`` (the shape distance and the relative
+duration) re-ranking the candidates it returns. A query asks
 the index with its own vector and its window vectors, so each of the three terms of the
 partial distance (whole to whole, whole to a piece of the other, a piece to the other
 whole) has its nearest candidates.
@@ -319,7 +320,7 @@ def _ranked(
 ) -> list[tuple[Primitive, float]]:
     """The first ``rerank`` of ``rows`` by the exact distance, the ``k`` nearest."""
     scored = sorted(
-        (float(s.distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
+        (float(s.similar_distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
         for pk, data in rows[:rerank]
     )[:k]
     prims = {

@@ -19,8 +19,10 @@ from buyofu.symbols import (
     distance,
     distance_matrix,
     nearest,
+    similar_distance,
     suggest,
 )
+from buyofu.symbols.similar import with_tempo
 from buyofu.synthetic import bvh_text, generate, repeated_bvh, repeated_take
 from tests.core.test_cli import run
 
@@ -81,11 +83,12 @@ def test_distance_is_a_symmetric_nonnegative_matrix_equal_to_the_pairwise_one(sh
 
 
 def test_nearest_excludes_itself_orders_and_respects_allowed(shapes):
-    d = distance_matrix(shapes)
+    d = with_tempo(distance_matrix(shapes), shapes)
     lists = nearest(shapes, k=50)
     assert all(len(row) == len(shapes) - 1 and i not in row for i, row in enumerate(lists))
     for i, row in enumerate(lists):
         assert list(d[i, row]) == sorted(d[i, row])
+        assert d[i, row[0]] == pytest.approx(similar_distance(shapes[i], shapes[row[0]]))
     allowed = [0, 3, 5]
     lists = nearest(shapes, k=2, allowed=allowed)
     assert all(set(row) <= set(allowed) and len(row) == 2 for row in lists)
@@ -106,6 +109,48 @@ def test_a_piece_of_a_figure_is_near_the_whole_figure():
         assert to_own < distance(half[k], whole[k], metric="euclidean")  # the piece matched
 
 
+def test_the_relative_duration_does_not_follow_the_performers_speed():
+    m1, s1 = repeated_take(SEQUENCE, seed=1)
+    m2, s2 = repeated_take(SEQUENCE, seed=1, stretch=1.6)
+    fast, slow = describe(m1, "RAM", s1), describe(m2, "RAM", s2)
+    assert slow[0].duration_s > 1.4 * fast[0].duration_s
+    for a, b in zip(fast, slow, strict=True):
+        assert a.tempo is not None and b.tempo is not None
+        assert abs(a.tempo - b.tempo) < 0.05
+    half = describe(m1, "RAM", [(a, a + (b - a) // 2) for a, b in s1] + list(s1))
+    for h, w in zip(half[: len(s1)], half[len(s1) :], strict=True):
+        assert h.tempo is not None and w.tempo is not None
+        assert h.tempo < w.tempo - 0.5  # half the frames: log 2 shorter than the whole
+
+
+def test_a_whole_figure_is_more_similar_than_a_piece_of_one_from_another_take():
+    """Another performer (turned, larger, slower) whose first ``raise_side`` a segmenter cut
+    in two: every whole figure's nearest primitive of the other take is a whole figure
+    of its kind, not the piece whose path matches the end of its own (the shape distance
+    alone picks the piece for one of them)."""
+    m1, s1 = repeated_take(SEQUENCE, seed=1)
+    m2, s2 = repeated_take(SEQUENCE, seed=2, **OTHER_KW)
+    spans2: list[tuple[int, int]] = []
+    kinds2: list[str] = []
+    for (a, b), name in zip(s2, SEQUENCE, strict=True):
+        if name == "raise_side" and not spans2:
+            spans2 += [(a, a + (b - a) // 2), (a + (b - a) // 2, b)]
+            kinds2 += ["piece", "piece"]
+        else:
+            spans2.append((a, b))
+            kinds2.append(name)
+    shapes = describe(m1, "RAM", s1) + describe(m2, "RAM", spans2)
+    kinds = SEQUENCE + kinds2
+    d = distance_matrix(shapes)
+    other = range(len(s1), len(shapes))
+
+    def first(lists: list[list[int]]) -> list[str]:
+        return [kinds[next(j for j in lists[i] if j in other)] for i in range(len(s1))]
+
+    assert first(nearest(shapes, k=50, matrix=d)) == SEQUENCE
+    assert "piece" in first(nearest(shapes, k=50, matrix=d, tempo_weight=0.0))
+
+
 def test_a_shape_survives_its_bytes(shapes):
     s = shapes[4]
     back = PrimitiveShape.from_bytes(s.to_bytes())
@@ -118,6 +163,7 @@ def test_a_shape_survives_its_bytes(shapes):
         s.has_rotation,
     )
     assert distance(back, s) == 0.0
+    assert back.tempo == pytest.approx(s.tempo) and similar_distance(back, s) == 0.0
     assert back.windows is not None and np.array_equal(back.windows, s.windows)
     assert back.window_vectors.shape == (4, s.vector.size)
     with pytest.raises(ValueError):

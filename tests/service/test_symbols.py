@@ -11,7 +11,7 @@ import pytest
 
 from archive.models import Primitive
 from archive.runs import create_manual_run
-from buyofu.symbols import distance
+from buyofu.symbols import similar_distance
 from symbols.models import Shape, SimilarIndex, Suggestion, Symbol, SymbolEvent
 from symbols.shapes import load_shapes
 from symbols.similar import index_run
@@ -331,9 +331,9 @@ def test_a_reader_who_sees_few_gets_the_exact_nearest_among_them(owner, other, m
     query = prims(mixed["public"])[0]
     visible = prims(mixed["public"])[1:] + prims(mixed["theirs"])
     shapes = load_shapes([query, *visible])
-    exact = sorted((distance(shapes[uuid.UUID(query)], shapes[uuid.UUID(p)]), p) for p in visible)[
-        :5
-    ]
+    exact = sorted(
+        (similar_distance(shapes[uuid.UUID(query)], shapes[uuid.UUID(p)]), p) for p in visible
+    )[:5]
     got = client_for(other).get(f"/api/primitives/{query}/similar/?k=5").json()
     assert [x["primitive"]["id"] for x in got] == [p for _, p in exact]
 
@@ -451,7 +451,7 @@ def test_similar_primitives_are_the_exact_nearest_of_the_part(owner, takes):
     assert r.status_code == 200, r.json()
     got = r.json()
     exact = sorted(
-        (distance(shapes[uuid.UUID(query)], shapes[uuid.UUID(p)]), p)
+        (similar_distance(shapes[uuid.UUID(query)], shapes[uuid.UUID(p)]), p)
         for p in part_prims
         if p != query
     )[:5]

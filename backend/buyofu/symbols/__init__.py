@@ -5,7 +5,8 @@
 - :mod:`buyofu.symbols.shape`: :func:`describe` a capture's spans of one part as
   :class:`PrimitiveShape` (normalised for duration, the performer's size and heading);
 - :mod:`buyofu.symbols.similar`: the exact :func:`distance`, :func:`distance_matrix`,
-  :func:`nearest` and :func:`rerank` (for approximate-index candidates);
+  :func:`nearest` and :func:`rerank` (for approximate-index candidates) with
+  :func:`similar_distance` (the shape distance and the relative duration);
 - :mod:`buyofu.symbols.cluster`: :func:`suggest`, the number of symbols chosen by the
   method (:data:`CLUSTER_METHODS`, :data:`DEFAULT_CLUSTER_METHOD`), or given.
 
@@ -22,7 +23,13 @@ from buyofu.symbols.cluster import (
     suggest,
 )
 from buyofu.symbols.shape import PrimitiveShape, describe
-from buyofu.symbols.similar import distance, distance_matrix, nearest, rerank
+from buyofu.symbols.similar import (
+    distance,
+    distance_matrix,
+    nearest,
+    rerank,
+    similar_distance,
+)
 
 __all__ = [
     "CLUSTER_METHODS",
@@ -35,5 +42,6 @@ __all__ = [
     "distance_matrix",
     "nearest",
     "rerank",
+    "similar_distance",
     "suggest",
 ]

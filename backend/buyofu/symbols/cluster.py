@@ -30,7 +30,7 @@ import numpy as np
 from buyofu.symbols.shape import PrimitiveShape, shape_params
 from buyofu.symbols.similar import DEFAULT_METRIC, PENALTY, condensed_distances
 
-VERSION_BASE = "3"
+VERSION_BASE = "4"  # 4: shapes carry their relative duration (tempo)
 MAX_K = 40
 MIN_CLUSTER_SIZE = 3
 THRESHOLD = 0.375

@@ -23,6 +23,13 @@ feet for the legs):
 5. **Rotation** (where the point has an orientation): the angle (radians) of the
    point's rotation relative to the waist since the primitive's first frame, at the same
    samples; a relative angle, so it does not depend on how a format defines rest frames.
+6. **Tempo** (``tempo``, beside the series): the primitive's duration relative to the
+   take's, ``log(duration / T)`` with ``T`` the upper quartile (:data:`TEMPO_QUANTILE`)
+   of the durations of the spans described together (a capture's primitives of the
+   part). A slower performer's take is slower throughout, so the relative duration does
+   not change with the performer's speed, while a piece of a movement, or a pause, stays
+   shorter than the whole movement. Similar-primitive lists use it
+   (:func:`buyofu.symbols.similar.similar_distance`); the clustering does not.
 
 The resulting ``series`` ``(N_SAMPLES, 4 * n_roles)`` holds ``x, y, z`` (body sizes) and
 the weighted rotation per role; ``vector`` is its flattening (float32, fixed length per
@@ -61,6 +68,9 @@ CHANNELS_PER_ROLE = 4  # x, y, z, rotation
 # annotator may cut one movement in two, and a piece should still be near the whole.
 WINDOWS: tuple[tuple[float, float], ...] = ((0.0, 0.5), (0.0, 2 / 3), (1 / 3, 1.0), (0.5, 1.0))
 MAGIC = b"BFS1"
+# The take's tempo: this percentile of its primitives' durations. The upper quartile, so
+# that short pieces and pauses between movements do not pull it down (a median did).
+TEMPO_QUANTILE = 75.0
 
 
 @dataclass
@@ -82,6 +92,7 @@ class PrimitiveShape:
     scale: float
     notes: list[str] = field(default_factory=list)
     windows: np.ndarray | None = None  # (len(WINDOWS), n_samples, 4 * n_roles) float32
+    tempo: float | None = None  # log(duration / the take's tempo); None: not known
 
     @property
     def vector(self) -> np.ndarray:
@@ -121,6 +132,7 @@ class PrimitiveShape:
             "scale": float(self.scale),
             "notes": list(self.notes),
             "windows": 0 if self.windows is None else len(self.windows),
+            "tempo": None if self.tempo is None else float(self.tempo),
         }
         head = json.dumps(header, separators=(",", ":")).encode("utf-8")
         body = np.ascontiguousarray(self.series, dtype="<f4").tobytes()
@@ -158,6 +170,7 @@ class PrimitiveShape:
             scale=h["scale"],
             notes=list(h.get("notes", [])),
             windows=windows,
+            tempo=None if h.get("tempo") is None else float(h["tempo"]),
         )
 
 
@@ -338,7 +351,8 @@ def describe(
         return np.concatenate(chans, axis=1).astype(np.float32), tuple(has_rot)
 
     out = []
-    for s, e in spans:
+    tempos = relative_tempo([int(e) - int(s) for s, e in spans])
+    for (s, e), tempo in zip(spans, tempos, strict=True):
         s, e = int(s), int(e)
         series, has_rot = series_of(s, e)
         wins = []
@@ -361,9 +375,20 @@ def describe(
                 scale=scale,
                 notes=list(notes),
                 windows=np.stack(wins).astype(np.float32),
+                tempo=float(tempo),
             )
         )
     return out
+
+
+def relative_tempo(lengths: list[int] | np.ndarray) -> np.ndarray:
+    """``log(length / T)`` of each span length, ``T`` the :data:`TEMPO_QUANTILE`
+    percentile of the lengths (one span: 0). The unit cancels, so frames do."""
+    x = np.asarray(lengths, dtype=np.float64)
+    if x.size == 0:
+        return np.zeros(0)
+    x = np.maximum(x, 1.0)
+    return np.log(x / np.percentile(x, TEMPO_QUANTILE))
 
 
 def window_spans(start: int, end: int, path: np.ndarray | None = None) -> list[tuple[int, int]]:
@@ -422,4 +447,5 @@ def shape_params() -> dict[str, Any]:
         "parametrisation": PARAMETRISATION,
         "rotation_weight": ROTATION_WEIGHT,
         "windows": [list(w) for w in WINDOWS],
+        "tempo_quantile": TEMPO_QUANTILE,
     }

@@ -10,6 +10,13 @@ what the benchmarks found best, and it is what an approximate nearest-neighbour 
 
 ``"dtw"`` (dynamic time warping from ``dtaidistance``, a Sakoe-Chiba band of a quarter
 of the samples) is kept for the comparison in ``docs/symbols.md``.
+
+Similar-primitive lists (:func:`nearest`, :func:`rerank`, :func:`similar_distance`) add
+the shapes' relative durations (``PrimitiveShape.tempo``) as one more coordinate,
+:data:`TEMPO_WEIGHT` body sizes per unit of log duration: a full reach and the end of
+another (a piece, or the pause after it) can have nearly the same path, and what tells
+them apart is that one takes twice as long as the other, relative to its own take. The
+clustering keeps the shape distance alone (``docs/symbols.md`` gives both figures).
 """
 
 from __future__ import annotations
@@ -24,6 +31,7 @@ from buyofu.symbols.shape import PrimitiveShape
 DEFAULT_METRIC = "partial"
 METRICS = ("partial", "euclidean", "dtw")
 PENALTY = 1.5
+TEMPO_WEIGHT = 0.3  # similar lists: body sizes per unit of log relative duration
 BLOCK = 256
 FLOAT32_FROM = 2048
 
@@ -62,6 +70,35 @@ def distance(
         d = dtw_ndim.distance(x, y, window=window, use_c=True)
         return float(d / np.sqrt(len(x)))
     raise ValueError(f"unknown metric {metric!r}; metrics are {', '.join(METRICS)}")
+
+
+def tempo_gap(a: PrimitiveShape, b: PrimitiveShape) -> float:
+    """``|a.tempo - b.tempo|``, 0 when either is not known."""
+    if a.tempo is None or b.tempo is None:
+        return 0.0
+    return abs(float(a.tempo) - float(b.tempo))
+
+
+def similar_distance(
+    a: PrimitiveShape, b: PrimitiveShape, tempo_weight: float = TEMPO_WEIGHT
+) -> float:
+    """The distance of similar-primitive lists: :func:`distance` and the weighted
+    difference of the relative durations, in quadrature."""
+    d = distance(a, b)
+    return float(np.hypot(d, tempo_weight * tempo_gap(a, b)))
+
+
+def with_tempo(
+    matrix: np.ndarray, shapes: Sequence[PrimitiveShape], tempo_weight: float = TEMPO_WEIGHT
+) -> np.ndarray:
+    """A square :func:`distance_matrix` of ``shapes`` made into :func:`similar_distance`."""
+    d = np.array(matrix, dtype=np.float64)
+    if tempo_weight == 0 or len(shapes) == 0:
+        return d
+    t = np.array([np.nan if s.tempo is None else s.tempo for s in shapes], dtype=np.float64)
+    gap = np.abs(t[:, None] - t[None, :])
+    gap = np.where(np.isfinite(gap), gap, 0.0)
+    return np.hypot(d, tempo_weight * gap)
 
 
 def _stack(shapes: Sequence[PrimitiveShape]) -> tuple[np.ndarray, np.ndarray]:
@@ -264,15 +301,18 @@ def nearest(
     k: int = 50,
     allowed: Sequence[int] | Sequence[bool] | np.ndarray | None = None,
     matrix: np.ndarray | None = None,
+    tempo_weight: float = TEMPO_WEIGHT,
 ) -> list[list[int]]:
-    """For each shape, the indices of its ``k`` nearest other shapes, nearest first
-    (exact; ties broken by index). ``allowed`` (indices or a boolean mask) limits the
-    candidates, e.g. to the primitives a reader may see; ``matrix`` reuses a
-    :func:`distance_matrix`."""
+    """For each shape, the indices of its ``k`` nearest other shapes by
+    :func:`similar_distance`, nearest first (exact; ties broken by index). ``allowed``
+    (indices or a boolean mask) limits the candidates, e.g. to the primitives a reader
+    may see; ``matrix`` reuses a :func:`distance_matrix` (the shape distance; the tempo
+    term is added here)."""
     n = len(shapes)
     if n == 0:
         return []
     d = distance_matrix(shapes) if matrix is None else np.array(matrix, dtype=np.float64)
+    d = with_tempo(d, shapes, tempo_weight)
     mask = _allowed_mask(n, allowed)
     d = np.where(mask[None, :], d, np.inf)
     np.fill_diagonal(d, np.inf)
@@ -286,10 +326,13 @@ def nearest(
 
 
 def rerank(
-    query: PrimitiveShape, candidates: Sequence[PrimitiveShape], k: int | None = None
+    query: PrimitiveShape,
+    candidates: Sequence[PrimitiveShape],
+    k: int | None = None,
+    tempo_weight: float = TEMPO_WEIGHT,
 ) -> list[tuple[int, float]]:
-    """Candidates (e.g. an approximate index's answer) as ``(position, exact distance)``,
-    nearest first, the first ``k`` of them."""
-    scored = [(i, distance(query, c)) for i, c in enumerate(candidates)]
+    """Candidates (e.g. an approximate index's answer) as ``(position, exact
+    similar_distance)``, nearest first, the first ``k`` of them."""
+    scored = [(i, similar_distance(query, c, tempo_weight)) for i, c in enumerate(candidates)]
     scored.sort(key=lambda t: (t[1], t[0]))
     return scored if k is None else scored[:k]
