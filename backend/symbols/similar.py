@@ -319,10 +319,10 @@ def _ranked(
     s: Any, query: Any, rows: list[tuple[Any, bytes]], rerank: int, k: int
 ) -> list[tuple[Primitive, float]]:
     """The first ``rerank`` of ``rows`` by the exact distance, the ``k`` nearest."""
-    scored = sorted(
-        (float(s.similar_distance(query, s.PrimitiveShape.from_bytes(bytes(data)))), str(pk))
-        for pk, data in rows[:rerank]
-    )[:k]
+    rows = rows[:rerank]
+    shapes = [s.PrimitiveShape.from_bytes(bytes(data)) for _, data in rows]
+    dist = s.similar_distances(query, shapes) if shapes else []
+    scored = sorted((float(d), str(pk)) for d, (pk, _) in zip(dist, rows, strict=True))[:k]
     prims = {
         str(p.pk): p
         for p in Primitive.objects.filter(pk__in=[pk for _, pk in scored])

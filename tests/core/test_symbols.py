@@ -20,6 +20,7 @@ from buyofu.symbols import (
     distance_matrix,
     nearest,
     similar_distance,
+    similar_distances,
     suggest,
 )
 from buyofu.symbols.similar import with_tempo
@@ -107,6 +108,27 @@ def test_a_piece_of_a_figure_is_near_the_whole_figure():
         to_others = min(distance(half[k], whole[j]) for j in range(3) if j != k)
         assert to_own < 0.5 * to_others
         assert to_own < distance(half[k], whole[k], metric="euclidean")  # the piece matched
+
+
+def test_the_distances_to_many_are_the_distances_one_by_one(shapes):
+    """The vectorised re-ranking equals one call per pair, also where a shape lacks its
+    rotation channel, its pieces or its relative duration."""
+    import dataclasses
+
+    odd = [
+        dataclasses.replace(shapes[1], has_rotation=(False,) * shapes[1].n_roles),
+        dataclasses.replace(shapes[2], windows=None),
+        dataclasses.replace(shapes[3], tempo=None),
+    ]
+    cands = shapes[1:] + odd
+    for query in (shapes[0], odd[0], odd[1], odd[2]):
+        got = similar_distances(query, cands)
+        want = [similar_distance(query, c) for c in cands]
+        assert np.allclose(got, want, rtol=1e-9, atol=1e-12)
+        assert np.allclose(
+            similar_distances(query, cands, tempo_weight=0.0), [distance(query, c) for c in cands]
+        )
+    assert similar_distances(shapes[0], []).shape == (0,)
 
 
 def test_the_relative_duration_does_not_follow_the_performers_speed():

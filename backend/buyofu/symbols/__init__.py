@@ -29,6 +29,7 @@ from buyofu.symbols.similar import (
     nearest,
     rerank,
     similar_distance,
+    similar_distances,
 )
 
 __all__ = [
@@ -43,5 +44,6 @@ __all__ = [
     "nearest",
     "rerank",
     "similar_distance",
+    "similar_distances",
     "suggest",
 ]

@@ -88,6 +88,55 @@ def similar_distance(
     return float(np.hypot(d, tempo_weight * tempo_gap(a, b)))
 
 
+def similar_distances(
+    query: PrimitiveShape,
+    candidates: Sequence[PrimitiveShape],
+    tempo_weight: float = TEMPO_WEIGHT,
+    penalty: float = PENALTY,
+) -> np.ndarray:
+    """:func:`similar_distance` (the ``"partial"`` shape distance) from ``query`` to each
+    candidate, float64 ``(n,)``, computed together: the same numbers as one call per
+    candidate, in a fraction of the time (what re-ranking an index's answer costs)."""
+    n = len(candidates)
+    if n == 0:
+        return np.zeros(0)
+    for c in candidates:
+        if c.series.shape != query.series.shape:
+            raise ValueError(
+                f"shapes of different layouts ({query.part} {query.series.shape},"
+                f" {c.part} {c.series.shape})"
+            )
+    t = len(query.series)
+    x = query.series.astype(np.float64)  # (t, c)
+    qwin = _windows(query).astype(np.float64)  # (kq, t, c)
+    series = np.stack([c.series for c in candidates]).astype(np.float64)  # (n, t, c)
+    k = max(len(_windows(c)) for c in candidates)
+    wins = np.stack(
+        [
+            np.concatenate([w, np.repeat(c.series[None], k - len(w), axis=0)])
+            for c in candidates
+            for w in [_windows(c)]
+        ]
+    ).astype(np.float64)  # (n, k, t, c): a candidate's missing windows repeat its whole
+    mask = (
+        query.channel_mask()[None, :] & np.stack([c.channel_mask() for c in candidates])
+    ).astype(np.float64)  # (n, c)
+    whole = (((series - x) ** 2).sum(axis=1) * mask).sum(axis=1)
+    to_piece = (((wins - x) ** 2).sum(axis=2) * mask[:, None, :]).sum(axis=2).min(axis=1)
+    from_piece = (
+        (((series[:, None] - qwin[None]) ** 2).sum(axis=2) * mask[:, None, :])
+        .sum(axis=2)
+        .min(axis=1)
+    )
+    d = np.minimum(np.sqrt(whole / t), penalty * np.sqrt(np.minimum(to_piece, from_piece) / t))
+    if tempo_weight:
+        tq = np.nan if query.tempo is None else float(query.tempo)
+        tc = np.array([np.nan if c.tempo is None else c.tempo for c in candidates], dtype=float)
+        gap = np.abs(tc - tq)
+        d = np.hypot(d, tempo_weight * np.where(np.isfinite(gap), gap, 0.0))
+    return d
+
+
 def with_tempo(
     matrix: np.ndarray, shapes: Sequence[PrimitiveShape], tempo_weight: float = TEMPO_WEIGHT
 ) -> np.ndarray:
@@ -333,6 +382,7 @@ def rerank(
 ) -> list[tuple[int, float]]:
     """Candidates (e.g. an approximate index's answer) as ``(position, exact
     similar_distance)``, nearest first, the first ``k`` of them."""
-    scored = [(i, similar_distance(query, c, tempo_weight)) for i, c in enumerate(candidates)]
+    dist = similar_distances(query, candidates, tempo_weight)
+    scored = [(i, float(v)) for i, v in enumerate(dist)]
     scored.sort(key=lambda t: (t[1], t[0]))
     return scored if k is None else scored[:k]
