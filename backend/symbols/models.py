@@ -1,7 +1,8 @@
 """Buyo-fu symbols (舞踊符): named, reusable units of one part's movement.
 
 A symbol exists only once a curator confirmed it (from a suggestion or by hand); a
-suggestion's clusters live in ``Suggestion.result`` until then. Every change to a symbol
+suggestion's clusters live in ``Suggestion.result`` until then (the curator's edits of them
+in ``Suggestion.working``). Every change to a symbol
 is an event in ``SymbolEvent`` (who, when, what), kept also after the symbol is merged
 away or deleted. A primitive belongs to at most one symbol (``SymbolMember.primitive`` is
 one-to-one).
@@ -108,6 +109,17 @@ class Suggestion(Job):
     #  "unassigned": [primitive id, ...], ...}
     result = models.JSONField(null=True, blank=True)
     timings = models.JSONField(default=dict)
+    # The curator's working copy of the clusters (split, merged, members moved, named)
+    # before they are confirmed, kept here so it survives a reload and reaches the
+    # curator's other browsers (``symbols.working``); ``result`` stays the method's.
+    # {"clusters": [{"key", "cluster", "members": [id, ...], "exemplar", "symbol",
+    #   "code", "title_ja", "title_en"}], "unassigned": [id, ...]}; null: not edited
+    working = models.JSONField(null=True, blank=True)
+    working_revision = models.IntegerField(default=0)  # one more with every change of it
+    working_edited_at = models.DateTimeField(null=True, blank=True)
+    working_edited_by = models.ForeignKey(
+        settings.AUTH_USER_MODEL, null=True, blank=True, on_delete=models.SET_NULL, related_name="+"
+    )
 
     class Meta(Job.Meta):
         pass

@@ -137,11 +137,23 @@ class NewSuggestionSerializer(serializers.Serializer):
 
 
 class ConfirmSerializer(serializers.Serializer):
-    cluster = serializers.IntegerField(min_value=0)
+    draft = serializers.CharField(
+        required=False,
+        max_length=64,
+        help_text="a cluster of the working copy by its key (c2, c2.1): its stored members,"
+        " exemplar and names; instead of `cluster`",
+    )
+    revision = serializers.IntegerField(
+        required=False, help_text="with `draft`: the working copy's revision it was read at"
+    )
+    cluster = serializers.IntegerField(
+        min_value=0, required=False, help_text="a suggested cluster by its index"
+    )
     members = serializers.ListField(
         child=serializers.UUIDField(),
         required=False,
-        help_text="default: the cluster's members (the curator may move some in or out)",
+        help_text="with `cluster`; default: the cluster's members (the curator may move"
+        " some in or out)",
     )
     code = serializers.CharField(required=False, allow_blank=True, max_length=255)
     title_ja = serializers.CharField(required=False, allow_blank=True, max_length=255)
@@ -162,8 +174,55 @@ class SuggestionResultSerializer(serializers.Serializer):
     unassigned = PrimitiveSerializer(many=True)
 
 
+class WorkingClusterSerializer(serializers.Serializer):
+    key = serializers.CharField(help_text="c<index> for a suggested cluster, c2.1 ... split off it")
+    cluster = serializers.IntegerField(help_text="the suggested cluster it came from")
+    members = PrimitiveSerializer(many=True, help_text="empty once confirmed (the symbol's)")
+    exemplar = PrimitiveSerializer(allow_null=True)
+    symbol = serializers.UUIDField(allow_null=True, help_text="the symbol it was confirmed as")
+    code = serializers.CharField(allow_blank=True, help_text="named before confirming")
+    title_ja = serializers.CharField(allow_blank=True)
+    title_en = serializers.CharField(allow_blank=True)
+
+
+class WorkingCopySerializer(serializers.Serializer):
+    edited_at = serializers.DateTimeField(allow_null=True)
+    edited_by = serializers.CharField(allow_null=True)
+    clusters = WorkingClusterSerializer(many=True)
+    unassigned = PrimitiveSerializer(many=True)
+
+
+class WorkingClusterInSerializer(serializers.Serializer):
+    key = serializers.CharField(max_length=64, help_text="c2, c2.1, ...; unique")
+    cluster = serializers.IntegerField(min_value=0)
+    members = serializers.ListField(child=serializers.UUIDField(), required=False, default=list)
+    exemplar = serializers.UUIDField(required=False, allow_null=True)
+    symbol = serializers.UUIDField(required=False, allow_null=True)
+    code = serializers.CharField(required=False, allow_blank=True, max_length=255)
+    title_ja = serializers.CharField(required=False, allow_blank=True, max_length=255)
+    title_en = serializers.CharField(required=False, allow_blank=True, max_length=255)
+
+
+class WorkingCopyInSerializer(serializers.Serializer):
+    clusters = WorkingClusterInSerializer(many=True)
+    unassigned = serializers.ListField(child=serializers.UUIDField(), required=False, default=list)
+
+
+class SuggestionUpdateSerializer(serializers.Serializer):
+    working = WorkingCopyInSerializer(
+        allow_null=True,
+        help_text="the whole working copy (primitive and symbol ids), or null: back to the"
+        " method's suggestion",
+    )
+    revision = serializers.IntegerField(
+        required=False,
+        help_text="the `working_revision` this edit was made on: 409 if another came since",
+    )
+
+
 class SuggestionSerializer(serializers.ModelSerializer):
     result = serializers.SerializerMethodField()
+    working = serializers.SerializerMethodField()
     runs = serializers.SerializerMethodField()
 
     class Meta:
@@ -185,6 +244,8 @@ class SuggestionSerializer(serializers.ModelSerializer):
             "finished_at",
             "timings",
             "result",
+            "working",
+            "working_revision",
         ]
         read_only_fields = fields
 
@@ -201,7 +262,7 @@ class SuggestionSerializer(serializers.ModelSerializer):
         res = obj.result
         ids = [i for c in res.get("clusters", []) for i in c["members"]]
         ids += list(res.get("unassigned", []))
-        seen = visible_primitive_map(self.context["request"].user, ids)
+        seen = self._seen(obj)
         ctx = self.context
 
         def items(pks: list[str]) -> list[dict[str, Any]]:
@@ -223,6 +284,49 @@ class SuggestionSerializer(serializers.ModelSerializer):
             "n_primitives": res.get("n_primitives", len(ids)),
             "clusters": clusters,
             "unassigned": items(list(res.get("unassigned", []))),
+        }
+
+    def _seen(self, obj: Suggestion) -> dict[str, Primitive]:
+        """The suggestion's primitives the reader may see, one query for both fields (a
+        working copy holds only primitives of the result)."""
+        cache = self.context.setdefault("_seen", {})
+        if obj.pk not in cache:
+            res = obj.result or {}
+            ids = [i for c in res.get("clusters", []) for i in c["members"]]
+            ids += list(res.get("unassigned", []))
+            cache[obj.pk] = visible_primitive_map(self.context["request"].user, ids)
+        return cache[obj.pk]
+
+    @extend_schema_field(WorkingCopySerializer(allow_null=True))
+    def get_working(self, obj: Suggestion) -> dict[str, Any] | None:
+        """The curator's working copy of the clusters (null: not edited, the clusters are
+        the result's); only the primitives the reader may see."""
+        if obj.working is None or not self.context.get("with_result", True):
+            return None
+        seen = self._seen(obj)
+        ctx = self.context
+
+        def one(pk: str | None) -> dict[str, Any] | None:
+            p = seen.get(pk or "")
+            return PrimitiveSerializer(p, context=ctx).data if p else None
+
+        clusters = []
+        for c in obj.working.get("clusters", []):
+            clusters.append(
+                {
+                    **{k: c.get(k) or "" for k in ("code", "title_ja", "title_en")},
+                    "key": c["key"],
+                    "cluster": c["cluster"],
+                    "symbol": c.get("symbol"),
+                    "exemplar": one(c.get("exemplar")),
+                    "members": [one(m) for m in c["members"] if m in seen],
+                }
+            )
+        return {
+            "edited_at": obj.working_edited_at,
+            "edited_by": obj.working_edited_by.username if obj.working_edited_by else None,
+            "clusters": clusters,
+            "unassigned": [one(m) for m in obj.working.get("unassigned", []) if m in seen],
         }
 
 

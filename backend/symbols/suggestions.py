@@ -25,6 +25,7 @@ from archive.errors import Canceled, Conflict, InvalidInput, NotFound, ServiceEr
 from archive.listing import visible_captures
 from archive.models import Primitive, RunStatus, SegmentationRun
 from buyofu.errors import ParameterError
+from symbols import working
 from symbols.models import Suggestion, Symbol
 from symbols.services import check_part, create_symbol
 from symbols.shapes import core, ensure_shapes, load_shapes
@@ -242,8 +243,11 @@ def execute_suggestion(pk: str, worker: str) -> str:
 
 @transaction.atomic
 def confirm(user: Any, suggestion: Suggestion, data: dict[str, Any]) -> Symbol:
-    """Make a cluster a symbol (its members, or the ``members`` the curator chose, which
-    may come from other clusters: a moved member)."""
+    """Make a cluster a symbol. ``draft``: a cluster of the working copy by its key (its
+    stored members, exemplar and names; ``symbols.working``), or ``cluster``: a suggested
+    cluster by its index (its members, or the ``members`` the curator chose, which may
+    come from other clusters: a moved member). Either way the working copy, if there is
+    one, shows the new symbol and its members leave the other drafts."""
     suggestion = Suggestion.objects.select_for_update().get(pk=suggestion.pk)
     if suggestion.status != RunStatus.SUCCEEDED or not suggestion.result:
         raise Conflict(
@@ -251,41 +255,58 @@ def confirm(user: Any, suggestion: Suggestion, data: dict[str, Any]) -> Symbol:
             % {"id": suggestion.id, "status": suggestion.status}
         )
     clusters = suggestion.result.get("clusters", [])
-    index = data.get("cluster")
-    if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(clusters):
-        raise InvalidInput(
-            "cluster",
-            _("expected a cluster index, 0 to %(n)d") % {"n": max(0, len(clusters) - 1)},
+    key = data.get("draft")
+    if key is not None:
+        if data.get("cluster") is not None or data.get("members") is not None:
+            raise InvalidInput("draft", _("name a draft, or a cluster with its members, not both"))
+        working.check_revision(suggestion, data.get("revision"))
+        draft = working.draft_of(suggestion, key)
+        if draft["symbol"] and Symbol.objects.filter(pk=draft["symbol"]).exists():
+            raise Conflict(
+                _("cluster %(key)s is confirmed already (symbol %(id)s)")
+                % {"key": key, "id": draft["symbol"]}
+            )
+        index = int(draft["cluster"])
+        members = working.visible_members(user, draft["members"])
+        exemplar = draft["exemplar"] if draft["exemplar"] in members else None
+        names = {k: data[k] if data.get(k) else draft.get(k) or "" for k in working.NAMES}
+    else:
+        index = data.get("cluster")
+        if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(clusters):
+            raise InvalidInput(
+                "cluster",
+                _("expected a cluster index, 0 to %(n)d") % {"n": max(0, len(clusters) - 1)},
+            )
+        members = data.get("members")
+        if members is None:
+            members = working.visible_members(user, clusters[index]["members"])
+        exemplar = (
+            clusters[index].get("exemplar") if clusters[index].get("exemplar") in members else None
         )
+        names = {k: data.get(k) or "" for k in working.NAMES}
     cluster = clusters[index]
-    if (
+    taken = bool(
         cluster.get("confirmed_symbol")
         and Symbol.objects.filter(pk=cluster["confirmed_symbol"]).exists()
-    ):
+    )
+    if taken and key is None:
         raise Conflict(
             _("cluster %(i)d is confirmed already (symbol %(id)s)")
             % {"i": index, "id": cluster["confirmed_symbol"]}
         )
-    members = data.get("members")
-    if members is None:
-        seen = set(
-            Primitive.objects.filter(
-                pk__in=cluster["members"], capture__in=visible_captures(user)
-            ).values_list("pk", flat=True)
-        )
-        members = [m for m in cluster["members"] if UUID(m) in seen]
-    exemplar = cluster.get("exemplar") if cluster.get("exemplar") in members else None
     symbol = create_symbol(
         user,
         suggestion.part,
         members,
         exemplar=exemplar,
-        code=data.get("code"),
+        code=names["code"] or None,
         suggestion=suggestion,
         cluster=index,
-        title_ja=data.get("title_ja") or "",
-        title_en=data.get("title_en") or "",
+        title_ja=names["title_ja"],
+        title_en=names["title_en"],
     )
-    cluster["confirmed_symbol"] = str(symbol.id)
-    Suggestion.objects.filter(pk=suggestion.pk).update(result=suggestion.result)
+    if not taken:  # a second half of a split cluster leaves the first half's mark
+        cluster["confirmed_symbol"] = str(symbol.id)
+        Suggestion.objects.filter(pk=suggestion.pk).update(result=suggestion.result)
+    working.record_confirmation(user, suggestion, symbol, index, [str(m) for m in members], key=key)
     return symbol

@@ -19,7 +19,7 @@ from archive.listing import visible_captures
 from archive.models import Primitive
 from archive.serializers import ErrorSerializer, PrimitiveSerializer
 from archive.views import UUID_PATTERN, ApiViewSet
-from symbols import services, similar, suggestions
+from symbols import services, similar, suggestions, working
 from symbols.serializers import (
     ConfirmSerializer,
     MembersChangeSerializer,
@@ -29,6 +29,7 @@ from symbols.serializers import (
     SimilarItemSerializer,
     SplitSerializer,
     SuggestionSerializer,
+    SuggestionUpdateSerializer,
     SymbolEventSerializer,
     SymbolSerializer,
     SymbolUpdateSerializer,
@@ -275,6 +276,24 @@ class SuggestionViewSet(ApiViewSet):
         return self._out(suggestions.get_suggestion(request.user, pk))
 
     @extend_schema(
+        request=SuggestionUpdateSerializer,
+        responses={200: SuggestionSerializer, 400: ERROR, 401: ERROR, 404: ERROR, 409: ERROR},
+        description="Store the curator's working copy of the clusters (split, merged, members"
+        " moved, named before confirming), or reset it with `working: null`; `result` stays"
+        " the method's. 409 when `revision` is not the current `working_revision` (another"
+        " browser saved since) or the suggestion has not succeeded.",
+    )
+    def partial_update(self, request: Request, pk: str | None = None) -> Response:
+        s = suggestions.get_suggestion(request.user, pk)
+        if not isinstance(request.data, dict) or "working" not in request.data:
+            raise InvalidInput("working", _("expected {clusters, unassigned}, or null to reset"))
+        _valid(SuggestionUpdateSerializer, request.data)  # the shape; working.py the sense
+        saved = working.save_working(
+            request.user, s, request.data["working"], request.data.get("revision")
+        )
+        return self._out(saved)
+
+    @extend_schema(
         request=None, responses={200: SuggestionSerializer, 401: ERROR, 404: ERROR, 409: ERROR}
     )
     @action(detail=True, methods=["post"])
@@ -285,7 +304,8 @@ class SuggestionViewSet(ApiViewSet):
     @extend_schema(
         request=ConfirmSerializer,
         responses={201: SymbolSerializer, 400: ERROR, 401: ERROR, 404: ERROR, 409: ERROR},
-        description="Make a cluster a symbol (`confirmed` in its history).",
+        description="Make a cluster a symbol (`confirmed` in its history): a cluster of the"
+        " working copy by its key (`draft`), or a suggested cluster by its index (`cluster`).",
     )
     @action(detail=True, methods=["post"])
     def confirm(self, request: Request, pk: str | None = None) -> Response:

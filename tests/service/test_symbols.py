@@ -4,6 +4,7 @@ primitives through the index. (The real worker: test_symbols_worker.py.)"""
 
 from __future__ import annotations
 
+import copy
 import uuid
 
 import numpy as np
@@ -438,6 +439,258 @@ def test_a_canceled_suggestion_stops_at_its_next_step(owner, takes):
     assert c.post(f"/api/suggestions/{sid}/cancel/").status_code == 409
 
 
+# --- the working copy: gallery edits before a confirmation ------------------------
+
+
+def as_written(working):
+    """A working copy as read (primitive objects) → as written (ids)."""
+    return {
+        "clusters": [
+            {
+                **{k: c[k] for k in ("key", "cluster", "symbol", "code", "title_ja", "title_en")},
+                "members": [m["id"] for m in c["members"]],
+                "exemplar": c["exemplar"]["id"] if c["exemplar"] else None,
+            }
+            for c in working["clusters"]
+        ],
+        "unassigned": [m["id"] for m in working["unassigned"]],
+    }
+
+
+def edited(result):
+    """The method's clusters, split, moved, merged and named as a curator would: c0's
+    first member split off into c0.1 (named), c1's first member moved into c0, c2 merged
+    into c0. Needs three clusters with two members or more."""
+    c0, c1, c2 = ([m["id"] for m in c["members"]] for c in result["clusters"][:3])
+    rest = [
+        {"key": f"c{c['index']}", "cluster": c["index"], "members": [m["id"] for m in c["members"]]}
+        for c in result["clusters"][3:]
+    ]
+    return {
+        "clusters": [
+            {"key": "c0", "cluster": 0, "members": c0[1:] + [c1[0]] + c2, "exemplar": c2[0]},
+            {
+                "key": "c0.1",
+                "cluster": 0,
+                "members": c0[:1],
+                "title_ja": "招き",
+                "title_en": "Beckon",
+            },
+            {"key": "c1", "cluster": 1, "members": c1[1:]},
+            *rest,
+        ],
+        "unassigned": [m["id"] for m in result["unassigned"]],
+    }
+
+
+@pytest.fixture
+def clustered(owner, takes):
+    body = start_and_run(client_for(owner), [c for c, _ in takes], n_symbols=4)
+    sizes = [len(c["members"]) for c in body["result"]["clusters"]]
+    assert len(sizes) >= 3 and min(sizes[:3]) >= 2, sizes
+    return body
+
+
+def test_gallery_edits_are_stored_with_the_suggestion_the_result_stays_the_methods(
+    owner, clustered
+):
+    sid, result = clustered["id"], clustered["result"]
+    assert clustered["working"] is None and clustered["working_revision"] == 0
+    url = f"/api/suggestions/{sid}/"
+    r = client_for(owner).patch(url, {"working": edited(result), "revision": 0}, format="json")
+    assert r.status_code == 200, r.json()
+    assert r.json()["working_revision"] == 1 and r.json()["result"] == result
+    # another browser of the same user (a new client) reads the edits
+    again = client_for(owner).get(url).json()
+    assert again["working_revision"] == 1 and again["result"] == result
+    w = again["working"]
+    assert as_written(w) == {
+        "clusters": [
+            {"code": "", "title_ja": "", "title_en": "", "symbol": None, **c}
+            if "exemplar" in c
+            else {
+                "code": "",
+                "title_ja": "",
+                "title_en": "",
+                "symbol": None,
+                "exemplar": c["members"][0],
+                **c,
+            }
+            for c in edited(result)["clusters"]
+        ],
+        "unassigned": edited(result)["unassigned"],
+    }
+    assert w["edited_by"] == "owner" and w["edited_at"]
+    # an edit made on the old revision (a browser that did not reload) is refused
+    stale = client_for(owner).patch(url, {"working": edited(result), "revision": 0}, format="json")
+    assert stale.status_code == 409 and stale.json()["revision"] == 1, stale.json()
+    assert stale.json()["field"] == "revision"
+    assert client_for(owner).get(url).json()["working_revision"] == 1
+
+
+def test_a_draft_of_the_working_copy_is_confirmed_from_its_stored_state(owner, clustered):
+    c = client_for(owner)
+    sid, result = clustered["id"], clustered["result"]
+    want = edited(result)
+    c.patch(f"/api/suggestions/{sid}/", {"working": want, "revision": 0}, format="json")
+    # the split-off half, named before the confirmation: its members, its names
+    r = c.post(f"/api/suggestions/{sid}/confirm/", {"draft": "c0.1", "revision": 1}, format="json")
+    assert r.status_code == 201, r.json()
+    half = r.json()
+    assert (half["title_ja"], half["title_en"]) == ("招き", "Beckon")
+    got = c.get(f"/api/symbols/{half['id']}/members/?page_size=200").json()["results"]
+    assert sorted(m["id"] for m in got) == sorted(want["clusters"][1]["members"])
+    h = c.get(f"/api/symbols/{half['id']}/history/").json()
+    assert h[0]["kind"] == "confirmed" and h[0]["data"]["cluster"] == 0
+    body = c.get(f"/api/suggestions/{sid}/").json()
+    assert body["working_revision"] == 2
+    card = next(x for x in body["working"]["clusters"] if x["key"] == "c0.1")
+    assert card["symbol"] == half["id"] and card["members"] == []
+    assert body["result"]["clusters"][0]["confirmed_symbol"] == half["id"]
+    # the rest of cluster 0 (its members moved and merged in) is confirmed as a second
+    # symbol of the same suggested cluster; a stale revision is refused first
+    stale = c.post(
+        f"/api/suggestions/{sid}/confirm/", {"draft": "c0", "revision": 1}, format="json"
+    )
+    assert stale.status_code == 409
+    r = c.post(f"/api/suggestions/{sid}/confirm/", {"draft": "c0", "code": ""}, format="json")
+    assert r.status_code == 201, r.json()
+    rest = c.get(f"/api/symbols/{r.json()['id']}/members/?page_size=200").json()["results"]
+    assert sorted(m["id"] for m in rest) == sorted(want["clusters"][0]["members"])
+    assert r.json()["exemplar"]["id"] == want["clusters"][0]["exemplar"]
+    body = c.get(f"/api/suggestions/{sid}/").json()
+    assert body["result"]["clusters"][0]["confirmed_symbol"] == half["id"]  # the first's
+    assert {x["key"]: x["symbol"] for x in body["working"]["clusters"]}["c0"] == r.json()["id"]
+    again = c.post(f"/api/suggestions/{sid}/confirm/", {"draft": "c0"}, format="json")
+    assert again.status_code == 409
+    # the method's suggestion is still there, and a reset brings it back
+    ids = [[m["id"] for m in x["members"]] for x in body["result"]["clusters"]]
+    assert ids == [[m["id"] for m in x["members"]] for x in result["clusters"]]
+    r = c.patch(f"/api/suggestions/{sid}/", {"working": None}, format="json")
+    assert r.status_code == 200 and r.json()["working"] is None
+    assert r.json()["working_revision"] == 4
+
+
+def test_a_confirm_by_cluster_index_shows_in_the_working_copy(owner, clustered):
+    c = client_for(owner)
+    sid, result = clustered["id"], clustered["result"]
+    c.patch(f"/api/suggestions/{sid}/", {"working": edited(result)}, format="json")
+    moved = result["clusters"][1]["members"][0]["id"]  # in draft c0 now
+    r = c.post(f"/api/suggestions/{sid}/confirm/", {"cluster": 1}, format="json")
+    assert r.status_code == 201, r.json()
+    w = c.get(f"/api/suggestions/{sid}/").json()["working"]
+    listed = [m["id"] for x in w["clusters"] for m in x["members"]]
+    assert moved not in listed  # it went into the symbol: out of every draft
+    cards = [x for x in w["clusters"] if x["symbol"] == r.json()["id"]]
+    assert (
+        len(cards) == 1 and cards[0]["cluster"] == 1 and cards[0]["key"] == "c1"
+    )  # its draft emptied
+
+
+def test_bad_working_copies_name_the_field(owner, other, clustered, takes):
+    c = client_for(owner)
+    sid, result = clustered["id"], clustered["result"]
+    url = f"/api/suggestions/{sid}/"
+    good = edited(result)
+    first = good["clusters"][0]["members"][0]
+    foreign = described(owner, "public", 24)[0]
+    cases = []
+
+    def case(field, change):
+        w = copy.deepcopy(good)
+        change(w)
+        cases.append((field, w))
+
+    case(
+        "working.clusters.1.members.0",
+        lambda w: (
+            w["clusters"][1]["members"].append(first) or w["clusters"][1]["members"].reverse()
+        ),
+    )
+    case(
+        "working.clusters.0.members.0",
+        lambda w: w["clusters"][0]["members"].insert(0, prims(foreign)[0]),
+    )
+    case("working.clusters.1.key", lambda w: w["clusters"][1].update(key="c0"))
+    case("working.clusters.1.key", lambda w: w["clusters"][1].update(key="x"))
+    case("working.clusters.1.cluster", lambda w: w["clusters"][1].update(cluster=99))
+    case("working.clusters.1.code", lambda w: w["clusters"][1].update(code="no code"))
+    case("working.clusters.1.members", lambda w: w["clusters"][1].update(members=[]))
+    case(
+        "working.clusters.0.exemplar", lambda w: w["clusters"][0].update(exemplar=str(uuid.uuid4()))
+    )
+    case(
+        "working.clusters.1.symbol",
+        lambda w: w["clusters"][1].update(symbol=str(uuid.uuid4()), members=[]),
+    )
+    case("working.unassigned.0", lambda w: w["unassigned"].insert(0, first))
+    for field, w in cases:
+        r = c.patch(url, {"working": w}, format="json")
+        assert r.status_code == 400, (field, r.json())
+        assert r.json()["field"] == field, (field, r.json())
+    # a symbol made by hand, not from this suggestion, is not a card of it
+    hand = c.post("/api/symbols/", {"part": PART, "members": prims(foreign)[:1]}, format="json")
+    w = copy.deepcopy(good)
+    w["clusters"].append({"key": "c9", "cluster": 1, "symbol": hand.json()["id"]})
+    r = c.patch(url, {"working": w}, format="json")
+    assert r.status_code == 400 and r.json()["field"] == "working.clusters.4.symbol", r.json()
+    for body in ({}, {"working": good, "revision": "one"}):
+        r = c.patch(url, body, format="json")
+        assert r.status_code == 400, r.json()
+    assert Suggestion.objects.get(pk=sid).working_revision == 0  # nothing was stored
+    # permissions as for the suggestion: another user and anonymous as for a missing one
+    for client, code in ((client_for(other), 404), (client_for(), 401)):
+        assert client.patch(url, {"working": good}, format="json").status_code == code
+    # a suggestion still running has no clusters to edit
+    r = c.post(
+        "/api/suggestions/", {"part": PART, "captures": [str(takes[0][0].id)]}, format="json"
+    )
+    queued = c.patch(f"/api/suggestions/{r.json()['id']}/", {"working": good}, format="json")
+    assert queued.status_code == 409, queued.json()
+
+
+def test_a_working_copy_keeps_what_its_writer_may_not_see(owner, other, mixed):
+    """The other user's take in the owner's suggestion, made private since: the owner's
+    edits neither show nor lose its primitives."""
+    theirs = mixed["theirs"]
+    body = start_and_run(client_for(owner), [mixed["public"], theirs], n_symbols=2)
+    sid = body["id"]
+    hidden = set(prims(theirs))
+    theirs.visibility = "private"
+    theirs.save()
+    c = client_for(owner)
+    seen = c.get(f"/api/suggestions/{sid}/").json()
+    listed = {m["id"] for x in seen["result"]["clusters"] for m in x["members"]}
+    assert listed and not listed & hidden
+    mine = {
+        "clusters": [
+            {
+                "key": f"c{x['index']}",
+                "cluster": x["index"],
+                "members": [m["id"] for m in x["members"]],
+            }
+            for x in seen["result"]["clusters"]
+            if x["members"]
+        ],
+        "unassigned": [m["id"] for m in seen["result"]["unassigned"]],
+    }
+    mine["clusters"][0]["title_en"] = "Renamed"
+    assert c.patch(f"/api/suggestions/{sid}/", {"working": mine}, format="json").status_code == 200
+    stored = Suggestion.objects.get(pk=sid).working
+    assert hidden <= {m for x in stored["clusters"] for m in x["members"]} | set(
+        stored["unassigned"]
+    )
+    read = str(c.get(f"/api/suggestions/{sid}/").json()["working"])
+    assert not [p for p in hidden if p in read]
+    theirs.visibility = "public"
+    theirs.save()
+    w = c.get(f"/api/suggestions/{sid}/").json()["working"]
+    back = {m["id"] for x in w["clusters"] for m in x["members"]} | {
+        m["id"] for m in w["unassigned"]
+    }
+    assert hidden <= back
+
+
 # --- similar primitives ------------------------------------------------------------
 
 
@@ -490,7 +743,7 @@ def test_the_schema_has_every_symbols_endpoint():
         "/api/symbols/{id}/merge/": {"post"},
         "/api/symbols/{id}/history/": {"get"},
         "/api/suggestions/": {"get", "post"},
-        "/api/suggestions/{id}/": {"get"},
+        "/api/suggestions/{id}/": {"get", "patch"},
         "/api/suggestions/{id}/cancel/": {"post"},
         "/api/suggestions/{id}/confirm/": {"post"},
         "/api/primitives/{id}/similar/": {"get"},
