@@ -272,6 +272,9 @@ MESSAGES = {
     "gallery.confirm": _("Confirm as symbol"),
     "gallery.confirmed": _("Confirmed: the cluster is a symbol now."),
     "gallery.count": _("{n} primitives"),
+    "gallery.err.changedElsewhere": _(
+        "These clusters were changed in another window: they are shown as saved there. Make the change again."
+    ),
     "gallery.err.chooseMove": _("Tick the primitives to move first."),
     "gallery.err.chooseSplit": _("Tick the primitives to split off first."),
     "gallery.err.confirmed": _("This cluster is a symbol already: change it as a symbol."),
@@ -289,8 +292,18 @@ MESSAGES = {
     "gallery.moveDone": _("Moved."),
     "gallery.moveTo": _("to"),
     "gallery.noise": _("Joined no cluster"),
+    "gallery.namesSaved": _(
+        "The names are saved with the cluster; they are the symbol's when you confirm it."
+    ),
     "gallery.rename": _("Rename"),
     "gallery.renamed": _("Renamed."),
+    "gallery.resetAsk": _(
+        "Undo every change to the clusters not yet confirmed and show the method's suggestion again? Confirmed symbols stay."
+    ),
+    "gallery.resetDone": _("Back to the method's suggestion."),
+    "gallery.saved": _(
+        "Your changes to these clusters are saved ({when}, {who}); the method's suggestion is kept."
+    ),
     "gallery.showAll": _("Show all {n}"),
     "gallery.showFewer": _("Show fewer"),
     "gallery.split": _("Split ticked off"),
@@ -301,6 +314,9 @@ MESSAGES = {
     ),
     "gallery.titleEn": _("Title (English)"),
     "gallery.titleJa": _("Title (Japanese)"),
+    "gallery.unedited": _(
+        "The method's suggestion, not changed yet; your changes are saved as you make them."
+    ),
     "gallery.working": _("Working…"),
     "history.confirmed": _("confirmed from a suggestion ({n} members)"),
     "history.created": _("created ({n} members)"),

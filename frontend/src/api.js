@@ -377,7 +377,15 @@ export function cancelSuggestion(id) {
   return json("POST", `/api/suggestions/${id}/cancel/`, { json: {} });
 }
 
-/** Confirm a suggested cluster as a symbol: {cluster, members?, code?, title_ja?, title_en?}. */
+/** Store the gallery's working copy of the clusters ({clusters, unassigned}, ids), or
+ * null to go back to the method's suggestion; `revision`: the working_revision it was
+ * made on (409 if another browser saved since). The suggestion as stored. */
+export function saveWorking(id, working, revision) {
+  return json("PATCH", `/api/suggestions/${id}/`, { json: { working, revision } });
+}
+
+/** Confirm a cluster as a symbol: {draft, revision?} (a draft of the working copy) or
+ * {cluster, members?}, with code?, title_ja?, title_en?. */
 export function confirmCluster(id, body) {
   return json("POST", `/api/suggestions/${id}/confirm/`, { json: body });
 }

@@ -7,16 +7,20 @@ import {
   confirmRequest,
   draftLabel,
   draftsFromResult,
+  draftsFromWorking,
+  draftsOf,
   historyMessage,
   libraryFromParams,
   libraryToParams,
   markConfirmed,
   mergeDrafts,
   moveMembers,
+  nameDraft,
   primitiveQuery,
   splitDraft,
   symbolTitle,
   withoutMembers,
+  workingFromDrafts,
 } from "../src/model/symbols.js";
 
 const p = (id) => ({ id, part: "RAM", start_s: 0, end_s: 1 });
@@ -83,21 +87,49 @@ test("merging two drafts joins their members into the first; moving members chan
   assert.throws(() => moveMembers(drafts, "c0", "c0", ["a"]), (e) => e.key === "gallery.err.moveSelf");
 });
 
-test("confirming uses the suggestion's cluster once, then a symbol by hand; a symbol is not a draft", () => {
+test("a draft is confirmed by its key at the working copy's revision; a symbol is not a draft", () => {
   let drafts = splitDraft(draftsFromResult(result), "c0", ["c"]);
-  const first = confirmRequest(drafts, "c0", "RAM", { titleJa: " 招き ", titleEn: "" });
-  assert.deepEqual(first, { kind: "confirm", body: { cluster: 0, members: ["a", "b"], title_ja: "招き" } });
+  const first = confirmRequest(drafts, "c0", 3, { titleJa: " 招き ", titleEn: "" });
+  assert.deepEqual(first, { draft: "c0", revision: 3, title_ja: "招き" });
   drafts = markConfirmed(drafts, "c0", "S1");
-  const second = confirmRequest(drafts, "c0.1", "RAM", { code: "X-1" });
-  assert.deepEqual(second, { kind: "create", body: { part: "RAM", members: ["c"], exemplar: "c", code: "X-1" } });
-  assert.throws(() => confirmRequest(drafts, "c0", "RAM"), (e) => e.key === "gallery.err.confirmed");
+  assert.deepEqual(confirmRequest(drafts, "c0.1", 4, { code: "X-1" }), { draft: "c0.1", revision: 4, code: "X-1" });
+  assert.throws(() => confirmRequest(drafts, "c0", 4), (e) => e.key === "gallery.err.confirmed");
   assert.throws(() => splitDraft(drafts, "c0", ["a"]), (e) => e.key === "gallery.err.confirmed");
   assert.throws(() => mergeDrafts(drafts, "c1", "c0"), (e) => e.key === "gallery.err.confirmed");
-  assert.throws(() => confirmRequest(drafts, NOISE, "RAM"), (e) => e.key === "gallery.err.noise");
+  assert.throws(() => confirmRequest(drafts, NOISE, 4), (e) => e.key === "gallery.err.noise");
+  assert.throws(() => nameDraft(drafts, "c0", { title_en: "x" }), (e) => e.key === "gallery.err.confirmed");
   // members that joined a symbol elsewhere leave the drafts (not the symbol's card)
   const left = withoutMembers(drafts, ["d", "e", "a"]);
   assert.deepEqual(left.map((d) => d.key), ["c0", "c0.1", NOISE]);
   assert.equal(left[0].symbol, "S1");
+});
+
+test("the drafts go to the server as ids and come back as they were", () => {
+  let drafts = splitDraft(draftsFromResult(result), "c0", ["c"]);
+  drafts = moveMembers(drafts, NOISE, "c1", ["z"]);
+  drafts = nameDraft(drafts, "c0.1", { title_ja: " 招き ", code: "" });
+  drafts = markConfirmed(drafts, "c0", "S1");
+  const working = workingFromDrafts(drafts);
+  assert.deepEqual(working, {
+    clusters: [
+      { key: "c0", cluster: 0, members: [], exemplar: null, symbol: "S1", code: "", title_ja: "", title_en: "" },
+      { key: "c0.1", cluster: 0, members: ["c"], exemplar: "c", symbol: null, code: "", title_ja: "招き", title_en: "" },
+      { key: "c1", cluster: 1, members: ["d", "e", "z"], exemplar: "d", symbol: null, code: "", title_ja: "", title_en: "" },
+    ],
+    unassigned: [],
+  });
+  // as the server answers it: the ids resolved to primitives
+  const byId = Object.fromEntries(["a", "b", "c", "d", "e", "z"].map((x) => [x, p(x)]));
+  const read = {
+    clusters: working.clusters.map((c) => ({ ...c, members: c.members.map((x) => byId[x]), exemplar: c.exemplar ? byId[c.exemplar] : null })),
+    unassigned: [],
+  };
+  const back = draftsFromWorking(read);
+  assert.deepEqual(workingFromDrafts(back), working);
+  assert.deepEqual(back.map((d) => d.key), ["c0", "c0.1", "c1", NOISE]);
+  assert.equal(back[1].title_ja, "招き");
+  assert.deepEqual(draftsOf({ result, working: read }), back);
+  assert.deepEqual(draftsOf({ result, working: null }), draftsFromResult(result));
 });
 
 test("the library's filters round-trip through the URL; bad ones are named", () => {

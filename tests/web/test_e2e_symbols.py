@@ -1,7 +1,8 @@
 """End to end in headless Chromium, a real server and a real Celery worker: the symbol
 pages. Three takes are uploaded; a curator asks for suggested symbols on the right arm,
 watches the clustering and the galleries (clips playing side by side), confirms two
-clusters, renames one in Japanese, merges two symbols, splits one; then opens the
+clusters, renames one in Japanese, merges two symbols, splits one; edits a draft (split,
+named), reloads and sees the edits (and in a second browser), confirms from there; opens the
 primitive library, finds the symbol by its Japanese title and plays its members one
 after another, plays a primitive alone and its similar primitives; the symbol page shows
 the history. (The documentation's screenshots come from the shared DFKI takes:
@@ -85,6 +86,13 @@ def frames_move(page, sel: str) -> tuple[int, int]:
         pass
     b = int(page.get_attribute(sel, "data-frame"))
     return a, b
+
+
+def wait_saved(page, revision: int, timeout: float = 20_000) -> None:
+    """Until the gallery's working copy was saved past ``revision`` (body[data-saved])."""
+    page.wait_for_function(
+        "(r) => Number(document.body.dataset.saved) > r", arg=revision, timeout=timeout
+    )
 
 
 def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
@@ -271,10 +279,48 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
     page.wait_for_selector(f'{card3} .member[data-primitive="{m3[0]}"]', state="detached")
     assert api(page, server, f"/api/symbols/{keep}/")[1]["n_members"] == before + 1
     page.check(f'{card3} .member[data-primitive="{m3[1]}"] input')
+    revision = int(page.get_attribute("body", "data-saved"))
     page.click(f"{card3} button[data-action=split]")
     half = f'.cluster[data-key="c{third["index"]}.1"]'
     page.wait_for_selector(half, state="attached")
     assert page.locator(f"{half} .member").count() == 1
+    wait_saved(page, revision)
+    # name the split-off half before confirming it (kept with the cluster as typed)
+    revision = int(page.get_attribute("body", "data-saved"))
+    page.fill(f"{half} .confirm-form input[lang=ja]", "払い手")
+    page.press(f"{half} .confirm-form input[lang=ja]", "Tab")  # a change: saved
+    wait_saved(page, revision)
+    shot(page, "e2e_symbols_gallery_edited")
+
+    # The edits are the suggestion's: a reload, and another browser of the same curator,
+    # show them as they were left; the method's own clusters are still in the result
+    def edits_shown(p) -> None:
+        p.wait_for_selector(f"{half} .member", state="attached", timeout=60_000)
+        assert p.locator(f"{half} .member").count() == 1
+        assert p.locator(f'{half} .member[data-primitive="{m3[1]}"]').count() == 1
+        shown3 = p.locator(f"{card3} .member").evaluate_all(
+            "ms => ms.map(m => m.dataset.primitive)"
+        )
+        assert sorted(shown3) == sorted(m3[2:])
+        assert p.input_value(f"{half} .confirm-form input[lang=ja]") == "払い手"
+        assert not p.locator("#g-reset").is_hidden()
+
+    page.reload()
+    page.wait_for_selector("body[data-gallery]", state="attached", timeout=60_000)
+    edits_shown(page)
+    ctx2 = browser.new_context(viewport={"width": 1280, "height": 720})
+    page2 = ctx2.new_page()
+    page2.on("pageerror", lambda e: errors.append(str(e)))
+    sign_in(page2, server, "curator", "curator-pass-1", f"/symbols/suggest/?suggestion={sid}")
+    page2.wait_for_selector("body[data-gallery]", state="attached", timeout=60_000)
+    edits_shown(page2)
+    ctx2.close()
+    body = api(page, server, f"/api/suggestions/{sid}/")[1]
+    assert [m["id"] for m in body["result"]["clusters"][third["index"]]["members"]] == m3
+    drafts = {c["key"]: c for c in body["working"]["clusters"]}
+    assert drafts[f"c{third['index']}.1"]["title_ja"] == "払い手"
+
+    # Confirm both halves from the edited state, after the reload
     for c in (card3, half):
         page.click(f"{c} button[data-action=confirm]")
         page.wait_for_selector(f"{c}.is-symbol", state="attached", timeout=20_000)
@@ -286,6 +332,10 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
         )[1]
         got = got["results"] if isinstance(got, dict) else got
         assert sorted(m["id"] for m in got) == sorted(expect)
+    named = api(page, server, f"/api/symbols/{page.get_attribute(half, 'data-symbol')}/")[1]
+    assert named["title_ja"] == "払い手"
+    page.reload()  # confirmed symbols stay cards of the gallery
+    page.wait_for_selector(f"{half}.is-symbol", state="attached", timeout=60_000)
 
     # The capture page's similar panel: a block clicked in the lanes lists its similar ones
     page.goto(f"{server}/captures/{ids[0]}/")

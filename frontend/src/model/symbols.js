@@ -5,10 +5,13 @@
  * A suggestion's result (GET /api/suggestions/{id}/) is what the clustering proposed;
  * nothing is a symbol until a curator confirms it. Until then the gallery holds
  * *drafts*: a draft starts as one suggested cluster and may be split, merged with
- * another draft, or given and lose members, in the page only. Confirming a draft sends
- * its members (POST /api/suggestions/{id}/confirm/ with `cluster`: the suggested
- * cluster it came from, and `members`). A confirmed cluster is a symbol: from then on
- * every change goes to the symbol endpoints.
+ * another draft, given and lose members, and be named. The drafts are the suggestion's
+ * working copy, kept on the server (PATCH /api/suggestions/{id}/ with `working`, the
+ * `workingFromDrafts` of them; read back as `working`, `draftsOf`), so they survive a
+ * reload and reach another browser; the result itself stays the method's. Confirming a
+ * draft names it by key (POST /api/suggestions/{id}/confirm/ `{draft}`): the server
+ * takes its stored members. A confirmed cluster is a symbol: from then on every change
+ * goes to the symbol endpoints.
  */
 
 /** A refusal of a gallery operation: `message` is a key of the message catalogue
@@ -36,6 +39,57 @@ export function draftsFromResult(result) {
   // the primitives that joined no cluster: always last, may be empty, never confirmed
   drafts.push({ key: NOISE, cluster: null, members: [...(result.unassigned || [])], exemplar: null, symbol: null, noise: true });
   return drafts;
+}
+
+/** Drafts from a suggestion's working copy (`working` of GET /api/suggestions/{id}/):
+ * as draftsFromResult, with the names a curator gave before confirming. */
+export function draftsFromWorking(working) {
+  if (!working || !Array.isArray(working.clusters)) return [];
+  const drafts = working.clusters.map((c) => ({
+    key: c.key,
+    cluster: c.cluster,
+    members: [...c.members],
+    exemplar: c.exemplar || c.members[0] || null,
+    symbol: c.symbol || null,
+    code: c.code || "",
+    title_ja: c.title_ja || "",
+    title_en: c.title_en || "",
+  }));
+  drafts.push({ key: NOISE, cluster: null, members: [...(working.unassigned || [])], exemplar: null, symbol: null, noise: true });
+  return drafts;
+}
+
+/** A suggestion's drafts: its working copy if a curator edited it, else its result's. */
+export function draftsOf(suggestion) {
+  return suggestion.working ? draftsFromWorking(suggestion.working) : draftsFromResult(suggestion.result);
+}
+
+/** The working copy to store (PATCH /api/suggestions/{id}/ `working`): ids only; a
+ * confirmed draft's members are its symbol's, so none are sent for it. */
+export function workingFromDrafts(drafts) {
+  const clusters = drafts
+    .filter((d) => !isNoise(d))
+    .map((d) => ({
+      key: d.key,
+      cluster: d.cluster,
+      members: d.symbol ? [] : d.members.map((p) => p.id),
+      exemplar: d.symbol || !d.exemplar ? null : d.exemplar.id,
+      symbol: d.symbol || null,
+      code: d.code || "",
+      title_ja: d.title_ja || "",
+      title_en: d.title_en || "",
+    }));
+  const noise = drafts.find(isNoise);
+  return { clusters, unassigned: noise ? noise.members.map((p) => p.id) : [] };
+}
+
+/** Name draft `key` before it is confirmed: {code?, title_ja?, title_en?}. */
+export function nameDraft(drafts, key, names) {
+  const d = find(drafts, key);
+  unconfirmed(d);
+  const named = {};
+  for (const k of ["code", "title_ja", "title_en"]) if (k in names) named[k] = String(names[k] || "").trim();
+  return drafts.map((x) => (x.key === key ? { ...x, ...named } : x));
 }
 
 /** The key of the draft holding the primitives that join no symbol. */
@@ -75,7 +129,7 @@ export function splitDraft(drafts, key, ids) {
   if (!kept.length) throw new ModelError("gallery.err.splitAll");
   const exemplarKept = kept.some((p) => d.exemplar && p.id === d.exemplar.id);
   const left = { ...d, members: kept, exemplar: exemplarKept ? d.exemplar : kept[0] };
-  const right = { key: childKey(drafts, key), cluster: d.cluster, members: off, exemplar: off[0], symbol: null };
+  const right = { key: childKey(drafts, key), cluster: d.cluster, members: off, exemplar: off[0], symbol: null, code: "", title_ja: "", title_en: "" };
   const out = [];
   for (const x of drafts) {
     if (x.key === key) out.push(left, right);
@@ -139,23 +193,19 @@ export function withoutMembers(drafts, ids) {
   return out;
 }
 
-/** How to confirm draft `key`: the suggestion's confirm (POST /api/suggestions/{id}/confirm/)
- * while its suggested cluster has no symbol yet, else a symbol by hand (POST
- * /api/symbols/: a second half of a split cluster). Either way a curator's confirmation.
- * @returns {{kind: "confirm" | "create", body: object}} */
-export function confirmRequest(drafts, key, part, { code = "", titleJa = "", titleEn = "" } = {}) {
+/** The confirmation of draft `key` (POST /api/suggestions/{id}/confirm/): the draft by
+ * its key and the working copy's `revision` it was seen at (the server takes the stored
+ * members, exemplar and names; a first half of a suggested cluster is its confirmation,
+ * a later half a symbol of the same cluster). Names typed now win over stored ones. */
+export function confirmRequest(drafts, key, revision, { code = "", titleJa = "", titleEn = "" } = {}) {
   const draft = find(drafts, key);
   unconfirmed(draft);
   if (!draft.members.length) throw new ModelError("gallery.err.chooseMove");
-  const members = draft.members.map((p) => p.id);
-  const named = {};
-  if (code.trim()) named.code = code.trim();
-  if (titleJa.trim()) named.title_ja = titleJa.trim();
-  if (titleEn.trim()) named.title_en = titleEn.trim();
-  const taken = drafts.some((d) => d.cluster === draft.cluster && d.symbol);
-  if (!taken) return { kind: "confirm", body: { cluster: draft.cluster, members, ...named } };
-  const exemplar = draft.exemplar && members.includes(draft.exemplar.id) ? draft.exemplar.id : members[0];
-  return { kind: "create", body: { part, members, exemplar, ...named } };
+  const body = { draft: key, revision };
+  if (code.trim()) body.code = code.trim();
+  if (titleJa.trim()) body.title_ja = titleJa.trim();
+  if (titleEn.trim()) body.title_en = titleEn.trim();
+  return body;
 }
 
 /** Mark draft `key` confirmed as symbol `symbolId`. */

@@ -3,8 +3,11 @@
  * clustering's progress, cancel; then each suggested cluster as a gallery of its
  * primitives playing side by side (clip.js). A curator confirms a cluster as a symbol,
  * renames it (Japanese and English titles), splits it, merges two, or moves members.
- * Before a confirmation those edits are the page's own (model/symbols.js drafts); after
- * it they go to the symbol endpoints and into the symbol's history.
+ * Before a confirmation those edits are drafts (model/symbols.js) stored with the
+ * suggestion as its working copy (PATCH after every edit, one at a time, at the revision
+ * last read), so a reload or another browser shows them; a reset goes back to the
+ * method's suggestion. After a confirmation edits go to the symbol endpoints and into
+ * the symbol's history.
  */
 
 import * as api from "../api.js";
@@ -13,14 +16,15 @@ import { partName, t } from "../i18n.js";
 import {
   confirmRequest,
   draftLabel,
-  draftsFromResult,
-  markConfirmed,
+  draftsOf,
   mergeDrafts,
   moveMembers,
+  nameDraft,
   spanText,
   splitDraft,
   symbolTitle,
   withoutMembers,
+  workingFromDrafts,
 } from "../model/symbols.js";
 import { button, el, errorText, field, when } from "../symbols/dom.js";
 
@@ -33,6 +37,8 @@ const state = {
   captures: [],
   suggestion: null,
   drafts: [],
+  revision: 0, // the working copy's revision the drafts were read or saved at
+  saving: Promise.resolve(), // the saves, one after another
   symbols: {}, // id → symbol record
   members: {}, // symbol id → its members (the server's)
   showAll: new Set(), // draft keys showing every clip
@@ -150,9 +156,20 @@ async function openSuggestion(id) {
   history.replaceState(null, "", `?suggestion=${id}`);
   $("gallery-section").hidden = true;
   destroyClips();
-  const s = await api.waitForSuggestion(id, (x) => stamp === state.polling && showProgress(x), 700, () => stamp !== state.polling);
+  let watched = false; // seen queued or running: the earlier list's line is out of date
+  const s = await api.waitForSuggestion(
+    id,
+    (x) => {
+      if (stamp !== state.polling) return;
+      watched = watched || x.status === "queued" || x.status === "running";
+      showProgress(x);
+    },
+    700,
+    () => stamp !== state.polling,
+  );
   if (stamp !== state.polling) return;
   showProgress(s);
+  if (watched) loadEarlier();
   if (s.status === "succeeded") {
     $("ask").open = false; // the galleries get the screen; the form is one click away
     await startGallery(s);
@@ -188,7 +205,9 @@ async function loadEarlier() {
 // --- the gallery ---
 
 async function startGallery(s) {
-  state.drafts = draftsFromResult(s.result);
+  state.suggestion = s;
+  state.drafts = draftsOf(s);
+  state.revision = s.working_revision || 0;
   state.symbols = {};
   state.members = {};
   const gone = [];
@@ -205,8 +224,61 @@ async function startGallery(s) {
   );
   state.drafts = state.drafts.filter((d) => !gone.includes(d.key));
   $("gallery-section").hidden = false;
+  showSaved(s);
   render();
 }
+
+/** "Your edits, saved …" or "the method's suggestion as it came"; the reset button. */
+function showSaved(s) {
+  const edited = Boolean(s.working);
+  $("g-saved").textContent = edited
+    ? t("gallery.saved", { when: when(s.working.edited_at), who: s.working.edited_by || "" })
+    : t("gallery.unedited");
+  $("g-reset").hidden = !edited;
+  document.body.dataset.saved = String(state.revision);
+}
+
+/** Store the drafts as the suggestion's working copy, after the saves before it. A save
+ * refused because another browser saved first (409) reads the server's copy instead. */
+function save() {
+  const id = state.suggestion.id;
+  const run = state.saving.then(async () => {
+    try {
+      const s = await api.saveWorking(id, workingFromDrafts(state.drafts), state.revision);
+      state.revision = s.working_revision;
+      state.suggestion = s;
+      showSaved(s);
+    } catch (err) {
+      if (err.status !== 409) throw err;
+      await startGallery(await api.getSuggestion(id));
+      throw Object.assign(new Error(""), { key: "gallery.err.changedElsewhere" });
+    }
+  });
+  state.saving = run.catch(() => {});
+  return run;
+}
+
+/** Read the suggestion again (after a confirm, the server changed its working copy). */
+async function reread() {
+  const s = await api.getSuggestion(state.suggestion.id);
+  state.suggestion = s;
+  const known = state.symbols;
+  const members = state.members;
+  state.drafts = draftsOf(s);
+  state.revision = s.working_revision || 0;
+  state.symbols = known;
+  state.members = members;
+  showSaved(s);
+}
+
+$("g-reset").addEventListener("click", () => {
+  if (!window.confirm(t("gallery.resetAsk"))) return;
+  act(async () => {
+    await state.saving;
+    const s = await api.saveWorking(state.suggestion.id, null, state.revision);
+    await startGallery(s);
+  }, t("gallery.resetDone"));
+});
 
 /** The server's word on a confirmed symbol (its record and members). */
 async function refreshSymbol(id) {
@@ -302,6 +374,23 @@ function actionsFor(d, card) {
     const [lc, code] = field(`cc-${k}`, t("gallery.code"), { placeholder: t("gallery.codeAuto"), class: "mono" });
     const [lj, ja] = field(`cj-${k}`, t("gallery.titleJa"), { lang: "ja" });
     const [le, en] = field(`ce-${k}`, t("gallery.titleEn"), { lang: "en" });
+    code.value = d.code || "";
+    ja.value = d.title_ja || "";
+    en.value = d.title_en || "";
+    // names given before the confirmation are kept with the working copy
+    for (const [input, name] of [[code, "code"], [ja, "title_ja"], [en, "title_en"]]) {
+      input.addEventListener("change", () => {
+        state.drafts = nameDraft(state.drafts, d.key, { [name]: input.value });
+        say(t("gallery.working"));
+        save().then(
+          () => say(t("gallery.namesSaved")),
+          (err) => {
+            say(errorText(err));
+            render();
+          },
+        );
+      });
+    }
     const submit = el("button", "primary", t("gallery.confirm"));
     submit.type = "submit";
     submit.dataset.action = "confirm";
@@ -314,10 +403,12 @@ function actionsFor(d, card) {
     form.addEventListener("submit", (ev) => {
       ev.preventDefault();
       act(async () => {
-        const req = confirmRequest(state.drafts, d.key, state.suggestion.part, { code: code.value, titleJa: ja.value, titleEn: en.value });
-        const sym = req.kind === "confirm" ? await api.confirmCluster(state.suggestion.id, req.body) : await api.createSymbol(req.body);
-        state.drafts = markConfirmed(state.drafts, d.key, sym.id);
+        await state.saving; // the server confirms the draft as it stored it
+        const body = confirmRequest(state.drafts, d.key, state.revision, { code: code.value, titleJa: ja.value, titleEn: en.value });
+        const sym = await api.confirmCluster(state.suggestion.id, body);
+        await reread();
         await refreshSymbol(sym.id);
+        state.drafts = state.drafts.filter((x) => !x.symbol || state.symbols[x.symbol]); // deleted since
       }, t("gallery.confirmed"));
     });
     box.appendChild(form);
@@ -378,6 +469,7 @@ function splitOff(d, card) {
   act(async () => {
     if (!d.symbol) {
       state.drafts = splitDraft(state.drafts, d.key, ids);
+      await save();
       return;
     }
     if (!ids.length) throw Object.assign(new Error(""), { key: "gallery.err.chooseSplit" });
@@ -387,7 +479,7 @@ function splitOff(d, card) {
     while (draftOf(`${d.key}.${n}`)) n += 1;
     const child = { key: `${d.key}.${n}`, cluster: d.cluster, members: [], exemplar: null, symbol: made.id };
     state.drafts = [...state.drafts.slice(0, i + 1), child, ...state.drafts.slice(i + 1)];
-    await Promise.all([refreshSymbol(d.symbol), refreshSymbol(made.id)]);
+    await Promise.all([refreshSymbol(d.symbol), refreshSymbol(made.id), save()]);
   }, t("gallery.splitDone"));
 }
 
@@ -396,13 +488,14 @@ function mergeWith(d, otherKey) {
   act(async () => {
     if (!d.symbol) {
       state.drafts = mergeDrafts(state.drafts, d.key, otherKey);
+      await save();
       return;
     }
     await api.mergeSymbols(d.symbol, other.symbol);
     delete state.symbols[other.symbol];
     delete state.members[other.symbol];
     state.drafts = state.drafts.filter((x) => x.key !== otherKey);
-    await refreshSymbol(d.symbol);
+    await Promise.all([refreshSymbol(d.symbol), save()]);
   }, t("gallery.mergeDone"));
 }
 
@@ -416,9 +509,10 @@ function moveTo(d, card, targetKey) {
       await api.changeMembers(target.symbol, { add: ids });
       if (d.symbol) await refreshSymbol(d.symbol);
       else state.drafts = withoutMembers(state.drafts, ids);
-      await refreshSymbol(target.symbol);
+      await Promise.all([refreshSymbol(target.symbol), d.symbol ? null : save()]);
     } else {
       state.drafts = moveMembers(state.drafts, d.key, targetKey, ids);
+      await save();
     }
   }, t("gallery.moveDone"));
 }
