@@ -147,8 +147,10 @@ def synthetic_series(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, tuple[b
     return series, windows_of(series), rot
 
 
-def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
-    """Captures, succeeded runs, primitives and their shapes, written in bulk."""
+def populate(n: int, per_run: int, seed: int, user: object = None) -> dict[str, object]:
+    """Captures, succeeded runs, primitives and their shapes, written in bulk; the
+    captures are ``user``'s (default: a new user ``bench``). Also the suite's big
+    suggestion (tests/service/test_symbols_worker.py, the cancel while clustering)."""
     import uuid as uuidlib
 
     from django.contrib.auth import get_user_model
@@ -157,7 +159,8 @@ def populate(n: int, per_run: int, seed: int) -> dict[str, object]:
     from buyofu.symbols import VERSION, PrimitiveShape
     from symbols.models import Shape
 
-    user = get_user_model().objects.create_user("bench", password="bench-pass")
+    if user is None:
+        user = get_user_model().objects.create_user("bench", password="bench-pass")
     series, wins, rot = synthetic_series(n, seed)
     t0 = time.perf_counter()
     n_runs = n // per_run

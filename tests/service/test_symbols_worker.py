@@ -1,7 +1,8 @@
 """The symbol tasks in a real Celery worker on real Redis and PostgreSQL: a succeeded run
 is described and indexed by ``describe_run``; a suggestion is clustered by
 ``suggest_symbols`` with its progress and its result stored; a canceled one is never
-clustered. (A cancel while running: test_symbols.py, with the same service code.)"""
+clustered; one canceled while the worker clusters it (6,000 synthetic primitives, the
+benchmark's, so the clustering takes seconds) stops there and stores nothing."""
 
 from __future__ import annotations
 
@@ -84,3 +85,69 @@ def test_a_suggestion_canceled_while_queued_is_never_clustered(worker_process, o
     body = c.get(f"/api/suggestions/{suggestion.id}/").json()
     assert body["status"] == "canceled" and body["result"] is None, body
     assert body["attempts"] == 0  # the worker never claimed it
+
+
+# Big enough that the clustering runs for seconds after the shapes (50 %): about 6 s of
+# pairwise distances on this machine (the benchmark's 10,000 take 16 s in the worker)
+BIG = 6000
+
+
+def big_takes(owner) -> list[str]:
+    """Six captures of 1,000 RAM primitives each, with their shapes stored (as the
+    benchmark makes them: ``bench/bench_symbols.py``), current runs succeeded."""
+    from bench.bench_symbols import populate
+
+    made = populate(BIG, BIG // 6, seed=7, user=owner)
+    return [str(r.capture_id) for r in made["runs"]]
+
+
+def wait_clustering(client, url: str, timeout: float = 180.0) -> dict:
+    """Until the worker is past the shapes and into the clustering (progress > 50 %)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        body = client.get(url).json()
+        if body["status"] == "running" and body["progress"] > 0.5:
+            return body
+        assert body["status"] in ("queued", "running"), body
+        time.sleep(0.05)
+    raise AssertionError(f"{url} never reached the clustering: {body}")
+
+
+def test_a_suggestion_canceled_while_the_worker_clusters_stops_and_stores_nothing(
+    worker_process, owner
+):
+    from symbols.models import Suggestion, Symbol
+
+    _, log = worker_process
+    c = client_for(owner)
+    captures = big_takes(owner)
+    r = c.post("/api/suggestions/", {"part": "RAM", "captures": captures}, format="json")
+    assert r.status_code == 202, r.json()
+    sid = r.json()["id"]
+    url = f"/api/suggestions/{sid}/"
+    running = wait_clustering(c, url)
+    cancel = c.post(f"{url}cancel/")
+    assert cancel.status_code == 200, cancel.json()
+    assert cancel.json()["status"] == "running"  # the cancel reached a running job
+    assert Suggestion.objects.get(pk=sid).cancel_requested
+    body, progress = wait_for(c, url)
+    assert body["status"] == "canceled", body
+    assert body["result"] is None and body["working"] is None and body["timings"] == {}
+    assert running["progress"] <= body["progress"] < 1.0, (running, body)
+    assert body["attempts"] == 1 and body["finished_at"] and not body["error"]
+    # the worker stopped on the cancel (its task answered "canceled"), not at the end
+    deadline = time.monotonic() + 30
+    while "suggest_symbols[" not in log.read_text() or "'canceled'" not in log.read_text():
+        assert time.monotonic() < deadline, log.read_text()[-2000:]
+        time.sleep(0.1)
+    # and the API says so: nothing to confirm or edit, no symbol, no second cancel
+    for method, path, data in (
+        ("post", f"{url}confirm/", {"cluster": 0}),
+        ("patch", url, {"working": None}),
+        ("post", f"{url}cancel/", {}),
+    ):
+        r = getattr(c, method)(path, data, format="json")
+        assert r.status_code == 409, (path, r.json())
+    assert Symbol.objects.count() == 0
+    listed = {s["id"]: s for s in c.get("/api/suggestions/").json()["results"]}
+    assert listed[sid]["status"] == "canceled"
