@@ -3,7 +3,8 @@
 The walk signs in, uploads a BVH take and a C3D take (with its marker map) through the
 upload form and waits for their runs, then visits with the `django_language` cookie at
 `ja`: the library, the upload page, both capture pages (every <details> opened), the
-sign-in page (signed out), a 404 page and the API docs page. On each it collects the
+pages the header links to, the suggestion gallery with a suggestion open (before and
+after an edit), the sign-in page (signed out), a 404 page and the API docs page. On each it collects the
 visible text nodes, the options of visible selects, the `title`, `aria-label`,
 `placeholder` and `alt` attributes of visible elements and the document's title, and
 flags every Latin-script word (two or more letters in a row) that is not on the
@@ -30,6 +31,7 @@ import pytest
 from buyofu.synthetic import bvh_text, generate
 from tests.web.conftest import ARTIFACTS, SHARED_DFKI
 from tests.web.test_e2e import sign_in, wait_ready
+from tests.web.test_e2e_symbols import csrf
 
 pytestmark = pytest.mark.django_db(transaction=True)
 
@@ -223,6 +225,28 @@ def test_every_page_in_japanese_has_no_untranslated_string(
         page.goto(f"{server}{path}")
         page.wait_for_load_state("networkidle")
         check_page(page, f"page {path}", user_words, problems)
+
+    # the suggestion gallery with a suggestion open, as the method left it and after an
+    # edit (the line saying whose clusters these are, the reset button)
+    cids = [urlparse(h).path.strip("/").split("/")[1] for h in takes.values()]
+    r = page.request.post(
+        f"{server}/api/suggestions/",
+        headers={"X-CSRFToken": csrf(ctx), "Referer": f"{server}/symbols/suggest/"},
+        data={"part": "RAM", "captures": cids, "n_symbols": 2},
+    )
+    assert r.status == 202, r.text()
+    sid = r.json()["id"]
+    page.goto(f"{server}/symbols/suggest/?suggestion={sid}")
+    page.wait_for_selector("body[data-gallery]", state="attached", timeout=120_000)
+    sug = page.request.get(f"{server}/api/suggestions/{sid}/").json()
+    # the clustering method's name and version, as the API names them (threshold 3:partial)
+    gallery_words = user_words | set(LATIN_WORD.findall(f"{sug['method']} {sug['method_version']}"))
+    check_page(page, "gallery", gallery_words, problems)
+    card = page.locator(".cluster:not(.is-noise)").filter(has=page.locator(".member >> nth=1"))
+    card.first.locator(".member input").first.check()
+    card.first.locator("button[data-action=split]").click()
+    page.wait_for_function("() => Number(document.body.dataset.saved) > 0", timeout=20_000)
+    check_page(page, "gallery edited", gallery_words, problems)
 
     page.goto(f"{server}/api/docs/")
     page.wait_for_selector("#swagger-ui .opblock", timeout=30_000)
