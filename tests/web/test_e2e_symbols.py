@@ -218,7 +218,7 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
     assert int(page.get_attribute("#l-clip", "data-members")) == n_total - 2
     seen = set()
     deadline = time.monotonic() + 40
-    while len(seen) < 3 and time.monotonic() < deadline:
+    while not {0, 1, 2} <= seen and time.monotonic() < deadline:  # the sequence loops
         seen.add(int(page.get_attribute("#l-clip", "data-index")))
         page.wait_for_timeout(100)
     assert {0, 1, 2} <= seen, f"members played one after another: {seen}"
