@@ -3,16 +3,19 @@
 The nine DFKI runs are one subject doing one task (seated pick and place): every figure
 here is "within one subject, one task".
 
-Protocol (nested leave-one-run-out): for each of the 9 runs, the inner step picks every
-parameter (``body_frame`` and ``noise_k`` included) on the other 8 runs, and the outer
-step scores the held-out run with that pick through the real pipeline (``segment()``);
-the 9 held-out scores are pooled. The pick maximises ``F1(±5) + F1(±10)`` pooled over
-the 8 runs, averaged over the grid point and its one-step neighbours along each numeric
-parameter (a flat optimum rather than a sharp one); ties go to the first in grid order
-(``noise_k`` is listed from large to small, ``body_frame`` from ``auto``, so the more
-robust setting wins a tie). The inner step scores its 8 runs twice, as recorded and with
-2 mm of added jitter, and averages: the runs are clean, so without that no run could
-choose the noise term. The shipped defaults are what the same rule picks on all 9.
+Protocol (nested leave-one-run-out, three levels): for each of the 9 runs, the inner
+steps choose the pick rule and then every parameter (``body_frame`` and ``noise_k``
+included) on the other 8 runs, and the outer step scores the held-out run with that pick
+through the real pipeline (``segment()``); the 9 held-out scores are pooled. The pick
+maximises ``F1(±5) + F1(±10)`` pooled over the 8 runs, after averaging each grid point's
+criterion over its one-step neighbours along each numeric parameter ``radius`` times
+(0: the plain maximum; 1: a flat optimum; 2: a flatter one); ties go to the first in
+grid order (``noise_k`` is listed from large to small, ``body_frame`` from ``auto``, so
+the more robust setting wins a tie). The radius (:data:`RADII`) is chosen on the same 8
+runs by a leave-one-run-out among them (:func:`choose_radius`). The pick scores its runs
+twice, as recorded and with 2 mm of added jitter, and averages: the runs are clean, so
+without that no run could choose the noise term. The shipped defaults are what the same
+steps pick on all 9.
 
 Also printed (and written with ``--markdown``): the same protocol with the first
 version's rule (fixed shares only: ``noise_k = 0``, ``body_frame = world``, plain
@@ -46,6 +49,7 @@ from buyofu.segment.speedvalley2026 import (
     PeakTable,
     SpeedValley2026Params,
     frame_for,
+    movements,
     part_speeds,
     peak_table,
     smoothing_gain,
@@ -63,6 +67,10 @@ NAME = "speedvalley2026"
 AFPS = 30.0
 TOLS = (5.0, 10.0, 15.0)
 AUGMENT_JITTER_M = 0.002
+# the pick rules each fold chooses between (radius of the neighbourhood averaging)
+RADII = (0, 1, 2)
+# parameters the valley step sees only through the movements they select
+PEAK_ONLY = ("move_prom", "noise_k")
 # numeric parameters first (the neighbourhood is taken along these), body_frame last
 GRID: dict[str, list[Any]] = {
     "smooth_s": [1 / 30, 0.05, 2 / 30, 0.1],
@@ -186,17 +194,29 @@ def grid_counts(
                         arr[(*dst, ri)] = arr[(*src, ri)]
                     continue
                 rest = [k for k in keys if k not in ("smooth_s", "body_frame")]
+                # the valleys depend on the shares only through the movements found, so
+                # settings that find the same movements share one run of the valley step
+                # (on a clean take every noise_k does); the same boundaries, one score
+                found_for: dict[tuple[Any, ...], tuple[int, ...]] = {}
+                scored: dict[tuple[int, ...], list[Score]] = {}
                 for idx in itertools.product(*[range(len(grid[k])) for k in rest]):
                     values = {k: grid[k][i] for k, i in zip(rest, idx, strict=True)}
                     p = SpeedValley2026Params(smooth_s=smooth, body_frame=bf, **values)
-                    found, _ = valley_boundaries(table.speed, AFPS, p, table=table)
-                    bounds, _, _ = finish(found, n)
-                    det = to_native(bounds, m.fps, m.n_frames)
+                    key = (
+                        movements(table, p).tobytes(),
+                        *(v for k, v in values.items() if k not in PEAK_ONLY),
+                    )
+                    if key not in found_for:
+                        found, _ = valley_boundaries(table.speed, AFPS, p, table=table)
+                        bounds, _, _ = finish(found, n)
+                        found_for[key] = tuple(to_native(bounds, m.fps, m.n_frames))
+                    det = found_for[key]
+                    if det not in scored:
+                        scored[det] = [run_score(run, list(det), tol) for tol in TOLS]
                     full = dict(zip(rest, idx, strict=True))
                     full["smooth_s"], full["body_frame"] = si, fi
                     at = tuple(full[k] for k in keys)
-                    for ti, tol in enumerate(TOLS):
-                        s = run_score(run, det, tol)
+                    for ti, s in enumerate(scored[det]):
                         matched[(*at, ri, ti)] = s.matched
                         n_d[(*at, ri, ti)] = s.n_d
                         n_c[(*at, ri, ti)] = s.n_c
@@ -215,6 +235,16 @@ def criterion(counts: list[Counts], train: list[int]) -> np.ndarray:
         f1 = np.where(d + c > 0, 2 * m / np.maximum(d + c, 1), 1.0)
         total += f1[..., 0] + f1[..., 1]
     return np.asarray(total / len(counts))
+
+
+def numeric_axes(grid: dict[str, list[Any]]) -> int:
+    """How many leading axes of ``grid`` are numeric (the choices of a rule come last)."""
+    n = 0
+    for vals in grid.values():
+        if not all(isinstance(v, (int, float)) for v in vals):
+            break
+        n += 1
+    return n
 
 
 def neighbourhood_mean(crit: np.ndarray, numeric_axes: int) -> np.ndarray:
@@ -240,14 +270,50 @@ def pick(
     train: list[int],
     *,
     flat: bool = True,
+    radius: int | None = None,
 ) -> dict[str, Any]:
-    """The inner step: the grid point the rule picks on the runs ``train``."""
-    crit = criterion(counts, train)
-    if flat:
-        crit = neighbourhood_mean(crit, len(grid) - 1)
-    crit = np.round(crit, 9)
-    at = np.unravel_index(int(np.argmax(crit)), crit.shape)
+    """The inner step: the grid point the rule picks on the runs ``train``.
+
+    ``radius``: how many times the criterion is averaged over each point's one-step
+    neighbours before its maximum is taken (0: the plain maximum; 1: the point and its
+    neighbours; 2: that again, which reaches two steps). Default: 1 if ``flat``, else 0.
+    """
+    at = _pick_at(counts, grid, train, (1 if flat else 0) if radius is None else radius)
     return {k: grid[k][i] for k, i in zip(grid, at, strict=True)}
+
+
+def _pick_at(
+    counts: list[Counts], grid: dict[str, list[Any]], train: list[int], radius: int
+) -> tuple[int, ...]:
+    crit = criterion(counts, train)
+    for _ in range(radius):
+        crit = neighbourhood_mean(crit, numeric_axes(grid))
+    crit = np.round(crit, 9)
+    return tuple(int(i) for i in np.unravel_index(int(np.argmax(crit)), crit.shape))
+
+
+def inner_held_out(
+    counts: list[Counts], grid: dict[str, list[Any]], train: list[int], radius: int
+) -> float:
+    """Pooled F1(±5) + F1(±10) of a leave-one-run-out inside ``train``: each of its runs
+    scored (as recorded, ``counts[0]``) at the point ``radius`` picks on the others."""
+    m = np.zeros(len(TOLS))
+    d = np.zeros(len(TOLS))
+    c = np.zeros(len(TOLS))
+    for j in train:
+        at = _pick_at(counts, grid, [i for i in train if i != j], radius)
+        m += counts[0][0][at][j]
+        d += counts[0][1][at][j]
+        c += counts[0][2][at][j]
+    f1 = 2 * m / np.maximum(d + c, 1)
+    return float(np.round(f1[0] + f1[1], 9))
+
+
+def choose_radius(counts: list[Counts], grid: dict[str, list[Any]], train: list[int]) -> int:
+    """The pick rule chosen on the runs ``train`` alone: the radius of :data:`RADII` whose
+    leave-one-run-out inside ``train`` scores best (ties: the first)."""
+    scores = [inner_held_out(counts, grid, train, r) for r in RADII]
+    return RADII[int(np.argmax(scores))]
 
 
 def nested_cv(
@@ -259,6 +325,23 @@ def nested_cv(
     """The pick of each outer fold (fold ``k`` holds out run ``k``)."""
     idx = list(range(len(runs)))
     return [pick(counts, grid, [i for i in idx if i != k], **kw) for k in idx]
+
+
+def nested_cv_rule(
+    runs: list[Run], counts: list[Counts], grid: dict[str, list[Any]]
+) -> tuple[list[dict[str, Any]], list[int]]:
+    """Three levels: each outer fold chooses the pick rule (:func:`choose_radius`) on its
+    own runs, then picks the grid point with that rule on the same runs. Returns the
+    picks and the radius of each fold; the held-out run takes part in neither."""
+    idx = list(range(len(runs)))
+    picks: list[dict[str, Any]] = []
+    radii: list[int] = []
+    for k in idx:
+        train = [i for i in idx if i != k]
+        r = choose_radius(counts, grid, train)
+        radii.append(r)
+        picks.append(pick(counts, grid, train, radius=r))
+    return picks, radii
 
 
 def detect(motion: Motion, params: dict[str, Any]) -> list[int]:
@@ -388,9 +471,8 @@ def sensitivity(
         "|---|---|---|---|",
         f"| (the defaults) | | {base[0]:.3f} / {base[1]:.3f} | |",
     ]
-    for ki, k in enumerate(keys):
-        if k == "body_frame":
-            continue
+    numeric = numeric_axes(grid)
+    for ki, k in enumerate(keys[:numeric]):
         cells = []
         # grid order may run large to small (noise_k); "down" is the smaller value
         steps = sorted([-1, 1], key=lambda s: grid[k][min(max(at[ki] + s, 0), len(grid[k]) - 1)])
@@ -405,16 +487,16 @@ def sensitivity(
             mark = " **below a bar**" if a < 0.88 or b < 0.94 else ""
             cells.append(f"{grid[k][j]:.3g}: {a:.3f} / {b:.3f}{mark}")
         lines.append(f"| {k} | {best[k]:.3g} | {cells[0]} | {cells[1]} |")
-    fi = keys.index("body_frame")
-    others = []
-    for j, bf in enumerate(grid["body_frame"]):
-        if bf == best["body_frame"]:
-            continue
-        point = list(at)
-        point[fi] = j
-        a, b = f1s(point)
-        others.append(f"{bf}: {a:.3f} / {b:.3f}")
-    lines.append(f"| body_frame | {best['body_frame']} | {'; '.join(others)} | |")
+    for fi, k in enumerate(keys[numeric:], start=numeric):
+        others = []
+        for j, choice in enumerate(grid[k]):
+            if choice == best[k]:
+                continue
+            point = list(at)
+            point[fi] = j
+            a, b = f1s(point)
+            others.append(f"{choice}: {a:.3f} / {b:.3f}")
+        lines.append(f"| {k} | {best[k]} | {'; '.join(others)} | |")
     return lines
 
 
@@ -482,8 +564,11 @@ def main() -> None:
     counts = [clean, jittered]
     print(f"grid: {n_points} points over {', '.join(keys)} ({time.time() - t0:.0f} s)")
 
-    choices = nested_cv(runs, counts, grid)
+    choices, radii = nested_cv_rule(runs, counts, grid)
     held = held_out(runs, choices)
+    # each pick rule on its own (the rule fixed for every fold); radius 1 is version
+    # 2.0's protocol, the "before" figures
+    fixed = {r: held_out(runs, nested_cv(runs, counts, grid, radius=r)) for r in RADII}
     differ = [
         r.name
         for r, c in zip(runs, choices, strict=True)
@@ -492,26 +577,25 @@ def main() -> None:
     print(
         f"  the grid's shortcut equals segment() on {len(runs) - len(differ)} of {len(runs)} folds {differ}"
     )
-    defaults = pick(counts, grid, list(range(len(runs))))
+    every = list(range(len(runs)))
+    radius_all = choose_radius(counts, grid, every)
+    defaults = pick(counts, grid, every, radius=radius_all)
     # the first version's rule: fixed shares only, world frame, the plain maximum
     v1_grid = V1_QUICK_GRID if args.quick else V1_GRID
     v1_choices = nested_cv(runs, [grid_counts(runs, v1_grid)], v1_grid, flat=False)
     v1_held = held_out(runs, v1_choices)
-    sharp = held_out(runs, nested_cv(runs, counts, grid, flat=False))  # for comparison
-    print(
-        f"  (plain maximum instead of the flat rule: F1@10={sharp[10.0].f1:.3f}"
-        f" F1@5={sharp[5.0].f1:.3f})"
-    )
-    print("held-out (nested leave-one-run-out):")
-    for run, c in zip(runs, choices, strict=True):
-        print(f"  {run.name:14} {fmt_choice(c)}")
+    for r, S in fixed.items():
+        print(f"  (pick rule fixed at radius {r}: F1@10={S[10.0].f1:.3f} F1@5={S[5.0].f1:.3f})")
+    print("held-out (nested leave-one-run-out, the pick rule chosen inside each fold):")
+    for run, c, r in zip(runs, choices, radii, strict=True):
+        print(f"  {run.name:14} radius {r}: {fmt_choice(c)}")
     for label, S in (("this version", held), ("v1 rule", v1_held)):
         s5, s10 = S[5.0], S[10.0]
         print(
             f"  {label:12} F1@10={s10.f1:.3f} F1@5={s5.f1:.3f} C10={s10.c_n:.1f}"
             f" Nd/Nc={s10.ratio:.3f} P/R@5={s5.precision:.3f}/{s5.recall:.3f}"
         )
-    print(f"  defaults (the rule on all 9): {fmt_choice(defaults)}")
+    print(f"  defaults (the rule on all 9, radius {radius_all}): {fmt_choice(defaults)}")
     shipped = SpeedValley2026Params().to_dict()
     same = all(
         (abs(shipped[k] - v) < 1e-9) if isinstance(v, float) else shipped[k] == v
@@ -558,7 +642,9 @@ def main() -> None:
             pert_rows,
             cmu_lines,
             yukawa,
-            sharp,
+            fixed,
+            radii,
+            radius_all,
         )
 
 
@@ -575,9 +661,12 @@ def write_markdown(
     pert_rows: list[tuple[str, dict[float, Score], dict[float, Score]]],
     cmu_lines: list[str],
     yukawa: dict[float, Score],
-    sharp: dict[float, Score],
+    fixed: dict[int, dict[float, Score]],
+    radii: list[int],
+    radius_all: int,
 ) -> None:
     s5, s10 = held[5.0], held[10.0]
+    before = fixed[1]
 
     def mark(ok: bool) -> str:
         return "met" if ok else "**missed**"
@@ -594,45 +683,95 @@ def write_markdown(
         " task**; on other subjects of the same task the first version fell just short of"
         " its bars (F1 ±10 0.938, F1 ±5 0.871), so read these as an upper bound.",
         "",
-        "Nested leave-one-run-out: for each run, every parameter (body_frame and noise_k"
-        " included) was picked on the other 8 runs, and the held-out run was segmented with"
-        " that pick through the real pipeline; the 9 held-out scores are pooled. The pick"
-        " maximises pooled F1 ±5 + F1 ±10 over the 8 runs, averaged over the grid point and"
-        " its one-step neighbours (a flat optimum, not a sharp one), and over the 8 runs as"
-        f" recorded and with {AUGMENT_JITTER_M * 1000:g} mm of added jitter (the recorded runs are"
-        " clean, so without that no run could choose the noise term; the perturbation table"
-        " below uses other levels). The shipped defaults are the same rule on all 9:"
-        f" {fmt_choice(defaults)}. Grid ({n_points} points): {grid_text}. noise_k starts at 6"
-        " by design: on the synthetic jittery take of the tests (10 s of 12 mm jitter), 0 gives"
-        " 26 boundaries inside the jitter, 4 gives 15, 6 gives 8, 8 gives 1, 12 none. With the"
-        " plain maximum instead"
-        f" of the flat rule, held-out F1 ±10 / ±5 would be {sharp[10.0].f1:.3f} /"
-        f" {sharp[5.0].f1:.3f}. Reproduce: `make accuracy` (`bench/tune_speedvalley2026.py`).",
+        "Nested leave-one-run-out, three levels: for each run, every parameter"
+        " (body_frame and noise_k included) and the rule that picks them were chosen on the"
+        " other 8 runs, and the held-out run was segmented with that pick through the real"
+        " pipeline; the 9 held-out scores are pooled. The pick maximises pooled F1 ±5 +"
+        " F1 ±10 over the 8 runs, over the 8 runs as recorded and with"
+        f" {AUGMENT_JITTER_M * 1000:g} mm of added jitter (the recorded runs are clean, so"
+        " without that no run could choose the noise term; the perturbation table below uses"
+        " other levels), after averaging each grid point's criterion over its one-step"
+        " neighbours `radius` times (0: the plain maximum; 1: the point and its neighbours,"
+        " version 2.0's rule; 2: that twice, a flat optimum two steps wide). The radius is"
+        " itself chosen inside the fold: each of the 8 runs is scored at the point picked on"
+        " the other 7 with each radius, and the radius with the best pooled score over the 8"
+        " is used (ties: the smaller). The shipped defaults are the same three steps on all 9"
+        f" (radius {radius_all}): {fmt_choice(defaults)}. Grid ({n_points} points):"
+        f" {grid_text}. noise_k starts at 6 by design: on the synthetic jittery take of the"
+        " tests (10 s of 12 mm jitter), 0 gives 26 boundaries inside the jitter, 4 gives 15,"
+        " 6 gives 8, 8 gives 1, 12 none. Reproduce: `make accuracy`"
+        " (`bench/tune_speedvalley2026.py`).",
         "",
-        "| figure | held-out | bar | | first version's rule, held-out |",
-        "|---|---|---|---|---|",
-        f"| F1 at ±10 | {s10.f1:.3f} | >= 0.94 | {mark(s10.f1 >= 0.94)} | {v1_held[10.0].f1:.3f} |",
-        f"| F1 at ±5 | {s5.f1:.3f} | >= 0.88 | {mark(s5.f1 >= 0.88)} | {v1_held[5.0].f1:.3f} |",
-        f"| C_10 | {s10.c_n:.1f} % | >= 96 % | {mark(s10.c_n >= 96)} | {v1_held[10.0].c_n:.1f} % |",
+        "| figure | held-out | bar | | before: version 2.0's protocol (radius 1) |"
+        " first version's rule |",
+        "|---|---|---|---|---|---|",
+        f"| F1 at ±10 | {s10.f1:.3f} | >= 0.94 | {mark(s10.f1 >= 0.94)} |"
+        f" {before[10.0].f1:.3f} | {v1_held[10.0].f1:.3f} |",
+        f"| F1 at ±5 | {s5.f1:.3f} | >= 0.88 | {mark(s5.f1 >= 0.88)} |"
+        f" {before[5.0].f1:.3f} | {v1_held[5.0].f1:.3f} |",
+        f"| C_10 | {s10.c_n:.1f} % | >= 96 % | {mark(s10.c_n >= 96)} |"
+        f" {before[10.0].c_n:.1f} % | {v1_held[10.0].c_n:.1f} % |",
         f"| N_d / N_c | {s10.ratio:.3f} | 0.9 - 1.1 | {mark(0.9 <= s10.ratio <= 1.1)}"
-        f" | {v1_held[10.0].ratio:.3f} |",
+        f" | {before[10.0].ratio:.3f} | {v1_held[10.0].ratio:.3f} |",
         f"| P / R at ±5 | {s5.precision:.3f} / {s5.recall:.3f} | | |"
+        f" {before[5.0].precision:.3f} / {before[5.0].recall:.3f} |"
         f" {v1_held[5.0].precision:.3f} / {v1_held[5.0].recall:.3f} |",
-        f"| E_10 | {s10.e_n:.2f} frames | | | {v1_held[10.0].e_n:.2f} frames |",
+        f"| E_10 | {s10.e_n:.2f} frames | | | {before[10.0].e_n:.2f} frames |"
+        f" {v1_held[10.0].e_n:.2f} frames |",
+        "",
+        "With the radius fixed for every fold instead of chosen inside it, held-out F1 ±10 /"
+        " ±5: "
+        + "; ".join(f"radius {r} {S[10.0].f1:.3f} / {S[5.0].f1:.3f}" for r, S in fixed.items())
+        + ". These single-rule figures were looked at before the radius was put inside the"
+        " folds, so the choice of the three candidates is not blind; the figure in the table"
+        " is the one where no held-out run takes part in choosing the radius.",
         "",
         "The first version's rule is the same protocol with noise_k = 0 and body_frame ="
         " world fixed, the plain maximum and no jitter in the inner step (its defaults had"
         " been chosen that way, with the frame picked outside the folds).",
         "",
-        "In short: on the clean runs this version is not sharper than the first; it is"
-        f" {v1_held[10.0].f1 - s10.f1:.3f} / {v1_held[5.0].f1 - s5.f1:.3f} lower in F1 ±10 / ±5"
-        " and misses both bars by a few boundaries. It is robust where the first was not:"
-        " with jitter on the held-out take (table below) it keeps its figures while the"
-        " first version's fall apart into extra boundaries.",
+        "What changed against version 2.0 is the protocol only: the method's output for a"
+        " given setting is the same (version 2.0), and so are the shipped defaults. Changes"
+        " to the method that were offered to the folds as a choice beside version 2.0's"
+        " rule, on the grid with body_frame = auto, and not kept because the folds did not"
+        " pick them (held-out figures unchanged at 0.933 / 0.876, radius 1; measured once on"
+        " 2026-12-22, not regenerated here): a rest edge at the mean of the crossings at"
+        " half, once and twice edge_share (1 fold of 9 took it); a valley's boundary at the"
+        " middle of its low region instead of its minimum (0 of 9); a rest floor at the"
+        " valley's minimum or at the median of its frames within 3 jitter deviations of the"
+        " minimum, so the edges would not move with rest_level (0 of 9; on all 9 runs at the"
+        " defaults they cost F1 ±5 0.09); a rest length with the two smoothing sigmas the"
+        " Gaussian takes off added back, so min_rest_s would not move with smooth_s (1 of 9,"
+        " the same boundaries). Rest edges at the knee of the acceleration instead of a"
+        " speed threshold were worse on all 9 runs (F1 ±5 below 0.76) and not offered.",
+        "",
+        "Where the errors are (all 9 runs, the defaults, measured on version 2.0): 6 manual boundaries missed, 4 of"
+        " them within 1.5 to 3 frames at 30 fps of another manual boundary (run 3: 39 / 40.5,"
+        " 56 / 58, 145 / 147.5; run 5: 394 / 400, a 0.2 s stop inside one reach), 3 false"
+        " boundaries (two of them the onset of a 0.43 - 0.47 s rest the annotator gave one"
+        " boundary only, beside rests of 0.4 - 0.5 s that got two), and 7 matches 5 to 10"
+        " frames off, all rest edges, 5 of them with the manual boundary deep inside the rest"
+        " (speed within 1.3 % of the movement's height). Under version 2.0's protocol the"
+        " three fold picks that differ from the defaults each cost one boundary on their"
+        " held-out run (run 5: rest_level 0.15 makes a 0.37 s rest two edges; run 8: smooth_s"
+        " 0.0667 shortens a 0.4 s rest below min_rest_s; run 9: move_prom 0.05 splits a"
+        " two-humped movement). Rest length against min_rest_s is a ridge in the data itself:"
+        " rests of 0.4 - 0.47 s got one manual boundary or two.",
+        "",
+        "In short: the method is version 2.0 unchanged; choosing the pick rule inside the"
+        f" folds moves held-out F1 ±10 / ±5 from {before[10.0].f1:.3f} / {before[5.0].f1:.3f}"
+        f" to {s10.f1:.3f} / {s5.f1:.3f}"
+        f" (F1 ±10 bar {mark(s10.f1 >= 0.94)}, F1 ±5 bar {mark(s5.f1 >= 0.88)}), within one"
+        " subject, one task. The gain is in which point the folds pick, not in the method, so"
+        " it says nothing new about other subjects; the sensitivity table below is the same"
+        " ridge as before.",
         "",
         "Fold picks:",
         "",
-        *[f"- {r.name}: {fmt_choice(c)}" for r, c in zip(runs, choices, strict=True)],
+        *[
+            f"- {r.name}: radius {rad}; {fmt_choice(c)}"
+            for r, c, rad in zip(runs, choices, radii, strict=True)
+        ],
         "",
         "### Sensitivity of the defaults",
         "",

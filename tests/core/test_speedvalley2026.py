@@ -374,3 +374,38 @@ def test_the_pick_prefers_a_flat_optimum_to_a_sharp_one():
     counts = [_counts(f1)]
     assert pick(counts, grid, [0, 1, 2, 3], flat=False) == {"a": 2.0, "body_frame": "auto"}
     assert pick(counts, grid, [0, 1, 2, 3]) == {"a": 5.0, "body_frame": "auto"}
+
+
+def test_the_pick_rule_is_chosen_by_its_own_leave_one_out():
+    from bench.tune_speedvalley2026 import choose_radius, inner_held_out
+
+    grid = {"a": [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0], "body_frame": ["auto"]}
+    # a spike at a = 2 that three runs of four have and one lacks, a plateau at 4-6
+    f1 = np.full((7, 1, 4), 0.3)
+    f1[3:6] = 0.85
+    f1[1, 0, :3] = 1.0
+    f1[1, 0, 3] = 0.0
+    counts = [_counts(f1)]
+    train = [0, 1, 2, 3]
+    # the plain maximum, picked without run 3, takes the spike and scores 0 on run 3;
+    # the one-step average takes the plateau whichever run is left out
+    sharp = inner_held_out(counts, grid, train, 0)
+    flat = inner_held_out(counts, grid, train, 1)
+    assert flat == pytest.approx(2 * 0.85)
+    assert sharp == pytest.approx(2 * (3 * 0.85 + 0.0) / 4)
+    assert choose_radius(counts, grid, train) == 1  # radius 2 ties with 1: the smaller
+
+
+def test_the_held_out_run_takes_no_part_in_choosing_the_rule():
+    from bench.tune_speedvalley2026 import nested_cv_rule
+
+    grid = {"a": [1.0, 2.0, 3.0, 4.0, 5.0], "b": [1.0, 2.0, 3.0], "body_frame": ["auto"]}
+    rng = np.random.default_rng(3)
+    f1 = rng.uniform(0.5, 1.0, (5, 3, 1, 5))
+    runs = [None] * 5
+    picks, radii = nested_cv_rule(runs, [_counts(f1)], grid)  # type: ignore[arg-type]
+    for k in range(5):
+        other = f1.copy()
+        other[..., k] = rng.uniform(0.0, 1.0, other[..., k].shape)  # a different run k
+        p2, r2 = nested_cv_rule(runs, [_counts(other)], grid)  # type: ignore[arg-type]
+        assert (p2[k], r2[k]) == (picks[k], radii[k])

@@ -56,15 +56,17 @@ starts from rest).
 
 Defaults: every parameter (``body_frame`` and ``noise_k`` included) is chosen by
 ``bench/tune_speedvalley2026.py`` inside leave-one-run-out folds over the nine DFKI runs
-(one subject, one task): each fold picks on 8 runs the grid point whose own score and
-its one-step neighbours' scores are best on average (a flat optimum, not a sharp one),
-over the 8 runs as recorded and with 2 mm of added jitter (they are clean: without it
-no run could choose ``noise_k``), and scores the held-out run with it. The shipped
-defaults are what the same rule picks on all nine runs. ``noise_k``'s grid starts at 6
-by design (at 4 a synthetic jittery stretch still gets a comb). ``TRAVEL_M`` and
-``NOISE_WINDOW_S`` are not tuned (the DFKI waist never travels, so the data cannot
-choose them); their reasons are above. The held-out figures, the fold choices and the
-sensitivity table are in ``docs/accuracy.md``.
+(one subject, one task), and so is the rule that picks them: each fold, on its 8 runs
+only, first chooses how wide an optimum to prefer (the grid criterion averaged over each
+point's one-step neighbours 0, 1 or 2 times: the radius whose own leave-one-run-out over
+the 8 scores best), then picks the grid point with that radius, over the 8 runs as
+recorded and with 2 mm of added jitter (they are clean: without it no run could choose
+``noise_k``), and scores the held-out run with it. The shipped defaults are what the
+same steps pick on all nine. ``noise_k``'s grid starts at 6 by design (at 4 a synthetic
+jittery stretch still gets a comb). ``TRAVEL_M`` and ``NOISE_WINDOW_S`` are not tuned
+(the DFKI waist never travels, so the data cannot choose them); their reasons are
+above. The held-out figures, the fold choices, the sensitivity table and the changes
+offered to the folds and not kept are in ``docs/accuracy.md``.
 """
 
 from __future__ import annotations
