@@ -228,3 +228,102 @@ def test_changed_names_the_parameters_that_differ_from_the_defaults():
         "thr_d_s": 0.5,
         "localise": "speed",
     }
+
+
+# Procedures 1 and 2 localise thousands of candidates on a long take; they do it for all
+# candidates of a curve at once. These are the loops they replaced (one step per
+# candidate, as written before), and the vectorised code must give the same frames.
+
+
+def _speed_candidates_loop(step, thr_v_abs, thr_d_frames, speed):
+    from buyofu.segment.yukawa2004 import localise
+
+    jumps = np.diff(step)
+    idx = np.flatnonzero(np.abs(jumps) > thr_v_abs)
+    if idx.size < 2:
+        return []
+    a = jumps[idx]
+    pair = np.flatnonzero((a[:-1] < 0) & (a[1:] > 0))
+    out = []
+    n = step.shape[0]
+    for p in pair.tolist():
+        ii, jj = int(idx[p]), int(idx[p + 1])
+        if speed is not None:
+            lo = int(idx[p - 1]) + 1 if p > 0 else 0
+            hi = int(idx[p + 2]) if p + 2 < idx.size else n - 1
+            ii, jj = localise(speed, step, ii, jj, lo, hi, thr_v_abs)
+        if jj - ii < thr_d_frames:
+            out.append(((ii + jj) // 2, [3]))
+        else:
+            out += [(ii, [1]), (jj, [2])]
+    return out
+
+
+def _arrival_loop(r, extrema, margin):
+    out = np.array(extrema, dtype=np.int64, copy=True)
+    prev = 0
+    for k, e in enumerate(out.tolist()):
+        far = np.flatnonzero(np.abs(r[prev : e + 1] - r[e]) > margin)
+        out[k] = prev + int(far[-1]) + 1 if far.size else e
+        prev = e
+    return out
+
+
+def _curves(seed: int, n: int):
+    """A speed-like curve (rests, humps, plateaus, exact ties, jitter) and its Haar step."""
+    from buyofu.wavelet import haar_shrink
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(n)
+    speed = np.abs(np.sin(t / rng.uniform(3, 30)) * rng.uniform(0.2, 2.0))
+    speed += rng.uniform(0, 0.05) * rng.standard_normal(n)
+    speed[rng.random(n) < 0.1] = 0.0  # ties at rest
+    speed = np.round(np.abs(speed), int(rng.integers(1, 4)))  # more ties, flat maxima
+    if seed % 3 == 0:
+        speed = speed.astype(np.float32)  # the comparisons' dtype rules must match too
+    return speed, haar_shrink(speed, int(rng.integers(1, 5)))
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_vectorised_procedure_1_is_the_loop(seed):
+    rng = np.random.default_rng(1000 + seed)
+    speed, step = _curves(seed, int(rng.integers(5, 3000)))
+    for share in (0.0, 0.01, 0.02, 0.1, 0.5):
+        thr_v = share * float(np.ptp(step))
+        for thr_d in (0, 3, 10.0, 10 / 3):
+            for sp in (speed, None):
+                got = [(c.frame, sorted(c.cases)) for c in speed_candidates(step, thr_v, thr_d, sp)]
+                assert got == _speed_candidates_loop(step, thr_v, thr_d, sp)
+
+
+def test_vectorised_procedure_1_is_the_loop_with_nan():
+    speed, step = _curves(4, 2000)
+    speed = speed.copy()
+    speed[[5, 400, 401, 1500]] = np.nan
+    thr_v = 0.02 * float(np.nanmax(step) - np.nanmin(step))
+    got = [(c.frame, sorted(c.cases)) for c in speed_candidates(step, thr_v, 10, speed)]
+    assert got == _speed_candidates_loop(step, thr_v, 10, speed)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_vectorised_arrival_is_the_loop(seed):
+    rng = np.random.default_rng(2000 + seed)
+    n = int(rng.integers(3, 3000))
+    r = np.cumsum(rng.standard_normal(n)) * 0.01
+    r[rng.random(n) < 0.2] = r[0]  # plateaus and ties
+    if seed % 4 == 0:
+        r = r.astype(np.float32)
+    if seed % 5 == 0:
+        r[rng.integers(0, n, 3)] = np.nan
+    thr = 0.05 * float(np.nanmax(r) - np.nanmin(r))
+    kept = rotation_extrema(r, thr)
+    cases = [
+        kept,
+        np.sort(rng.integers(0, n, int(rng.integers(0, 30)))),  # repeats
+        rng.integers(0, n, 10),  # unsorted: the loop's own reading of it
+        np.array([], dtype=np.int64),
+    ]
+    for ext in cases:
+        for margin in (0.0, thr / 2, thr, -1.0):
+            got = arrival_at_extrema(r, ext, margin)
+            assert got.tolist() == _arrival_loop(r, ext, margin).tolist()

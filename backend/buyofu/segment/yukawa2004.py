@@ -127,20 +127,91 @@ def speed_candidates(
         return []
     a = jumps[idx]
     pair = np.flatnonzero((a[:-1] < 0) & (a[1:] > 0))
-    out: list[Candidate] = []
     n = step.shape[0]
-    for p in pair.tolist():
-        ii, jj = int(idx[p]), int(idx[p + 1])
-        if speed is not None:
-            lo = int(idx[p - 1]) + 1 if p > 0 else 0
-            hi = int(idx[p + 2]) if p + 2 < idx.size else n - 1
-            ii, jj = localise(speed, step, ii, jj, lo, hi, thr_v_abs)
+    first, second = idx[pair], idx[pair + 1]
+    if speed is not None and pair.size:
+        lo = np.where(pair > 0, idx[pair - 1] + 1, 0)
+        hi = np.where(pair + 2 < idx.size, idx[np.minimum(pair + 2, idx.size - 1)], n - 1)
+        if np.isnan(speed).any():  # argmax and the searches below differ on NaN
+            moved = [
+                localise(speed, step, int(i), int(j), int(a0), int(b0), thr_v_abs)
+                for i, j, a0, b0 in zip(first, second, lo, hi, strict=True)
+            ]
+            first = np.array([m[0] for m in moved], dtype=np.intp)
+            second = np.array([m[1] for m in moved], dtype=np.intp)
+        else:
+            first, second = localise_pairs(speed, step, first, second, lo, hi, thr_v_abs)
+    out: list[Candidate] = []
+    for ii, jj in zip(first.tolist(), second.tolist(), strict=True):
         if jj - ii < thr_d_frames:
             out.append(Candidate((ii + jj) // 2, {3}))
         else:
             out.append(Candidate(ii, {1}))
             out.append(Candidate(jj, {2}))
     return out
+
+
+def localise_pairs(
+    speed: np.ndarray,
+    step: np.ndarray,
+    i: np.ndarray,
+    j: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    thr_v_abs: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`localise` of many pairs of one curve at once: the same frames, for a
+    ``speed`` without NaN (``np.argmax`` takes NaN as the maximum; the callers use the
+    loop then). ``i``, ``j``, ``lo`` and ``hi`` hold one entry per pair; the spans
+    searched may overlap. A long take has thousands of pairs, and one loop step per
+    pair costs more than the whole of this."""
+    peak_1 = _span_argmax(speed, lo, i)
+    reach = _span_find(speed, peak_1, j, step[i + 1] + thr_v_abs, last=False)
+    peak_2 = _span_argmax(speed, j, hi)
+    left = _span_find(speed, i, peak_2, step[j] + thr_v_abs, last=True)
+    i2 = np.where(reach >= 0, reach, i)
+    j2 = np.where(left >= 0, left, j)
+    crossed = j2 < i2
+    return np.where(crossed, i, i2), np.where(crossed, j, j2)
+
+
+def _spans(start: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The frames ``start[k] .. end[k]`` (inclusive, non-empty) of every span, one after
+    the other: ``(frames, span of each, offset of each span's first frame)``."""
+    lengths = end - start + 1
+    offsets = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
+    span = np.repeat(np.arange(lengths.size), lengths)
+    frames = start[span] + (np.arange(span.size) - offsets[span])
+    return frames, span, offsets
+
+
+def _span_argmax(x: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """``start[k] + np.argmax(x[start[k] : end[k] + 1])`` for every span (``x`` without
+    NaN): the first frame of each span's maximum."""
+    frames, span, offsets = _spans(start, end)
+    values = x[frames]
+    top = np.maximum.reduceat(values, offsets)
+    at_top = np.flatnonzero(values == top[span])
+    return frames[at_top[np.searchsorted(at_top, offsets)]]
+
+
+def _span_find(
+    x: np.ndarray, start: np.ndarray, end: np.ndarray, level: np.ndarray, *, last: bool
+) -> np.ndarray:
+    """The first (``last``: the last) frame of each span where ``x <= level[k]``, or -1
+    where there is none (``np.flatnonzero(x[start[k] : end[k] + 1] <= level[k])``)."""
+    frames, span, offsets = _spans(start, end)
+    hits = np.flatnonzero(x[frames] <= level[span])
+    if not hits.size:
+        return np.full(start.shape, -1, dtype=np.intp)
+    ends = offsets + (end - start + 1)  # one past each span, in ``frames``
+    if last:
+        k = np.searchsorted(hits, ends) - 1
+        ok = (k >= 0) & (hits[np.maximum(k, 0)] >= offsets)
+    else:
+        k = np.searchsorted(hits, offsets)
+        ok = (k < hits.size) & (hits[np.minimum(k, hits.size - 1)] < ends)
+    return np.where(ok, frames[hits[np.clip(k, 0, hits.size - 1)]], -1)
 
 
 def localise(
@@ -262,6 +333,18 @@ def arrival_at_extrema(r: np.ndarray, extrema: np.ndarray, margin: float) -> np.
     [3]
     """
     out = np.array(extrema, dtype=np.int64, copy=True)
+    if out.size and out.min() >= 0 and (out.size < 2 or bool((np.diff(out) >= 0).all())):
+        # all at once: span k is prev .. e (the previous extremum, or frame 0, to this
+        # one); the last frame in it farther than ``margin`` from r[e], plus one
+        before = np.concatenate([[0], out[:-1]])
+        frames, span, offsets = _spans(before, out)
+        far = np.flatnonzero(np.abs(r[frames] - r[out][span]) > margin)
+        if far.size:
+            k = np.searchsorted(far, offsets + (out - before + 1)) - 1
+            kk = np.maximum(k, 0)
+            moved = (k >= 0) & (far[kk] >= offsets)
+            out = np.where(moved, frames[far[kk]] + 1, out)
+        return out
     prev = 0
     for k, e in enumerate(out.tolist()):
         far = np.flatnonzero(np.abs(r[prev : e + 1] - r[e]) > margin)
