@@ -270,3 +270,60 @@ def test_a_subset_naming_no_joint_reads_every_joint():
     part = parse_bvh(SIMPLE.encode(), "a.bvh", units="cm", points=lambda sk: {"nothing"})
     assert part.names == full.names
     np.testing.assert_array_equal(part.positions, full.positions)
+
+
+def _same_motion(a, b):
+    assert a.names == b.names and a.parents == b.parents
+    np.testing.assert_array_equal(a.positions, b.positions)
+    np.testing.assert_array_equal(a.orientations, b.orientations)
+    assert a.report.to_dict() == b.report.to_dict()
+
+
+@pytest.mark.parametrize("name", ["take.bvh", "take [1] *?.bvh"])  # polars globs by default
+def test_a_mapped_file_reads_as_its_bytes(tmp_path, name):
+    # read_bvh maps the file and lets polars read the motion block from the path (no
+    # copy of the file in Python's memory); parse_bvh parses bytes. The same motion.
+    from buyofu.synthetic import bvh_text, generate
+
+    path = tmp_path / name
+    path.write_bytes(bvh_text(generate(seconds=20, fps=120, seed=2)))
+    mapped = read_bvh(path, units="cm")
+    assert mapped.report.extra["motion_parser"] == "polars"
+    _same_motion(mapped, parse_bvh(path.read_bytes(), name, units="cm"))
+
+
+def test_a_mapped_real_file_reads_as_its_bytes(shared_data):
+    path = shared_data / "cmu" / "86_01.bvh"
+    _same_motion(read_bvh(path), parse_bvh(path.read_bytes(), "86_01.bvh"))
+
+
+def test_a_mapped_file_in_another_layout_and_an_empty_one(tmp_path):
+    odd = tmp_path / "odd.bvh"
+    odd.write_text(SIMPLE.replace("90 0", "90  0"))  # two spaces: loadtxt, from the map
+    got = read_bvh(odd, units="cm")
+    assert got.report.extra["motion_parser"] == "loadtxt"
+    _same_motion(got, parse_bvh(odd.read_bytes(), "odd.bvh", units="cm"))
+    empty = tmp_path / "empty.bvh"
+    empty.write_bytes(b"")  # cannot be mapped: read
+    with pytest.raises(MotionFormatError, match="empty file"):
+        read_bvh(empty)
+
+
+@pytest.mark.parametrize("chunk", [2, 7, 1000, 1439])
+def test_the_chunk_size_does_not_change_the_numbers(monkeypatch, chunk):
+    # Frames go through the kinematics in chunks and are written into the frame-major
+    # motion one component at a time: any chunk size gives the same numbers (1439: a
+    # last chunk of one frame, which numpy would compute by another path, is joined to
+    # the chunk before it).
+    from buyofu.readers import bvh
+    from buyofu.synthetic import bvh_text, generate
+
+    text = bvh_text(generate(seconds=12, fps=120, seed=0))  # 1440 frames
+    whole = parse_bvh(text, "a.bvh", units="cm")
+    assert whole.n_frames == 1440 and bvh._chunks(1440) == [(0, 1440)]
+    monkeypatch.setattr(bvh, "CHUNK_FRAMES", chunk)
+    _same_motion(parse_bvh(text, "a.bvh", units="cm"), whole)
+    part = parse_bvh(text, "a.bvh", units="cm", points=lambda sk: {sk.names[-1]})
+    kept = [whole.names.index(n) for n in part.names]
+    np.testing.assert_array_equal(part.positions, whole.positions[:, kept])
+    np.testing.assert_array_equal(part.orientations, whole.orientations[:, kept])

@@ -14,6 +14,9 @@
 from __future__ import annotations
 
 import io
+import itertools
+import mmap
+import os
 import re
 from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
@@ -43,10 +46,12 @@ VALID_CHANNELS = {
     "zrotation": "Zrotation",
 }
 
-# Frames are converted in chunks so memory stays near the size of the parsed numbers;
-# 8192 frames keep a joint's (4, frames) float32 buffers (128 KB) in the cache, about
-# 30 % faster than 65536 on the 10-minute take (the same numbers: every step is per frame).
-CHUNK_FRAMES = 8192
+# Frames are converted in chunks so memory stays near the size of the parsed numbers
+# (the same numbers at any chunk size: every step is per frame). On the 10-minute take,
+# in a fresh process, 16384 frames (a joint's (4, frames) float32 buffer is 256 KB) read
+# about 8 % faster than 8192 (more numpy calls) and than 36000 (more page faults);
+# 65536 was 30 % slower than 8192.
+CHUNK_FRAMES = 16384
 
 
 @dataclass
@@ -89,10 +94,11 @@ class _Lines:
         raise MotionFormatError(self.file, f"line {self.i}", "unexpected end of file in HIERARCHY")
 
 
-def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
-    """Parse everything up to the first frame. ``data`` is the whole file."""
+def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
+    """Parse everything up to the first frame. ``data`` is the whole file (bytes, or a
+    read-only mmap: only its first pages are read here)."""
     m = re.search(rb"^[ \t]*MOTION[ \t]*\r?$", data, flags=re.MULTILINE)
-    if not data[:4096].strip() and not data.strip():  # the whole file only if its head is blank
+    if not data[:4096].strip() and not data[:].strip():  # the whole file only if its head is blank
         raise MotionFormatError(file, "", "empty file; expected a BVH starting with HIERARCHY")
     nul = data.find(b"\x00", 0, 4096)
     if nul >= 0:
@@ -178,7 +184,7 @@ def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
     if m is None:
         raise MotionFormatError(file, f"line {len(lines.lines)}", "no MOTION section")
     # MOTION header: the next two non-empty lines are Frames and Frame Time.
-    line_no = data.count(b"\n", 0, m.start()) + 1  # the MOTION line
+    line_no = data[: m.start()].count(b"\n") + 1  # the MOTION line (a slice: data may be an mmap)
     pos = data.find(b"\n", m.start())
     pos = len(data) if pos < 0 else pos + 1
     n_frames = None
@@ -226,9 +232,13 @@ def parse_hierarchy(data: bytes, file: str) -> BvhHierarchy:
     return BvhHierarchy(joints, motion_line + 1, n_frames, frame_time, min(pos, len(data)))
 
 
-def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> tuple[np.ndarray, str]:
+def _parse_motion_block(
+    data: bytes | mmap.mmap, h: BvhHierarchy, file: str, source: str | None = None
+) -> tuple[np.ndarray, str]:
     """``(n_channels, n_frames)`` float32, channel-major, from the motion block, and the
-    name of the parser that read it (``"polars"`` or ``"loadtxt"``).
+    name of the parser that read it (``"polars"`` or ``"loadtxt"``). ``data`` is the
+    whole file (bytes or a read-only mmap); ``source``, when given, is the path of the
+    file ``data`` maps, for polars to read itself.
 
     The common layout (one space between numbers, nothing else on a line) goes through
     polars' CSV reader, which rounds each number straight to float32, on every core
@@ -241,7 +251,7 @@ def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> tuple[np.nda
     if n_channels == 0:
         raise MotionFormatError(file, "HIERARCHY", "no joint has CHANNELS")
     parser = "polars"
-    values = _parse_fast(data, h, n_channels)
+    values = _parse_fast(data, h, n_channels, source)
     if values is None:
         parser = "loadtxt"
         values = _parse_loadtxt(data[h.motion_offset :], h, n_channels, file)
@@ -263,12 +273,15 @@ def _parse_motion_block(data: bytes, h: BvhHierarchy, file: str) -> tuple[np.nda
     return values, parser
 
 
-def _parse_fast(data: bytes, h: BvhHierarchy, n_channels: int) -> np.ndarray | None:
+def _parse_fast(
+    data: bytes | mmap.mmap, h: BvhHierarchy, n_channels: int, source: str | None = None
+) -> np.ndarray | None:
     """The fast path (polars' CSV reader), or None when the block is not in the plain
     layout or anything in it is unexpected; the caller then reads it with ``loadtxt``.
 
-    Polars is given the whole file and told to skip the lines before the first frame,
-    so the motion block (most of the file) is not copied out of ``data`` first."""
+    Polars is given the whole file (the bytes, or the path ``source`` of the file
+    ``data`` maps, which polars maps itself: the file is then never copied into
+    Python's memory) and told to skip the lines before the first frame."""
     head = data[h.motion_offset : h.motion_offset + 4096]
     first = head.split(b"\n", 1)[0].rstrip(b"\r")
     if b"\t" in head or b"  " in head or not first or first[:1] == b" " or first[-1:] == b" ":
@@ -279,12 +292,13 @@ def _parse_fast(data: bytes, h: BvhHierarchy, n_channels: int) -> np.ndarray | N
         return None
     try:
         frame = pl.read_csv(
-            data,
+            source if source is not None else data if isinstance(data, bytes) else bytes(data),
+            glob=False,
             separator=" ",
             has_header=False,
             schema={str(i): pl.Float32 for i in range(n_channels)},
             quote_char=None,
-            skip_lines=data.count(b"\n", 0, h.motion_offset),
+            skip_lines=data[: h.motion_offset].count(b"\n"),
             n_rows=h.n_frames,
         )
     except (pl.exceptions.PolarsError, ValueError, OverflowError):
@@ -364,10 +378,24 @@ def read_bvh(
     """
     file = name or Path(path).name
     try:
-        data = Path(path).read_bytes()
+        with open(path, "rb") as f:
+            try:
+                # mapped, not read: the hierarchy is parsed from the first pages and
+                # polars reads the motion block from the file itself (an empty file or
+                # one that cannot be mapped is read instead)
+                mapped = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+            except (OSError, ValueError):
+                mapped = None
+            if mapped is None:
+                data = f.read()
     except OSError as exc:
         raise MotionFormatError(file, "", f"cannot read file ({exc.strerror})") from None
-    return parse_bvh(data, file, units=units, up_axis=up_axis, fps=fps, points=points)
+    if mapped is None:
+        return parse_bvh(data, file, units=units, up_axis=up_axis, fps=fps, points=points)
+    with mapped:
+        return _parse_bvh(
+            mapped, file, os.fspath(path), units=units, up_axis=up_axis, fps=fps, points=points
+        )
 
 
 def parse_bvh(
@@ -389,10 +417,24 @@ def parse_bvh(
     describes the whole file. ``buyofu segment`` uses it to skip fingers, toes and End
     Sites; the service and the viewer read every joint.
     """
+    return _parse_bvh(data, file, None, units=units, up_axis=up_axis, fps=fps, points=points)
+
+
+def _parse_bvh(
+    data: bytes | mmap.mmap,
+    file: str,
+    source: str | None,
+    *,
+    units: str | None,
+    up_axis: str | None,
+    fps: float | None,
+    points: Callable[[Motion], Collection[str]] | None,
+) -> Motion:
+    """:func:`parse_bvh` of the bytes or the mmap ``data``, of the file ``source`` if given."""
     up = "Y" if up_axis is None else parse_up_axis(up_axis, file)
     rate = None if fps is None else check_fps(fps, file)
     h = parse_hierarchy(data, file)
-    values, parser = _parse_motion_block(data, h, file)
+    values, parser = _parse_motion_block(data, h, file, source)
     joints = h.joints
     n_frames = h.n_frames
     n_joints = len(joints)
@@ -463,11 +505,11 @@ def parse_bvh(
     row_of = {c: i for i, c in enumerate(rot_rows)}
     # Overflow (offsets and positions adding up beyond float32) is refused per chunk.
     with np.errstate(over="ignore", invalid="ignore"):
-        for start in range(0, n_frames, CHUNK_FRAMES):
+        for start, stop in _chunks(n_frames):
             # channel-major float32 (the stored Motion is float32, and float32 kinematics
             # halve the memory traffic: positions agree with bvhio to ~1e-6 relative),
             # joint-major buffers transposed into the frame-major Motion once per chunk
-            vt = values[:, start : start + CHUNK_FRAMES]
+            vt = values[:, start:stop]
             f = vt.shape[1]
             half = vt[rot_rows]
             half *= np.float32(np.pi / 360.0)
@@ -515,8 +557,14 @@ def parse_bvh(
                 _refuse_overflow(pos_jm, start, h, [joints[k] for k in keep], file)
             # stored orientations: w >= 0 (q and -q are the same rotation)
             np.negative(ori_jm, out=ori_jm, where=ori_jm[:, 3:4] < 0)
-            positions[start : start + f] = pos_jm.transpose(2, 0, 1)
-            orientations[start : start + f] = ori_jm.transpose(2, 0, 1)
+            # into the frame-major Motion one component row at a time: a row is read
+            # in order and written at a fixed stride, about 3x faster than one
+            # transposed copy of the chunk (whose reads jump between 100 rows)
+            for s_k in range(n_kept):
+                for axis in range(3):
+                    positions[start:stop, s_k, axis] = pos_jm[s_k, axis]
+                for axis in range(4):
+                    orientations[start:stop, s_k, axis] = ori_jm[s_k, axis]
 
     orders = {j.name: j.rotation_order for j in joints if j.rotation_order}
     distinct = sorted(set(orders.values()))
@@ -567,6 +615,18 @@ def parse_bvh(
         metadata=metadata,
         report=report,
     )
+
+
+def _chunks(n_frames: int) -> list[tuple[int, int]]:
+    """``[start, stop)`` of the chunks of :data:`CHUNK_FRAMES` frames; a last chunk of one
+    frame is joined to the one before it. numpy computes some of the kinematics of a
+    one-element array (a one-frame chunk) by another path, which can differ in the last
+    bit; so every frame of a take of more than one frame goes the same way, and the
+    numbers do not depend on the chunk size."""
+    bounds = [*range(0, n_frames, CHUNK_FRAMES), n_frames]
+    if len(bounds) > 2 and bounds[-1] - bounds[-2] == 1:
+        del bounds[-2]
+    return list(itertools.pairwise(bounds))
 
 
 def _refuse_overflow(
