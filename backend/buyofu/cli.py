@@ -11,6 +11,7 @@ in a fraction of a second.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import math
 import os
@@ -202,6 +203,20 @@ def _read_part_map(path: str, motion: Any) -> Any:
 
 
 def cmd_segment(args: argparse.Namespace) -> int:
+    # One take per process, its arrays freed by reference counting: Python's cycle
+    # collector ran some 200 times here, scanning the objects of numpy's and polars'
+    # imports, for about 200 small objects in reference cycles (about 0.04 s of a
+    # 10-minute take's 1 s); they are left to the end of the process.
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _segment(args)
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _segment(args: argparse.Namespace) -> int:
     from buyofu.segment import points_needed, segment
 
     params = _segment_params(args)
@@ -570,5 +585,23 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
+def run() -> None:  # pragma: no cover - the process entry, tested through the command
+    """The ``buyofu`` command: :func:`main`, its output flushed, and the process ended
+    at once with its exit status (``os._exit``).
+
+    Python's own shutdown would then tear down every module and free every object one
+    by one (numpy's and polars' included): about 0.05-0.08 s of CPU after a 10-minute
+    take, for nothing the command needs; the system frees the memory in one go. No
+    command leaves a file open or registers work for the end of the process.
+    """
+    code = main()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except BrokenPipeError:  # the reader went away: nothing left to tell it (as in main)
+        pass
+    os._exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()

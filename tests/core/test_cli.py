@@ -266,3 +266,23 @@ def test_segment_json_equals_the_library_on_a_full_read(demo_bvh):
     buf = __import__("io").StringIO()
     write_json(segment(full).to_dict(), buf)
     assert out.stdout == buf.getvalue()
+
+
+def test_segment_in_process_leaves_the_cycle_collector_as_it_was(demo_bvh, capsys):
+    # `segment` pauses Python's cycle collector for its one take (cheaper, the same
+    # output) and puts it back; the command itself ends with os._exit (run()), so the
+    # output above is checked through a real process in the other tests.
+    import gc
+
+    from buyofu.cli import main
+
+    assert gc.isenabled()
+    assert main(["segment", str(demo_bvh), "--json", "--part", "RAM"]) == 0
+    assert gc.isenabled()
+    assert json.loads(capsys.readouterr().out)["parts"]["RAM"]["available"]
+    gc.disable()
+    try:
+        assert main(["segment", str(demo_bvh), "--json", "--part", "RAM"]) == 0
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
