@@ -17,6 +17,9 @@ $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev]'
+	# the package's bytecode, as a wheel install writes it (an editable install does not;
+	# with PYTHONDONTWRITEBYTECODE=1 every start would compile it: ~0.05 s of the CLI)
+	$(BIN)/python -m compileall -q backend/buyofu
 	touch $(STAMP)
 
 lint: setup

@@ -283,6 +283,18 @@ def baseline_source(rev: str) -> Path:
     return out
 
 
+def compile_bytecode(package: Path) -> None:
+    """Write the bytecode of ``package`` (its ``__pycache__``), as installing it does:
+    pip compiles every module of a wheel it installs, while an editable install leaves
+    it to the first import, which ``PYTHONDONTWRITEBYTECODE=1`` (set on the machines of
+    this project) turns into a compilation of every module at every start. The naive
+    peer is one script, compiled at every run like any script; the standard library it
+    imports comes with its bytecode."""
+    import compileall
+
+    compileall.compile_dir(str(package), quiet=1)
+
+
 def whole_process(cmd: list[str], reps: int, env: dict[str, str] | None = None) -> dict[str, Any]:
     """``reps`` runs of ``cmd`` as whole processes: wall times, their median, peak RSS and
     the last run's output."""
@@ -581,6 +593,11 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     naive: dict[str, Any] = {}
     cli = buyofu_command()
     peer_cmd = [sys.executable, str(BENCH / "naive_yukawa.py")]
+    res["bytecode"] = not args.no_bytecode
+    if res["bytecode"]:
+        compile_bytecode(ROOT / "backend" / "buyofu")
+        if args.baseline:
+            compile_bytecode(baseline_source(args.baseline) / "backend" / "buyofu")
     for key in [k for k in ("ten", "cmu") if k in paths]:
         path = str(paths[key])
         log(f"buyofu segment --json {paths[key].name} x{reps_fast} (whole process) ...")
@@ -878,6 +895,14 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         "block means, procedures 1-3 in Python loops) the right hand only. The default peer "
         "runs its kinematics on every frame of the file; the 'decimated early' variant only "
         "on the 30 fps frames it analyses (the same boundaries, a stronger peer). "
+        + (
+            "The package's bytecode (and the baseline's) is written before the runs, as an "
+            "install writes it (`compile_bytecode`); "
+            if res.get("bytecode")
+            else "Run with `--no-bytecode`: every buyofu process compiled the package's "
+            "source (`PYTHONDONTWRITEBYTECODE=1`); "
+        )
+        + "the peer, a script, is compiled at every run. "
         + agreement_text(res),
     ]
     if "profile" in res:
@@ -909,6 +934,12 @@ def main() -> None:
         "--baseline",
         metavar="REV",
         help="also time `buyofu segment --json` of the core at git revision REV (before/after)",
+    )
+    ap.add_argument(
+        "--no-bytecode",
+        action="store_true",
+        help="do not write the package's bytecode first (every run then compiles it when"
+        " PYTHONDONTWRITEBYTECODE is set)",
     )
     ap.add_argument(
         "--whole-process-only",
