@@ -327,3 +327,23 @@ def test_vectorised_arrival_is_the_loop(seed):
         for margin in (0.0, thr / 2, thr, -1.0):
             got = arrival_at_extrema(r, ext, margin)
             assert got.tolist() == _arrival_loop(r, ext, margin).tolist()
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_merge_and_finish_is_finish_of_merge_close(seed):
+    # yukawa2004 merges its candidates as plain ints (merge_and_finish): the same
+    # boundaries, cases and sources (with their order) as the Candidate functions.
+    from buyofu.segment.base import finish, merge_and_finish
+
+    rng = np.random.default_rng(3000 + seed)
+    n = int(rng.integers(0, 400))
+    n_frames = int(rng.choice([0, 1, 2, 50, 1000]))
+    frames = rng.integers(-5, max(n_frames, 1) + 5, n).tolist()
+    cases = rng.integers(1, 8, n).tolist()
+    points = rng.choice(["rhand", "lfoot", "rfoot"], n).tolist()
+    thr_d = float(rng.choice([0.0, 1.0, 3.5, 10.0, 10 / 3]))
+    cands = [Candidate(f, {c}, {p: {c}}) for f, c, p in zip(frames, cases, points, strict=True)]
+    want = finish(merge_close(cands, thr_d), n_frames)
+    got = merge_and_finish(frames, [1 << (c - 1) for c in cases], points, thr_d, n_frames)
+    assert got == want
+    assert [list(s) for s in got[2]] == [list(s) for s in want[2]]  # the sources' key order

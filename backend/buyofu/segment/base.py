@@ -163,3 +163,60 @@ def finish(
         cases.append(sorted(c.cases))
         sources.append({k: sorted(v) for k, v in c.sources.items()})
     return frames, cases, sources
+
+
+def merge_and_finish(
+    frames: list[int],
+    cases: list[int],
+    points: list[str],
+    thr_d_frames: float,
+    n_frames: int,
+) -> tuple[list[int], list[list[int]], list[dict[str, list[int]]]]:
+    """``finish(merge_close(candidates, thr_d_frames), n_frames)``, the same output, for
+    candidates given as three lists: the frame, the cases as bits (bit ``c - 1`` for
+    case ``c``) and the feed point each came from (its sources: that point with its
+    cases). A long take has thousands of candidates per part; this merges plain ints
+    and small dicts instead of copying a :class:`Candidate` and its sets at each step.
+    """
+    # procedure 3, as merge_close: candidates in frame order (a stable sort), each
+    # closer than thr_d to the last kept one merged into it at the floored mean
+    kept: list[int] = []
+    kept_cases: list[int] = []
+    kept_sources: list[dict[str, int]] = []
+    for k in sorted(range(len(frames)), key=frames.__getitem__):
+        f, c, p = frames[k], cases[k], points[k]
+        if kept and f - kept[-1] < thr_d_frames:
+            kept[-1] = (kept[-1] + f) // 2
+            kept_cases[-1] |= c
+            src = kept_sources[-1]
+            src[p] = src.get(p, 0) | c
+        else:
+            kept.append(f)
+            kept_cases.append(c)
+            kept_sources.append({p: c})
+    # the output convention, as finish
+    out: list[int] = []
+    out_cases: list[int] = []
+    out_sources: list[dict[str, int]] = []
+    if n_frames >= 2:
+        for k in sorted(range(len(kept)), key=kept.__getitem__):
+            f = min(max(kept[k], 1), n_frames - 1)
+            if out and f <= out[-1]:
+                out_cases[-1] |= kept_cases[k]
+                src = out_sources[-1]
+                for p, c in kept_sources[k].items():
+                    src[p] = src.get(p, 0) | c
+                continue
+            out.append(f)
+            out_cases.append(kept_cases[k])
+            out_sources.append(kept_sources[k])
+    return (
+        out,
+        [_case_list(c) for c in out_cases],
+        [{p: _case_list(c) for p, c in src.items()} for src in out_sources],
+    )
+
+
+def _case_list(bits: int) -> list[int]:
+    """Bits (bit ``c - 1`` for case ``c``) → the sorted list of cases."""
+    return [c + 1 for c in range(bits.bit_length()) if bits >> c & 1]

@@ -26,7 +26,7 @@ import numpy as np
 
 from buyofu.errors import ParameterError
 from buyofu.features import BODY_FRAMES, Feed
-from buyofu.segment.base import Candidate, Params, PartOutput, finish, merge_close
+from buyofu.segment.base import Candidate, Params, PartOutput, merge_and_finish
 from buyofu.segment.result import FeedCurves
 from buyofu.wavelet import haar_shrink, haar_step, level_for, noise_threshold
 
@@ -121,10 +121,20 @@ def speed_candidates(
     With ``speed`` (the speed the step function approximates), each case-1 and case-2
     frame is localised on it (:func:`localise`) before the case-3 test.
     """
+    first, second = _speed_pairs(step, thr_v_abs, speed)
+    frames, cases = _pair_candidates(first, second, thr_d_frames)
+    return [Candidate(f, {c}) for f, c in zip(frames, cases, strict=True)]
+
+
+def _speed_pairs(
+    step: np.ndarray, thr_v_abs: float, speed: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The frames ``(i, j)`` of every deceleration → acceleration pair of recorded
+    jumps (procedure 1), localised on ``speed`` when given."""
     jumps = np.diff(step)
     idx = np.flatnonzero(np.abs(jumps) > thr_v_abs)
     if idx.size < 2:
-        return []
+        return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
     a = jumps[idx]
     pair = np.flatnonzero((a[:-1] < 0) & (a[1:] > 0))
     n = step.shape[0]
@@ -141,14 +151,19 @@ def speed_candidates(
             second = np.array([m[1] for m in moved], dtype=np.intp)
         else:
             first, second = localise_pairs(speed, step, first, second, lo, hi, thr_v_abs)
-    out: list[Candidate] = []
-    for ii, jj in zip(first.tolist(), second.tolist(), strict=True):
-        if jj - ii < thr_d_frames:
-            out.append(Candidate((ii + jj) // 2, {3}))
-        else:
-            out.append(Candidate(ii, {1}))
-            out.append(Candidate(jj, {2}))
-    return out
+    return first, second
+
+
+def _pair_candidates(
+    first: np.ndarray, second: np.ndarray, thr_d_frames: float
+) -> tuple[list[int], list[int]]:
+    """Each pair in order: one case-3 frame ``floor((i + j) / 2)`` when ``j - i <
+    thr_d``, otherwise ``i`` (case 1) and ``j`` (case 2). Frames and cases, as lists."""
+    close = (second - first) < thr_d_frames
+    frames = np.stack([np.where(close, (first + second) // 2, first), second], axis=1)
+    cases = np.stack([np.where(close, 3, 1), np.full(first.shape, 2)], axis=1)
+    keep = np.stack([np.ones(first.shape, dtype=bool), ~close], axis=1)
+    return frames[keep].tolist(), cases[keep].tolist()
 
 
 def localise_pairs(
@@ -372,7 +387,12 @@ class Yukawa2004:
             level = level_for(params.step_block_s, fps)
         else:
             level = level_for(params.shrink_coarsest_s, fps)
-        candidates: list[Candidate] = []
+        # every feed's candidates, in order (procedure 1's, then procedure 2's), as
+        # frames, case bits and the feed's point: merge_and_finish is procedure 3
+        # (merge_close) and the output convention (finish) on them
+        frames: list[int] = []
+        case_bits: list[int] = []
+        points: list[str] = []
         curves: list[FeedCurves] = []
         thresholds: dict[str, float] = {"thr_d_frames": thr_d, "haar_level": level}
         for feed in feeds:
@@ -382,12 +402,15 @@ class Yukawa2004:
                 step = haar_shrink(feed.speed, level, params.shrink_scale)
             ref = step if params.speed_range == "step" else feed.speed
             thr_v_abs = params.thr_v * float(np.ptp(ref)) if ref.size else 0.0
-            found = speed_candidates(
-                step,
-                thr_v_abs,
+            found, cases = _pair_candidates(
+                *_speed_pairs(
+                    step,
+                    thr_v_abs,
+                    feed.speed if params.localise in ("curve", "speed") else None,
+                ),
                 thr_d,
-                feed.speed if params.localise in ("curve", "speed") else None,
             )
+            case_bits += [1 << (c - 1) for c in cases]
             thresholds[f"thr_v_abs[{feed.point}]"] = thr_v_abs
             if feed.rotation is not None and feed.rotation.size:
                 thr_r_abs = params.thr_r * float(np.ptp(feed.rotation))
@@ -397,12 +420,13 @@ class Yukawa2004:
                     margin = min(thr_r_abs, noise_threshold(feed.rotation))
                     thresholds[f"arrival_margin[{feed.point}]"] = margin
                     extrema = arrival_at_extrema(feed.rotation, extrema, margin)
-                found += [Candidate(int(e), {4}) for e in extrema]
-            for c in found:
-                c.sources = {feed.point: set(c.cases)}
-            candidates += found
+                found += extrema.tolist()
+                case_bits += [1 << 3] * extrema.size
+            frames += found
+            points += [feed.point] * len(found)
             curves.append(FeedCurves(feed.role, feed.point, feed.speed, step, feed.rotation))
-        merged = merge_close(candidates, thr_d)
         n_frames = feeds[0].speed.shape[0]
-        boundaries, cases, sources = finish(merged, n_frames)
-        return PartOutput(boundaries, cases, sources, thresholds, curves)
+        boundaries, cases_out, sources = merge_and_finish(
+            frames, case_bits, points, thr_d, n_frames
+        )
+        return PartOutput(boundaries, cases_out, sources, thresholds, curves)
