@@ -327,3 +327,13 @@ def test_the_chunk_size_does_not_change_the_numbers(monkeypatch, chunk):
     kept = [whole.names.index(n) for n in part.names]
     np.testing.assert_array_equal(part.positions, whole.positions[:, kept])
     np.testing.assert_array_equal(part.orientations, whole.orientations[:, kept])
+
+
+def test_large_finite_numbers_whose_sum_overflows_are_read():
+    # The block is checked for NaN and inf by its sum first; a sum that overflows on
+    # finite numbers is looked at value by value, and nothing is refused.
+    text = SIMPLE.replace("1 90 0 10 0 0 0 0 30", "1 3e38 3e38 10 0 0 3e38 0 30")
+    m = parse_bvh(text.encode(), "big.bvh", units="cm")
+    assert np.isfinite(m.orientations).all()
+    err = _bad(text.replace("2 90 0 20", "2 90 inf 20").encode())
+    assert "expected a finite number" in err.message and err.where.startswith("line")

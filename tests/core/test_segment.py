@@ -347,3 +347,64 @@ def test_merge_and_finish_is_finish_of_merge_close(seed):
     got = merge_and_finish(frames, [1 << (c - 1) for c in cases], points, thr_d, n_frames)
     assert got == want
     assert [list(s) for s in got[2]] == [list(s) for s in want[2]]  # the sources' key order
+
+
+def _rotation_extrema_numpy_scalars(r, thr_r_abs):
+    # procedure 2 as written before: the scan on numpy scalars
+    ext = local_extrema(r)
+    if ext.size == 0:
+        return ext
+    n = r.shape[0]
+    points = np.concatenate([[0], ext, [n - 1]])
+    vals = r[points]
+    kept = []
+    trend = 0
+    hi_i = lo_i = 0
+    eps = 0.01 * thr_r_abs
+    for k in range(1, len(points)):
+        v = vals[k]
+        if trend >= 0 and v > vals[hi_i] + eps:
+            hi_i = k
+        if trend <= 0 and v < vals[lo_i] - eps:
+            lo_i = k
+        if trend == 0:
+            if vals[hi_i] - v >= thr_r_abs and hi_i != 0:
+                kept.append(hi_i)
+                trend, lo_i = -1, k
+            elif v - vals[lo_i] >= thr_r_abs and lo_i != 0:
+                kept.append(lo_i)
+                trend, hi_i = 1, k
+            elif vals[hi_i] - v >= thr_r_abs:
+                trend, lo_i = -1, k
+            elif v - vals[lo_i] >= thr_r_abs:
+                trend, hi_i = 1, k
+        elif trend > 0:
+            if vals[hi_i] - v >= thr_r_abs:
+                kept.append(hi_i)
+                trend, lo_i = -1, k
+        else:
+            if v - vals[lo_i] >= thr_r_abs:
+                kept.append(lo_i)
+                trend, hi_i = 1, k
+    idx = points[kept]
+    return idx[(idx > 0) & (idx < n - 1)]
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_procedure_2_on_python_floats_is_the_scan_on_numpy_scalars(seed):
+    rng = np.random.default_rng(4000 + seed)
+    n = int(rng.integers(2, 5000))
+    r = np.cumsum(rng.standard_normal(n)) * 0.01
+    r[rng.random(n) < 0.2] = r[0]
+    if seed % 3 == 0:
+        r = np.round(r, 3)  # sums landing exactly on a threshold
+    if seed % 5 == 0:
+        r[rng.integers(0, n, 3)] = np.nan
+    for dtype in (np.float64, np.float32):
+        x = r.astype(dtype)
+        for share in (0.0, 0.01, 0.05, 0.3):
+            thr = share * float(np.nanmax(x) - np.nanmin(x))
+            assert (
+                rotation_extrema(x, thr).tolist()
+                == _rotation_extrema_numpy_scalars(x, thr).tolist()
+            )

@@ -262,7 +262,11 @@ def _parse_motion_block(
             f"line {h.motion_line + n_rows}",
             f"'Frames: {h.n_frames}' declared but the file holds {n_rows} frames",
         )
-    bad = ~np.isfinite(values)
+    with np.errstate(over="ignore", invalid="ignore"):
+        # a NaN or an inf makes the sum NaN or inf (and so may an overflow: then look):
+        # one pass over the block, without a mask the size of the block
+        total = values.sum()
+    bad = np.zeros((0, 0), dtype=bool) if np.isfinite(total) else ~np.isfinite(values)
     if bad.any():
         row, col = (int(x) for x in np.argwhere(bad.T)[0])
         raise MotionFormatError(

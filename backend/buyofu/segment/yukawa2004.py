@@ -292,6 +292,11 @@ def rotation_extrema(r: np.ndarray, thr_r_abs: float) -> np.ndarray:
     # Scan the extrema plus both ends, tracking the running high and low.
     points = np.concatenate([[0], ext, [n - 1]])
     vals = r[points]
+    if vals.dtype == np.float64:
+        # Python floats: the same float64 comparisons and sums as numpy's float64
+        # scalars, several times cheaper per step (thousands of extrema on a long take);
+        # other dtypes keep numpy's own arithmetic (float32 sums round differently)
+        vals = vals.tolist()
     kept: list[int] = []
     trend = 0  # +1 rising towards a max, -1 falling towards a min, 0 unknown
     hi_i = lo_i = 0
