@@ -337,3 +337,21 @@ def test_large_finite_numbers_whose_sum_overflows_are_read():
     assert np.isfinite(m.orientations).all()
     err = _bad(text.replace("2 90 0 20", "2 90 inf 20").encode())
     assert "expected a finite number" in err.message and err.where.startswith("line")
+
+
+def test_in_chunks_the_first_overflowing_frame_is_named(monkeypatch):
+    from buyofu.readers import bvh
+
+    head, _ = SIMPLE.split("Frame Time: 0.0333333\n")
+    row = "0 90 0 0 0 0 0 0 0 -20 0 0 0 0 0"
+    rows = [row.replace("0 90 0 0", f"0 90 0 {i % 50}", 1) for i in range(2000)]
+    text = head.replace("Frames: 3", "Frames: 2000") + "Frame Time: 0.0333333\n"
+    good = (text + "\n".join(rows) + "\n").encode()
+    whole = parse_bvh(good, "a.bvh", units="m")
+    monkeypatch.setattr(bvh, "CHUNK_FRAMES", 100)
+    _same_motion(parse_bvh(good, "a.bvh", units="m"), whole)
+    # two frames whose positions overflow float32, in different chunks: the first named
+    for i in (1500, 300):
+        rows[i] = "3e38 90 0 0 0 0 0 0 0 3e38 0 0 0 0 0"
+    err = _bad((text + "\n".join(rows) + "\n").encode())
+    assert err.where == "line 324" and "frame 300: the position of 'RightHand'" in err.message
