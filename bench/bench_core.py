@@ -800,13 +800,16 @@ def table(res: dict[str, Any]) -> str:
             b = e["baseline"]
             rows.append(
                 f"| (the same, the code before: {b['rev']}) | {names[key]} "
-                f"| {fmt_up(b['wall_s'], 2)} s | (as above) | {fmt(e['peer']['ratio_baseline'], 1)}x"
-                " | - | - |"
+                f"| {fmt_up(b['wall_s'], 2)} s (CPU {fmt_up(b['cpu_s'], 2)} s) | (as above) "
+                f"| {fmt(e['peer']['ratio_baseline'], 1)}x "
+                f"(CPU {fmt(e['peer']['cpu_s'] / b['cpu_s'], 1)}x) | - | - |"
             )
         one = e["buyofu_one_thread"]
         rows.append(
             f"| (the same, polars on one thread) | {names[key]} | {fmt_up(one['wall_s'], 2)} s "
-            f"| (as above) | {fmt(e['peer']['ratio_one_thread'], 1)}x | - | - |"
+            f"(CPU {fmt_up(one['cpu_s'], 2)} s) | (as above) "
+            f"| {fmt(e['peer']['ratio_one_thread'], 1)}x "
+            f"(CPU {fmt(e['peer']['cpu_s'] / one['cpu_s'], 1)}x) | - | - |"
         )
     for name, label in (("help", "`buyofu --help`"), ("methods", "`buyofu methods`")):
         r = res["startup"][name]
