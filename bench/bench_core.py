@@ -283,6 +283,18 @@ def baseline_source(rev: str) -> Path:
     return out
 
 
+def compile_bytecode(package: Path) -> None:
+    """Write the bytecode of ``package`` (its ``__pycache__``), as installing it does:
+    pip compiles every module of a wheel it installs, while an editable install leaves
+    it to the first import, which ``PYTHONDONTWRITEBYTECODE=1`` (set on the machines of
+    this project) turns into a compilation of every module at every start. The naive
+    peer is one script, compiled at every run like any script; the standard library it
+    imports comes with its bytecode."""
+    import compileall
+
+    compileall.compile_dir(str(package), quiet=1)
+
+
 def whole_process(cmd: list[str], reps: int, env: dict[str, str] | None = None) -> dict[str, Any]:
     """``reps`` runs of ``cmd`` as whole processes: wall times, their median, peak RSS and
     the last run's output."""
@@ -581,6 +593,11 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     naive: dict[str, Any] = {}
     cli = buyofu_command()
     peer_cmd = [sys.executable, str(BENCH / "naive_yukawa.py")]
+    res["bytecode"] = not args.no_bytecode
+    if res["bytecode"]:
+        compile_bytecode(ROOT / "backend" / "buyofu")
+        if args.baseline:
+            compile_bytecode(baseline_source(args.baseline) / "backend" / "buyofu")
     for key in [k for k in ("ten", "cmu") if k in paths]:
         path = str(paths[key])
         log(f"buyofu segment --json {paths[key].name} x{reps_fast} (whole process) ...")
@@ -783,13 +800,16 @@ def table(res: dict[str, Any]) -> str:
             b = e["baseline"]
             rows.append(
                 f"| (the same, the code before: {b['rev']}) | {names[key]} "
-                f"| {fmt_up(b['wall_s'], 2)} s | (as above) | {fmt(e['peer']['ratio_baseline'], 1)}x"
-                " | - | - |"
+                f"| {fmt_up(b['wall_s'], 2)} s (CPU {fmt_up(b['cpu_s'], 2)} s) | (as above) "
+                f"| {fmt(e['peer']['ratio_baseline'], 1)}x "
+                f"(CPU {fmt(e['peer']['cpu_s'] / b['cpu_s'], 1)}x) | - | - |"
             )
         one = e["buyofu_one_thread"]
         rows.append(
             f"| (the same, polars on one thread) | {names[key]} | {fmt_up(one['wall_s'], 2)} s "
-            f"| (as above) | {fmt(e['peer']['ratio_one_thread'], 1)}x | - | - |"
+            f"(CPU {fmt_up(one['cpu_s'], 2)} s) | (as above) "
+            f"| {fmt(e['peer']['ratio_one_thread'], 1)}x "
+            f"(CPU {fmt(e['peer']['cpu_s'] / one['cpu_s'], 1)}x) | - | - |"
         )
     for name, label in (("help", "`buyofu --help`"), ("methods", "`buyofu methods`")):
         r = res["startup"][name]
@@ -878,6 +898,14 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         "block means, procedures 1-3 in Python loops) the right hand only. The default peer "
         "runs its kinematics on every frame of the file; the 'decimated early' variant only "
         "on the 30 fps frames it analyses (the same boundaries, a stronger peer). "
+        + (
+            "The package's bytecode (and the baseline's) is written before the runs, as an "
+            "install writes it (`compile_bytecode`); "
+            if res.get("bytecode")
+            else "Run with `--no-bytecode`: every buyofu process compiled the package's "
+            "source (`PYTHONDONTWRITEBYTECODE=1`); "
+        )
+        + "the peer, a script, is compiled at every run. "
         + agreement_text(res),
     ]
     if "profile" in res:
@@ -909,6 +937,12 @@ def main() -> None:
         "--baseline",
         metavar="REV",
         help="also time `buyofu segment --json` of the core at git revision REV (before/after)",
+    )
+    ap.add_argument(
+        "--no-bytecode",
+        action="store_true",
+        help="do not write the package's bytecode first (every run then compiles it when"
+        " PYTHONDONTWRITEBYTECODE is set)",
     )
     ap.add_argument(
         "--whole-process-only",

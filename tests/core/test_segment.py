@@ -228,3 +228,183 @@ def test_changed_names_the_parameters_that_differ_from_the_defaults():
         "thr_d_s": 0.5,
         "localise": "speed",
     }
+
+
+# Procedures 1 and 2 localise thousands of candidates on a long take; they do it for all
+# candidates of a curve at once. These are the loops they replaced (one step per
+# candidate, as written before), and the vectorised code must give the same frames.
+
+
+def _speed_candidates_loop(step, thr_v_abs, thr_d_frames, speed):
+    from buyofu.segment.yukawa2004 import localise
+
+    jumps = np.diff(step)
+    idx = np.flatnonzero(np.abs(jumps) > thr_v_abs)
+    if idx.size < 2:
+        return []
+    a = jumps[idx]
+    pair = np.flatnonzero((a[:-1] < 0) & (a[1:] > 0))
+    out = []
+    n = step.shape[0]
+    for p in pair.tolist():
+        ii, jj = int(idx[p]), int(idx[p + 1])
+        if speed is not None:
+            lo = int(idx[p - 1]) + 1 if p > 0 else 0
+            hi = int(idx[p + 2]) if p + 2 < idx.size else n - 1
+            ii, jj = localise(speed, step, ii, jj, lo, hi, thr_v_abs)
+        if jj - ii < thr_d_frames:
+            out.append(((ii + jj) // 2, [3]))
+        else:
+            out += [(ii, [1]), (jj, [2])]
+    return out
+
+
+def _arrival_loop(r, extrema, margin):
+    out = np.array(extrema, dtype=np.int64, copy=True)
+    prev = 0
+    for k, e in enumerate(out.tolist()):
+        far = np.flatnonzero(np.abs(r[prev : e + 1] - r[e]) > margin)
+        out[k] = prev + int(far[-1]) + 1 if far.size else e
+        prev = e
+    return out
+
+
+def _curves(seed: int, n: int):
+    """A speed-like curve (rests, humps, plateaus, exact ties, jitter) and its Haar step."""
+    from buyofu.wavelet import haar_shrink
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(n)
+    speed = np.abs(np.sin(t / rng.uniform(3, 30)) * rng.uniform(0.2, 2.0))
+    speed += rng.uniform(0, 0.05) * rng.standard_normal(n)
+    speed[rng.random(n) < 0.1] = 0.0  # ties at rest
+    speed = np.round(np.abs(speed), int(rng.integers(1, 4)))  # more ties, flat maxima
+    if seed % 3 == 0:
+        speed = speed.astype(np.float32)  # the comparisons' dtype rules must match too
+    return speed, haar_shrink(speed, int(rng.integers(1, 5)))
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_vectorised_procedure_1_is_the_loop(seed):
+    rng = np.random.default_rng(1000 + seed)
+    speed, step = _curves(seed, int(rng.integers(5, 3000)))
+    for share in (0.0, 0.01, 0.02, 0.1, 0.5):
+        thr_v = share * float(np.ptp(step))
+        for thr_d in (0, 3, 10.0, 10 / 3):
+            for sp in (speed, None):
+                got = [(c.frame, sorted(c.cases)) for c in speed_candidates(step, thr_v, thr_d, sp)]
+                assert got == _speed_candidates_loop(step, thr_v, thr_d, sp)
+
+
+def test_vectorised_procedure_1_is_the_loop_with_nan():
+    speed, step = _curves(4, 2000)
+    speed = speed.copy()
+    speed[[5, 400, 401, 1500]] = np.nan
+    thr_v = 0.02 * float(np.nanmax(step) - np.nanmin(step))
+    got = [(c.frame, sorted(c.cases)) for c in speed_candidates(step, thr_v, 10, speed)]
+    assert got == _speed_candidates_loop(step, thr_v, 10, speed)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_vectorised_arrival_is_the_loop(seed):
+    rng = np.random.default_rng(2000 + seed)
+    n = int(rng.integers(3, 3000))
+    r = np.cumsum(rng.standard_normal(n)) * 0.01
+    r[rng.random(n) < 0.2] = r[0]  # plateaus and ties
+    if seed % 4 == 0:
+        r = r.astype(np.float32)
+    if seed % 5 == 0:
+        r[rng.integers(0, n, 3)] = np.nan
+    thr = 0.05 * float(np.nanmax(r) - np.nanmin(r))
+    kept = rotation_extrema(r, thr)
+    cases = [
+        kept,
+        np.sort(rng.integers(0, n, int(rng.integers(0, 30)))),  # repeats
+        rng.integers(0, n, 10),  # unsorted: the loop's own reading of it
+        np.array([], dtype=np.int64),
+    ]
+    for ext in cases:
+        for margin in (0.0, thr / 2, thr, -1.0):
+            got = arrival_at_extrema(r, ext, margin)
+            assert got.tolist() == _arrival_loop(r, ext, margin).tolist()
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_merge_and_finish_is_finish_of_merge_close(seed):
+    # yukawa2004 merges its candidates as plain ints (merge_and_finish): the same
+    # boundaries, cases and sources (with their order) as the Candidate functions.
+    from buyofu.segment.base import finish, merge_and_finish
+
+    rng = np.random.default_rng(3000 + seed)
+    n = int(rng.integers(0, 400))
+    n_frames = int(rng.choice([0, 1, 2, 50, 1000]))
+    frames = rng.integers(-5, max(n_frames, 1) + 5, n).tolist()
+    cases = rng.integers(1, 8, n).tolist()
+    points = rng.choice(["rhand", "lfoot", "rfoot"], n).tolist()
+    thr_d = float(rng.choice([0.0, 1.0, 3.5, 10.0, 10 / 3]))
+    cands = [Candidate(f, {c}, {p: {c}}) for f, c, p in zip(frames, cases, points, strict=True)]
+    want = finish(merge_close(cands, thr_d), n_frames)
+    got = merge_and_finish(frames, [1 << (c - 1) for c in cases], points, thr_d, n_frames)
+    assert got == want
+    assert [list(s) for s in got[2]] == [list(s) for s in want[2]]  # the sources' key order
+
+
+def _rotation_extrema_numpy_scalars(r, thr_r_abs):
+    # procedure 2 as written before: the scan on numpy scalars
+    ext = local_extrema(r)
+    if ext.size == 0:
+        return ext
+    n = r.shape[0]
+    points = np.concatenate([[0], ext, [n - 1]])
+    vals = r[points]
+    kept = []
+    trend = 0
+    hi_i = lo_i = 0
+    eps = 0.01 * thr_r_abs
+    for k in range(1, len(points)):
+        v = vals[k]
+        if trend >= 0 and v > vals[hi_i] + eps:
+            hi_i = k
+        if trend <= 0 and v < vals[lo_i] - eps:
+            lo_i = k
+        if trend == 0:
+            if vals[hi_i] - v >= thr_r_abs and hi_i != 0:
+                kept.append(hi_i)
+                trend, lo_i = -1, k
+            elif v - vals[lo_i] >= thr_r_abs and lo_i != 0:
+                kept.append(lo_i)
+                trend, hi_i = 1, k
+            elif vals[hi_i] - v >= thr_r_abs:
+                trend, lo_i = -1, k
+            elif v - vals[lo_i] >= thr_r_abs:
+                trend, hi_i = 1, k
+        elif trend > 0:
+            if vals[hi_i] - v >= thr_r_abs:
+                kept.append(hi_i)
+                trend, lo_i = -1, k
+        else:
+            if v - vals[lo_i] >= thr_r_abs:
+                kept.append(lo_i)
+                trend, hi_i = 1, k
+    idx = points[kept]
+    return idx[(idx > 0) & (idx < n - 1)]
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_procedure_2_on_python_floats_is_the_scan_on_numpy_scalars(seed):
+    rng = np.random.default_rng(4000 + seed)
+    n = int(rng.integers(2, 5000))
+    r = np.cumsum(rng.standard_normal(n)) * 0.01
+    r[rng.random(n) < 0.2] = r[0]
+    if seed % 3 == 0:
+        r = np.round(r, 3)  # sums landing exactly on a threshold
+    if seed % 5 == 0:
+        r[rng.integers(0, n, 3)] = np.nan
+    for dtype in (np.float64, np.float32):
+        x = r.astype(dtype)
+        for share in (0.0, 0.01, 0.05, 0.3):
+            thr = share * float(np.nanmax(x) - np.nanmin(x))
+            assert (
+                rotation_extrema(x, thr).tolist()
+                == _rotation_extrema_numpy_scalars(x, thr).tolist()
+            )

@@ -26,7 +26,7 @@ import numpy as np
 
 from buyofu.errors import ParameterError
 from buyofu.features import BODY_FRAMES, Feed
-from buyofu.segment.base import Candidate, Params, PartOutput, finish, merge_close
+from buyofu.segment.base import Candidate, Params, PartOutput, merge_and_finish
 from buyofu.segment.result import FeedCurves
 from buyofu.wavelet import haar_shrink, haar_step, level_for, noise_threshold
 
@@ -121,26 +121,112 @@ def speed_candidates(
     With ``speed`` (the speed the step function approximates), each case-1 and case-2
     frame is localised on it (:func:`localise`) before the case-3 test.
     """
+    first, second = _speed_pairs(step, thr_v_abs, speed)
+    frames, cases = _pair_candidates(first, second, thr_d_frames)
+    return [Candidate(f, {c}) for f, c in zip(frames, cases, strict=True)]
+
+
+def _speed_pairs(
+    step: np.ndarray, thr_v_abs: float, speed: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The frames ``(i, j)`` of every deceleration → acceleration pair of recorded
+    jumps (procedure 1), localised on ``speed`` when given."""
     jumps = np.diff(step)
     idx = np.flatnonzero(np.abs(jumps) > thr_v_abs)
     if idx.size < 2:
-        return []
+        return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
     a = jumps[idx]
     pair = np.flatnonzero((a[:-1] < 0) & (a[1:] > 0))
-    out: list[Candidate] = []
     n = step.shape[0]
-    for p in pair.tolist():
-        ii, jj = int(idx[p]), int(idx[p + 1])
-        if speed is not None:
-            lo = int(idx[p - 1]) + 1 if p > 0 else 0
-            hi = int(idx[p + 2]) if p + 2 < idx.size else n - 1
-            ii, jj = localise(speed, step, ii, jj, lo, hi, thr_v_abs)
-        if jj - ii < thr_d_frames:
-            out.append(Candidate((ii + jj) // 2, {3}))
+    first, second = idx[pair], idx[pair + 1]
+    if speed is not None and pair.size:
+        lo = np.where(pair > 0, idx[pair - 1] + 1, 0)
+        hi = np.where(pair + 2 < idx.size, idx[np.minimum(pair + 2, idx.size - 1)], n - 1)
+        if np.isnan(speed).any():  # argmax and the searches below differ on NaN
+            moved = [
+                localise(speed, step, int(i), int(j), int(a0), int(b0), thr_v_abs)
+                for i, j, a0, b0 in zip(first, second, lo, hi, strict=True)
+            ]
+            first = np.array([m[0] for m in moved], dtype=np.intp)
+            second = np.array([m[1] for m in moved], dtype=np.intp)
         else:
-            out.append(Candidate(ii, {1}))
-            out.append(Candidate(jj, {2}))
-    return out
+            first, second = localise_pairs(speed, step, first, second, lo, hi, thr_v_abs)
+    return first, second
+
+
+def _pair_candidates(
+    first: np.ndarray, second: np.ndarray, thr_d_frames: float
+) -> tuple[list[int], list[int]]:
+    """Each pair in order: one case-3 frame ``floor((i + j) / 2)`` when ``j - i <
+    thr_d``, otherwise ``i`` (case 1) and ``j`` (case 2). Frames and cases, as lists."""
+    close = (second - first) < thr_d_frames
+    frames = np.stack([np.where(close, (first + second) // 2, first), second], axis=1)
+    cases = np.stack([np.where(close, 3, 1), np.full(first.shape, 2)], axis=1)
+    keep = np.stack([np.ones(first.shape, dtype=bool), ~close], axis=1)
+    return frames[keep].tolist(), cases[keep].tolist()
+
+
+def localise_pairs(
+    speed: np.ndarray,
+    step: np.ndarray,
+    i: np.ndarray,
+    j: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    thr_v_abs: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`localise` of many pairs of one curve at once: the same frames, for a
+    ``speed`` without NaN (``np.argmax`` takes NaN as the maximum; the callers use the
+    loop then). ``i``, ``j``, ``lo`` and ``hi`` hold one entry per pair; the spans
+    searched may overlap. A long take has thousands of pairs, and one loop step per
+    pair costs more than the whole of this."""
+    peak_1 = _span_argmax(speed, lo, i)
+    reach = _span_find(speed, peak_1, j, step[i + 1] + thr_v_abs, last=False)
+    peak_2 = _span_argmax(speed, j, hi)
+    left = _span_find(speed, i, peak_2, step[j] + thr_v_abs, last=True)
+    i2 = np.where(reach >= 0, reach, i)
+    j2 = np.where(left >= 0, left, j)
+    crossed = j2 < i2
+    return np.where(crossed, i, i2), np.where(crossed, j, j2)
+
+
+def _spans(start: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The frames ``start[k] .. end[k]`` (inclusive, non-empty) of every span, one after
+    the other: ``(frames, span of each, offset of each span's first frame)``."""
+    lengths = end - start + 1
+    offsets = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
+    span = np.repeat(np.arange(lengths.size), lengths)
+    frames = start[span] + (np.arange(span.size) - offsets[span])
+    return frames, span, offsets
+
+
+def _span_argmax(x: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """``start[k] + np.argmax(x[start[k] : end[k] + 1])`` for every span (``x`` without
+    NaN): the first frame of each span's maximum."""
+    frames, span, offsets = _spans(start, end)
+    values = x[frames]
+    top = np.maximum.reduceat(values, offsets)
+    at_top = np.flatnonzero(values == top[span])
+    return frames[at_top[np.searchsorted(at_top, offsets)]]
+
+
+def _span_find(
+    x: np.ndarray, start: np.ndarray, end: np.ndarray, level: np.ndarray, *, last: bool
+) -> np.ndarray:
+    """The first (``last``: the last) frame of each span where ``x <= level[k]``, or -1
+    where there is none (``np.flatnonzero(x[start[k] : end[k] + 1] <= level[k])``)."""
+    frames, span, offsets = _spans(start, end)
+    hits = np.flatnonzero(x[frames] <= level[span])
+    if not hits.size:
+        return np.full(start.shape, -1, dtype=np.intp)
+    ends = offsets + (end - start + 1)  # one past each span, in ``frames``
+    if last:
+        k = np.searchsorted(hits, ends) - 1
+        ok = (k >= 0) & (hits[np.maximum(k, 0)] >= offsets)
+    else:
+        k = np.searchsorted(hits, offsets)
+        ok = (k < hits.size) & (hits[np.minimum(k, hits.size - 1)] < ends)
+    return np.where(ok, frames[hits[np.clip(k, 0, hits.size - 1)]], -1)
 
 
 def localise(
@@ -206,6 +292,11 @@ def rotation_extrema(r: np.ndarray, thr_r_abs: float) -> np.ndarray:
     # Scan the extrema plus both ends, tracking the running high and low.
     points = np.concatenate([[0], ext, [n - 1]])
     vals = r[points]
+    if vals.dtype == np.float64:
+        # Python floats: the same float64 comparisons and sums as numpy's float64
+        # scalars, several times cheaper per step (thousands of extrema on a long take);
+        # other dtypes keep numpy's own arithmetic (float32 sums round differently)
+        vals = vals.tolist()
     kept: list[int] = []
     trend = 0  # +1 rising towards a max, -1 falling towards a min, 0 unknown
     hi_i = lo_i = 0
@@ -262,6 +353,18 @@ def arrival_at_extrema(r: np.ndarray, extrema: np.ndarray, margin: float) -> np.
     [3]
     """
     out = np.array(extrema, dtype=np.int64, copy=True)
+    if out.size and out.min() >= 0 and (out.size < 2 or bool((np.diff(out) >= 0).all())):
+        # all at once: span k is prev .. e (the previous extremum, or frame 0, to this
+        # one); the last frame in it farther than ``margin`` from r[e], plus one
+        before = np.concatenate([[0], out[:-1]])
+        frames, span, offsets = _spans(before, out)
+        far = np.flatnonzero(np.abs(r[frames] - r[out][span]) > margin)
+        if far.size:
+            k = np.searchsorted(far, offsets + (out - before + 1)) - 1
+            kk = np.maximum(k, 0)
+            moved = (k >= 0) & (far[kk] >= offsets)
+            out = np.where(moved, frames[far[kk]] + 1, out)
+        return out
     prev = 0
     for k, e in enumerate(out.tolist()):
         far = np.flatnonzero(np.abs(r[prev : e + 1] - r[e]) > margin)
@@ -289,7 +392,12 @@ class Yukawa2004:
             level = level_for(params.step_block_s, fps)
         else:
             level = level_for(params.shrink_coarsest_s, fps)
-        candidates: list[Candidate] = []
+        # every feed's candidates, in order (procedure 1's, then procedure 2's), as
+        # frames, case bits and the feed's point: merge_and_finish is procedure 3
+        # (merge_close) and the output convention (finish) on them
+        frames: list[int] = []
+        case_bits: list[int] = []
+        points: list[str] = []
         curves: list[FeedCurves] = []
         thresholds: dict[str, float] = {"thr_d_frames": thr_d, "haar_level": level}
         for feed in feeds:
@@ -299,12 +407,15 @@ class Yukawa2004:
                 step = haar_shrink(feed.speed, level, params.shrink_scale)
             ref = step if params.speed_range == "step" else feed.speed
             thr_v_abs = params.thr_v * float(np.ptp(ref)) if ref.size else 0.0
-            found = speed_candidates(
-                step,
-                thr_v_abs,
+            found, cases = _pair_candidates(
+                *_speed_pairs(
+                    step,
+                    thr_v_abs,
+                    feed.speed if params.localise in ("curve", "speed") else None,
+                ),
                 thr_d,
-                feed.speed if params.localise in ("curve", "speed") else None,
             )
+            case_bits += [1 << (c - 1) for c in cases]
             thresholds[f"thr_v_abs[{feed.point}]"] = thr_v_abs
             if feed.rotation is not None and feed.rotation.size:
                 thr_r_abs = params.thr_r * float(np.ptp(feed.rotation))
@@ -314,12 +425,13 @@ class Yukawa2004:
                     margin = min(thr_r_abs, noise_threshold(feed.rotation))
                     thresholds[f"arrival_margin[{feed.point}]"] = margin
                     extrema = arrival_at_extrema(feed.rotation, extrema, margin)
-                found += [Candidate(int(e), {4}) for e in extrema]
-            for c in found:
-                c.sources = {feed.point: set(c.cases)}
-            candidates += found
+                found += extrema.tolist()
+                case_bits += [1 << 3] * extrema.size
+            frames += found
+            points += [feed.point] * len(found)
             curves.append(FeedCurves(feed.role, feed.point, feed.speed, step, feed.rotation))
-        merged = merge_close(candidates, thr_d)
         n_frames = feeds[0].speed.shape[0]
-        boundaries, cases, sources = finish(merged, n_frames)
-        return PartOutput(boundaries, cases, sources, thresholds, curves)
+        boundaries, cases_out, sources = merge_and_finish(
+            frames, case_bits, points, thr_d, n_frames
+        )
+        return PartOutput(boundaries, cases_out, sources, thresholds, curves)
