@@ -282,21 +282,35 @@ def candidates(
 def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitive, float]]:
     """The ``k`` primitives of the same part most similar to ``primitive`` that ``user``
     may see, nearest first, with their exact distances: the index's candidates, the
-    visible ones among them, the nearest ``max(RERANK_MIN, 3 k)`` of those by the
-    approximate distance re-ranked by the exact one."""
+    visible ones among them (the nearest checked first), the nearest
+    ``max(RERANK_MIN, 3 k)`` of those by the approximate distance re-ranked by the exact
+    one."""
     s = core()
     query = _shape_of(primitive)
     vectors = np.vstack([query.vector[None, :], query.window_vectors])
     seen = visible_captures(user)
     n = max(MIN_CANDIDATES, 5 * k)
-    while True:
-        approx, total = candidates(primitive.part, vectors, n, len(query.series))
-        approx.pop(primitive.pk, None)
-        shown = set(  # the visible ones
-            Primitive.objects.filter(pk__in=list(approx), part=primitive.part, capture__in=seen)
+    need = max(RERANK_MIN, 3 * k)
+
+    def visible_of(ids: list[uuid.UUID]) -> set[uuid.UUID]:
+        return set(
+            Primitive.objects.filter(pk__in=ids, part=primitive.part, capture__in=seen)
             .order_by()
             .values_list("pk", flat=True)
         )
+
+    while True:
+        approx, total = candidates(primitive.part, vectors, n, len(query.series))
+        approx.pop(primitive.pk, None)
+        order = sorted(approx, key=approx.__getitem__)
+        # the nearest candidates first: when `need` of them are visible, the `need`
+        # nearest visible candidates are all among them
+        head = order[: 2 * need]
+        shown = visible_of(head)
+        if len(shown) >= need:
+            break
+        if len(head) < len(order):
+            shown |= visible_of(order[len(head) :])
         if len(shown) >= min(n // 2, total - 1) or n >= total:  # enough visible ones
             break
         visible = Shape.objects.filter(
@@ -306,7 +320,7 @@ def similar(user: Any, primitive: Primitive, k: int = 20) -> list[tuple[Primitiv
             rows = list(visible.order_by().values_list("primitive_id", "data"))
             return _ranked(s, query, rows, len(rows), k)
         n *= 4
-    best = sorted(shown, key=lambda pk: approx[pk])[: max(RERANK_MIN, 3 * k)]
+    best = sorted(shown, key=approx.__getitem__)[:need]
     rows = list(
         Shape.objects.filter(primitive_id__in=best, version=s.VERSION)
         .order_by()

@@ -358,11 +358,12 @@ class SimilarView(APIView):
         if not 1 <= k <= MAX_K:
             raise InvalidInput("k", _("expected a whole number, 1 to %(n)d") % {"n": MAX_K})
         found = similar.similar(request.user, primitive, k)
-        ctx = {"request": request}
+        # one serializer for the list: its fields are bound once, not once per primitive
+        rows = PrimitiveSerializer([p for p, _ in found], many=True, context={"request": request})
         return Response(
             [
-                {"primitive": PrimitiveSerializer(p, context=ctx).data, "distance": d}
-                for p, d in found
+                {"primitive": row, "distance": d}
+                for row, (_, d) in zip(rows.data, found, strict=True)
             ]
         )
 
