@@ -595,11 +595,21 @@ def run() -> None:  # pragma: no cover - the process entry, tested through the c
     command leaves a file open or registers work for the end of the process.
     """
     code = main()
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except BrokenPipeError:  # the reader went away: nothing left to tell it (as in main)
-        pass
+    for stream in (sys.stdout, sys.stderr):
+        if stream is None:  # closed by the caller (2>&-): nothing to flush
+            continue
+        try:
+            stream.flush()
+        except BrokenPipeError:  # the reader went away: nothing left to tell it (as in main)
+            pass
+        except OSError as exc:  # e.g. a full disk: the output is incomplete, say so
+            if stream is not sys.stderr and sys.stderr is not None:
+                try:
+                    print(f"buyofu: error: writing the output: {exc}", file=sys.stderr)
+                    sys.stderr.flush()
+                except OSError:
+                    pass
+            code = code or 1
     os._exit(code)
 
 

@@ -60,7 +60,13 @@ def describe_run(run: SegmentationRun, primitives: Iterable[Primitive] | None = 
     rows = []
     for part, prims in by_part.items():
         spans = [(p.start_frame, p.end_frame) for p in prims]
-        shapes = s.describe(motion, part, spans, part_map=pm)
+        # the take's tempo from all of the run's primitives of the part, not only these
+        every = list(
+            run.primitives.filter(part=part)
+            .order_by("index")
+            .values_list("start_frame", "end_frame")
+        )
+        shapes = s.describe(motion, part, spans, part_map=pm, tempo_spans=every or None)
         for p, shape in zip(prims, shapes, strict=True):
             rows.append(
                 Shape(

@@ -286,3 +286,29 @@ def test_segment_in_process_leaves_the_cycle_collector_as_it_was(demo_bvh, capsy
         assert not gc.isenabled()
     finally:
         gc.enable()
+
+
+def test_the_exit_status_holds_with_a_closed_stream_or_a_full_disk(demo_bvh):
+    """``buyofu`` ends by ``os._exit`` after flushing its output: a stream the caller
+    closed is no error, and an output that could not be written is (exit 1, said)."""
+    cmd = " ".join([sys.executable, "-m", "buyofu.cli"])
+    closed = subprocess.run(
+        ["bash", "-c", f"{cmd} segment --json {demo_bvh} 2>&- >/dev/null; echo $?"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert closed.stdout.strip() == "0", closed.stderr
+    shut = subprocess.run(
+        ["bash", "-c", f"{cmd} methods >&-; echo $?"], capture_output=True, text=True, timeout=300
+    )
+    assert shut.stdout.strip() == "0", shut.stderr
+    if Path("/dev/full").exists():
+        full = subprocess.run(
+            ["bash", "-c", f"{cmd} segment --json {demo_bvh} >/dev/full"],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert full.returncode != 0
+        assert "Traceback" not in full.stderr and full.stderr.startswith("buyofu:")

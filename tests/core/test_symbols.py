@@ -145,6 +145,19 @@ def test_the_relative_duration_does_not_follow_the_performers_speed():
         assert h.tempo < w.tempo - 0.5  # half the frames: log 2 shorter than the whole
 
 
+def test_the_tempo_of_some_primitives_is_the_takes_when_the_take_is_given():
+    """A run's shapes described a few at a time (the others exist already) keep the
+    take's tempo: ``tempo_spans`` names the take's primitives."""
+    m1, s1 = repeated_take(SEQUENCE, seed=1)
+    every = describe(m1, "RAM", s1)
+    i = int(np.argmin([x.tempo for x in every]))  # the shortest: not the take's own tempo
+    some = describe(m1, "RAM", [s1[i], s1[i - 1]], tempo_spans=s1)
+    alone = describe(m1, "RAM", [s1[i]])
+    assert [x.tempo for x in some] == pytest.approx([every[i].tempo, every[i - 1].tempo])
+    assert every[i].tempo is not None and every[i].tempo < -0.1
+    assert alone[0].tempo == 0.0
+
+
 def test_a_whole_figure_is_more_similar_than_a_piece_of_one_from_another_take():
     """Another performer (turned, larger, slower) whose first ``raise_side`` a segmenter cut
     in two: every whole figure's nearest primitive of the other take is a whole figure

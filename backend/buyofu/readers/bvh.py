@@ -398,7 +398,7 @@ def read_bvh(
         return parse_bvh(data, file, units=units, up_axis=up_axis, fps=fps, points=points)
     with mapped:
         return _parse_bvh(
-            mapped, file, os.fspath(path), units=units, up_axis=up_axis, fps=fps, points=points
+            mapped, file, os.fsdecode(path), units=units, up_axis=up_axis, fps=fps, points=points
         )
 
 

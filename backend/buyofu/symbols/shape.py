@@ -264,8 +264,12 @@ def describe(
     parametrisation: str = PARAMETRISATION,
     rotation_weight: float = ROTATION_WEIGHT,
     window_by: str = "time",
+    tempo_spans: list[tuple[int, int]] | list[list[int]] | None = None,
 ) -> list[PrimitiveShape]:
     """The shapes of ``spans`` (``[start, end)`` frames at ``motion.fps``) of one part.
+
+    ``tempo_spans``: the take's primitives of the part that set its tempo (``T`` of
+    ``PrimitiveShape.tempo``), when ``spans`` are only some of them (default: ``spans``).
 
     Raises :class:`buyofu.features.PartUnavailable` when the part's points (or all their
     samples) are missing, and :class:`buyofu.errors.ParameterError` for an unknown part
@@ -351,7 +355,8 @@ def describe(
         return np.concatenate(chans, axis=1).astype(np.float32), tuple(has_rot)
 
     out = []
-    tempos = relative_tempo([int(e) - int(s) for s, e in spans])
+    ref = spans if tempo_spans is None else tempo_spans
+    tempos = relative_tempo([int(e) - int(s) for s, e in spans], [int(e) - int(s) for s, e in ref])
     for (s, e), tempo in zip(spans, tempos, strict=True):
         s, e = int(s), int(e)
         series, has_rot = series_of(s, e)
@@ -381,14 +386,17 @@ def describe(
     return out
 
 
-def relative_tempo(lengths: list[int] | np.ndarray) -> np.ndarray:
+def relative_tempo(
+    lengths: list[int] | np.ndarray, reference: list[int] | np.ndarray | None = None
+) -> np.ndarray:
     """``log(length / T)`` of each span length, ``T`` the :data:`TEMPO_QUANTILE`
-    percentile of the lengths (one span: 0). The unit cancels, so frames do."""
-    x = np.asarray(lengths, dtype=np.float64)
+    percentile of the ``reference`` lengths (default: ``lengths``; one span alone: 0).
+    The unit cancels, so frames do."""
+    x = np.maximum(np.asarray(lengths, dtype=np.float64), 1.0)
     if x.size == 0:
         return np.zeros(0)
-    x = np.maximum(x, 1.0)
-    return np.log(x / np.percentile(x, TEMPO_QUANTILE))
+    ref = x if reference is None or len(reference) == 0 else np.asarray(reference, float)
+    return np.log(x / np.percentile(np.maximum(ref, 1.0), TEMPO_QUANTILE))
 
 
 def window_spans(start: int, end: int, path: np.ndarray | None = None) -> list[tuple[int, int]]:
