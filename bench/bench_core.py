@@ -91,9 +91,10 @@ def work_generate(a: dict[str, Any]) -> dict[str, Any]:
 
 def work_read(a: dict[str, Any]) -> dict[str, Any]:
     """Numeric parse of the motion block, and the whole read_bvh, ``reps`` times each."""
-    if a.get("polars_threads"):  # read by polars when it is first imported
-        os.environ["POLARS_MAX_THREADS"] = str(a["polars_threads"])
-    import polars  # noqa: F401  imported before timing, as bvhio is in its worker
+    import pyarrow  # imported before timing, as bvhio is in its worker
+
+    if a.get("arrow_threads"):  # the size of Arrow's CPU pool, its CSV reader's threads
+        pyarrow.set_cpu_count(int(a["arrow_threads"]))
 
     from buyofu.readers.bvh import _parse_motion_block, read_bvh
 
@@ -490,13 +491,13 @@ def read_and_pipeline(
         r["motion_mb_s"] = r["body_bytes"] / 1e6 / r["parse_s_median"]
         r["file_mb_s"] = r["file_bytes"] / 1e6 / r["read_s_median"]
         files[key]["n_frames"] = r["n_frames"]
-        # the same read with polars' CSV reader on one thread (the default uses every core)
+        # the same read with Arrow's CSV reader on one thread (the default uses every core)
         one = run_child(
             "read",
             {
                 "path": str(paths[key]),
                 "reps": reps_slow if slow else reps_fast,
-                "polars_threads": 1,
+                "arrow_threads": 1,
             },
         )
         r["one_thread"] = {
@@ -606,7 +607,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         files[key]["n_frames"] = doc["n_frames"]
         ours["n_boundaries"] = {p: len(r.get("boundaries", [])) for p, r in doc["parts"].items()}
         one = whole_process(
-            [*cli, "segment", "--json", path], reps_fast, env={"POLARS_MAX_THREADS": "1"}
+            [*cli, "segment", "--json", path], reps_fast, env={"OMP_NUM_THREADS": "1"}
         )
         one.pop("out")
         entry: dict[str, Any] = {"buyofu": ours, "buyofu_one_thread": one}
@@ -761,7 +762,7 @@ def table(res: dict[str, Any]) -> str:
         if one:
             peer_s = b["extrapolated_s"] if key == "long" else b["median_s"]
             rows.append(
-                f"| Read, `read_bvh` vs bvhio, polars on one thread | {names[key]} "
+                f"| Read, `read_bvh` vs bvhio, Arrow on one thread | {names[key]} "
                 f"| {fmt_up(one['read_s_median'], 3)} s (parse {fmt(one['motion_mb_s'], 1)} MB/s)"
                 f" | (as above) | {fmt(peer_s / one['read_s_median'], 1)}x | - | - |"
             )
@@ -806,7 +807,7 @@ def table(res: dict[str, Any]) -> str:
             )
         one = e["buyofu_one_thread"]
         rows.append(
-            f"| (the same, polars on one thread) | {names[key]} | {fmt_up(one['wall_s'], 2)} s "
+            f"| (the same, Arrow on one thread) | {names[key]} | {fmt_up(one['wall_s'], 2)} s "
             f"(CPU {fmt_up(one['cpu_s'], 2)} s) | (as above) "
             f"| {fmt(e['peer']['ratio_one_thread'], 1)}x "
             f"(CPU {fmt(e['peer']['cpu_s'] / one['cpu_s'], 1)}x) | - | - |"
@@ -855,9 +856,10 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         "(a shared, noisy machine).",
         "",
         "Every measurement runs in a child process with `OMP_NUM_THREADS=1 "
-        "OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1`: numpy on one core. polars' CSV reader "
+        "OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1`: numpy on one core. Arrow's CSV reader "
         "(the BVH motion block) uses its own thread pool, every core by default; the "
-        "'one thread' rows pin it to one (`POLARS_MAX_THREADS=1`). Figures are medians "
+        "'one thread' rows pin it to one (`pyarrow.set_cpu_count(1)`, or "
+        "`OMP_NUM_THREADS=1` for the command). Figures are medians "
         f"(fast measurements x{2 if res['quick'] else 5}, slow ones x{1 if res['quick'] else 3}, "
         "the naive peer as listed in results.json), ratios are between measurements of the same "
         "run. Rates are truncated, times rounded up.",
@@ -876,7 +878,7 @@ def fragment(res: dict[str, Any], tab: str) -> str:
     if bv is not None:
         lines += [
             "- Motion-block rate: bytes after the `Frame Time` line / time of the numeric parse "
-            f"(`_parse_motion_block`: polars' CSV reader, `{rd_parser(res)}` here, and the "
+            f"(`_parse_motion_block`: Arrow's CSV reader, `{rd_parser(res)}` here, and the "
             "finiteness check; `np.loadtxt` for other layouts). Whole-file rate: "
             "file bytes / `read_bvh` (read, parse, forward kinematics, orientations).",
             f"- bvhio: `bvhio.readAsBvh(path)` (parse, Euler to quaternion per joint; no forward "

@@ -204,7 +204,7 @@ def _read_part_map(path: str, motion: Any) -> Any:
 
 def cmd_segment(args: argparse.Namespace) -> int:
     # One take per process, its arrays freed by reference counting: Python's cycle
-    # collector ran some 200 times here, scanning the objects of numpy's and polars'
+    # collector ran some 200 times here, scanning the objects of numpy's and pyarrow's
     # imports, for about 200 small objects in reference cycles (about 0.04 s of a
     # 10-minute take's 1 s); they are left to the end of the process.
     enabled = gc.isenabled()
@@ -590,7 +590,7 @@ def run() -> None:  # pragma: no cover - the process entry, tested through the c
     at once with its exit status (``os._exit``).
 
     Python's own shutdown would then tear down every module and free every object one
-    by one (numpy's and polars' included): about 0.05-0.08 s of CPU after a 10-minute
+    by one (numpy's and pyarrow's included): about 0.05-0.08 s of CPU after a 10-minute
     take, for nothing the command needs; the system frees the memory in one go. No
     command leaves a file open or registers work for the end of the process.
     """

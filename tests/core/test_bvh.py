@@ -109,9 +109,9 @@ def test_both_motion_parsers_give_the_same_numbers(shared_data):
 @pytest.mark.parametrize(
     ("change", "parser"),
     [
-        (lambda t: t, "polars"),
-        (lambda t: t.replace("\n", "\r\n"), "polars"),
-        (lambda t: t + "\n\n\n", "polars"),  # blank lines after the last frame
+        (lambda t: t, "pyarrow"),
+        (lambda t: t.replace("\n", "\r\n"), "pyarrow"),
+        (lambda t: t + "\n\n\n", "pyarrow"),  # blank lines after the last frame
         (lambda t: t.replace(" 0 0\n", " 0 0 \n"), "loadtxt"),  # trailing spaces
         (lambda t: t.replace("90 0", "90  0"), "loadtxt"),  # two spaces
         (lambda t: t.replace("2 90 0 20", "2\t90 0 20"), "loadtxt"),  # a tab on a later line
@@ -279,16 +279,16 @@ def _same_motion(a, b):
     assert a.report.to_dict() == b.report.to_dict()
 
 
-@pytest.mark.parametrize("name", ["take.bvh", "take [1] *?.bvh"])  # polars globs by default
+@pytest.mark.parametrize("name", ["take.bvh", "take [1] *?.bvh"])  # a path with glob characters
 def test_a_mapped_file_reads_as_its_bytes(tmp_path, name):
-    # read_bvh maps the file and lets polars read the motion block from the path (no
+    # read_bvh maps the file and lets Arrow read the motion block from the mapping (no
     # copy of the file in Python's memory); parse_bvh parses bytes. The same motion.
     from buyofu.synthetic import bvh_text, generate
 
     path = tmp_path / name
     path.write_bytes(bvh_text(generate(seconds=20, fps=120, seed=2)))
     mapped = read_bvh(path, units="cm")
-    assert mapped.report.extra["motion_parser"] == "polars"
+    assert mapped.report.extra["motion_parser"] == "pyarrow"
     _same_motion(mapped, parse_bvh(path.read_bytes(), name, units="cm"))
 
 
@@ -355,3 +355,36 @@ def test_in_chunks_the_first_overflowing_frame_is_named(monkeypatch):
         rows[i] = "3e38 90 0 0 0 0 0 0 0 3e38 0 0 0 0 0"
     err = _bad((text + "\n".join(rows) + "\n").encode())
     assert err.where == "line 324" and "frame 300: the position of 'RightHand'" in err.message
+
+
+@pytest.mark.parametrize(
+    ("change", "parser"),
+    [
+        # more frames than 'Frames:' declares: the declared ones are read, by either parser
+        (lambda t: t + "3 90 0 30 0 0 0 0 90 -20 0 0 0 0 0\n", "pyarrow"),
+        (lambda t: t + "trailing words after the frames\n", "loadtxt"),
+        (lambda t: t.replace("2 90 0 20", "2e0 9e1 0 2.0e+1"), "pyarrow"),  # exponents
+        (lambda t: t.replace("2 90 0 20", "+2 90 -0 20"), None),  # a sign: either parser
+    ],
+)
+def test_the_fast_parser_reads_what_loadtxt_reads(tmp_path, change, parser):
+    # Arrow reads the plain layout; whatever it does not take goes to loadtxt, and the
+    # numbers are the same either way, from bytes and from a mapped file.
+    plain = parse_bvh(SIMPLE.encode(), "a.bvh", units="cm")
+    path = tmp_path / "b.bvh"
+    path.write_text(change(SIMPLE))
+    for other in (parse_bvh(path.read_bytes(), "b.bvh", units="cm"), read_bvh(path, units="cm")):
+        assert other.n_frames == 3
+        np.testing.assert_array_equal(plain.positions, other.positions)
+        if parser is not None:
+            assert other.report.extra["motion_parser"] == parser
+
+
+def test_a_bad_number_in_a_mapped_file_is_located_and_the_map_closed(tmp_path):
+    # Arrow fails on the block and lets go of the mapping; loadtxt's error names the line
+    # (a view of the mapping still held would make closing it raise BufferError).
+    path = tmp_path / "bad.bvh"
+    path.write_text(SIMPLE.replace("2 90 0 20", "2 90 x 20"))
+    with pytest.raises(MotionFormatError, match="line 26") as info:
+        read_bvh(path)
+    assert "'x'" in str(info.value)

@@ -102,7 +102,8 @@ def test_commands_without_a_capture_import_no_numerics(args):
     heavy = {
         m
         for m in imported_by(*args)
-        if m.split(".")[0] in {"numpy", "scipy", "pywt", "polars", "sklearn", "dtaidistance"}
+        if m.split(".")[0]
+        in {"numpy", "scipy", "pywt", "pyarrow", "polars", "sklearn", "dtaidistance"}
     }
     assert heavy == set()
 

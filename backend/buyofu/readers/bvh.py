@@ -6,8 +6,8 @@
 - End Sites become points (``is_end_site``) for drawing; they are never features.
 - Several ROOTs are supported: each is its own tree in one motion.
 - CRLF, tabs, scientific notation. ``Frame Time`` gives fps.
-- The motion block, most of the file, is parsed vectorised: polars' CSV reader for the
-  plain one-space layout, numpy's C parser (``np.loadtxt``) for any other
+- The motion block, most of the file, is parsed vectorised: Apache Arrow's CSV reader
+  for the plain one-space layout, numpy's C parser (``np.loadtxt``) for any other
   whitespace; per-line Python only runs to locate an error.
 """
 
@@ -236,12 +236,12 @@ def _parse_motion_block(
     data: bytes | mmap.mmap, h: BvhHierarchy, file: str, source: str | None = None
 ) -> tuple[np.ndarray, str]:
     """``(n_channels, n_frames)`` float32, channel-major, from the motion block, and the
-    name of the parser that read it (``"polars"`` or ``"loadtxt"``). ``data`` is the
+    name of the parser that read it (``"pyarrow"`` or ``"loadtxt"``). ``data`` is the
     whole file (bytes or a read-only mmap); ``source``, when given, is the path of the
-    file ``data`` maps, for polars to read itself.
+    file ``data`` maps.
 
     The common layout (one space between numbers, nothing else on a line) goes through
-    polars' CSV reader, which rounds each number straight to float32, on every core
+    Arrow's CSV reader, which rounds each number straight to float32, on every core
     (``loadtxt`` rounds through float64, so a token with more than 8 significant digits
     can differ by one float32 step between the two).
     Anything else, or any error there, goes through numpy's ``loadtxt``, which takes any
@@ -250,7 +250,7 @@ def _parse_motion_block(
     n_channels = sum(len(j.channels) for j in h.joints)
     if n_channels == 0:
         raise MotionFormatError(file, "HIERARCHY", "no joint has CHANNELS")
-    parser = "polars"
+    parser = "pyarrow"
     values = _parse_fast(data, h, n_channels, source)
     if values is None:
         parser = "loadtxt"
@@ -280,37 +280,60 @@ def _parse_motion_block(
 def _parse_fast(
     data: bytes | mmap.mmap, h: BvhHierarchy, n_channels: int, source: str | None = None
 ) -> np.ndarray | None:
-    """The fast path (polars' CSV reader), or None when the block is not in the plain
-    layout or anything in it is unexpected; the caller then reads it with ``loadtxt``.
+    """The fast path (Apache Arrow's CSV reader), or None when the block is not in the
+    plain layout or anything in it is unexpected; the caller then reads it with
+    ``loadtxt``.
 
-    Polars is given the whole file (the bytes, or the path ``source`` of the file
-    ``data`` maps, which polars maps itself: the file is then never copied into
-    Python's memory) and told to skip the lines before the first frame."""
+    Arrow reads the motion block in place: a zero-copy view of the bytes or of the
+    mapped file from the first frame on (the file is never copied into Python's
+    memory), on every core. ``source`` (the mapped file's path) is not needed: it is
+    kept so callers need not know which reader runs."""
+    del source
     head = data[h.motion_offset : h.motion_offset + 4096]
     first = head.split(b"\n", 1)[0].rstrip(b"\r")
     if b"\t" in head or b"  " in head or not first or first[:1] == b" " or first[-1:] == b" ":
         return None
     try:
-        import polars as pl
+        import pyarrow as pa
+        import pyarrow.csv as pa_csv
     except ImportError:  # pragma: no cover - a dependency; loadtxt still reads the file
         return None
+    names = [str(i) for i in range(n_channels)]
     try:
-        frame = pl.read_csv(
-            source if source is not None else data if isinstance(data, bytes) else bytes(data),
-            glob=False,
-            separator=" ",
-            has_header=False,
-            schema={str(i): pl.Float32 for i in range(n_channels)},
-            quote_char=None,
-            skip_lines=data[: h.motion_offset].count(b"\n"),
-            n_rows=h.n_frames,
+        table = pa_csv.read_csv(
+            pa.BufferReader(pa.py_buffer(data).slice(h.motion_offset)),
+            read_options=pa_csv.ReadOptions(column_names=names, block_size=1 << 22),
+            parse_options=pa_csv.ParseOptions(
+                delimiter=" ", quote_char=False, double_quote=False, escape_char=False
+            ),
+            convert_options=pa_csv.ConvertOptions(
+                column_types=dict.fromkeys(names, pa.float32()),
+                strings_can_be_null=False,
+                quoted_strings_can_be_null=False,
+            ),
         )
-    except (pl.exceptions.PolarsError, ValueError, OverflowError):
+    except (pa.ArrowException, ValueError, OverflowError):
         return None
-    if frame.null_count().sum_horizontal().item():
-        return None  # a short row or an empty field: let loadtxt say where
-    values = frame.to_numpy()  # (frames, channels), column-major: .T is channel-major
-    return values.T if values.T.flags.c_contiguous else np.ascontiguousarray(values.T)
+    return _channel_major(table, h.n_frames)
+
+
+def _channel_major(table: Any, n_frames: int) -> np.ndarray | None:
+    """The first ``n_frames`` rows of an Arrow table of float32 columns as one
+    ``(n_channels, rows)`` float32 array, or None when a value is missing (a short row
+    or an empty field: ``loadtxt`` then says where)."""
+    n_rows = min(table.num_rows, n_frames)
+    out = np.empty((table.num_columns, n_rows), dtype=np.float32)
+    for i, column in enumerate(table.columns):
+        if column.null_count:
+            return None
+        row = 0
+        for chunk in column.chunks:
+            if row >= n_rows:
+                break
+            values = chunk.to_numpy(zero_copy_only=True)[: n_rows - row]
+            out[i, row : row + len(values)] = values
+            row += len(values)
+    return out
 
 
 def _parse_loadtxt(body: bytes, h: BvhHierarchy, n_channels: int, file: str) -> np.ndarray:
@@ -385,7 +408,7 @@ def read_bvh(
         with open(path, "rb") as f:
             try:
                 # mapped, not read: the hierarchy is parsed from the first pages and
-                # polars reads the motion block from the file itself (an empty file or
+                # Arrow reads the motion block from the mapping in place (an empty file or
                 # one that cannot be mapped is read instead)
                 mapped = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
             except (OSError, ValueError):
@@ -561,14 +584,9 @@ def _parse_bvh(
                 _refuse_overflow(pos_jm, start, h, [joints[k] for k in keep], file)
             # stored orientations: w >= 0 (q and -q are the same rotation)
             np.negative(ori_jm, out=ori_jm, where=ori_jm[:, 3:4] < 0)
-            # into the frame-major Motion one component row at a time: a row is read
-            # in order and written at a fixed stride, about 3x faster than one
-            # transposed copy of the chunk (whose reads jump between 100 rows)
-            for s_k in range(n_kept):
-                for axis in range(3):
-                    positions[start:stop, s_k, axis] = pos_jm[s_k, axis]
-                for axis in range(4):
-                    orientations[start:stop, s_k, axis] = ori_jm[s_k, axis]
+            # into the frame-major Motion: one transposed copy of the chunk
+            positions[start:stop] = pos_jm.transpose(2, 0, 1)
+            orientations[start:stop] = ori_jm.transpose(2, 0, 1)
 
     orders = {j.name: j.rotation_order for j in joints if j.rotation_order}
     distinct = sorted(set(orders.values()))
