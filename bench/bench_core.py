@@ -50,6 +50,9 @@ OUT = BENCH / "out"
 CMU_FILE = ROOT.parent / "shared" / "data" / "cmu" / "86_01.bvh"
 SYNTHETIC_SRC = ROOT / "backend" / "buyofu" / "synthetic.py"
 ONE_CORE = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+# the whole-process runs of buyofu: OMP_NUM_THREADS (which Arrow's thread pool also reads)
+# unset, the rest of ONE_CORE kept
+USER_THREADS: dict[str, str | None] = {"OMP_NUM_THREADS": None}
 FPS = 120
 
 # Targets: (comparison, value).
@@ -93,8 +96,9 @@ def work_read(a: dict[str, Any]) -> dict[str, Any]:
     """Numeric parse of the motion block, and the whole read_bvh, ``reps`` times each."""
     import pyarrow  # imported before timing, as bvhio is in its worker
 
-    if a.get("arrow_threads"):  # the size of Arrow's CPU pool, its CSV reader's threads
-        pyarrow.set_cpu_count(int(a["arrow_threads"]))
+    # the size of Arrow's CPU pool (its CSV reader's threads): every core unless given
+    # (the child's OMP_NUM_THREADS=1, which Arrow also reads, is meant for numpy's BLAS)
+    pyarrow.set_cpu_count(int(a.get("arrow_threads") or len(os.sched_getaffinity(0))))
 
     from buyofu.readers.bvh import _parse_motion_block, read_bvh
 
@@ -218,12 +222,13 @@ class ChildFailed(RuntimeError):
 
 
 def run_process(
-    cmd: list[str], timeout: float | None = None, env: dict[str, str] | None = None
+    cmd: list[str], timeout: float | None = None, env: dict[str, str | None] | None = None
 ) -> tuple[str, float, float, float]:
     """Run ``cmd`` on one core (numpy's threads), its output into a file: ``(stdout, wall
     seconds, peak RSS in MiB, CPU seconds (user + system, every thread))``. The wall time is the whole process: interpreter start,
     imports, the work and writing the output."""
-    full_env = {**os.environ, **ONE_CORE, **(env or {})}
+    merged = {**os.environ, **ONE_CORE, **(env or {})}
+    full_env = {k: v for k, v in merged.items() if v is not None}  # None: unset
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         t0 = time.perf_counter()
         proc = subprocess.Popen(cmd, stdout=out, stderr=err, env=full_env, cwd=ROOT)
@@ -296,7 +301,9 @@ def compile_bytecode(package: Path) -> None:
     compileall.compile_dir(str(package), quiet=1)
 
 
-def whole_process(cmd: list[str], reps: int, env: dict[str, str] | None = None) -> dict[str, Any]:
+def whole_process(
+    cmd: list[str], reps: int, env: dict[str, str | None] | None = None
+) -> dict[str, Any]:
     """``reps`` runs of ``cmd`` as whole processes: wall times, their median, peak RSS and
     the last run's output."""
     walls = []
@@ -602,7 +609,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     for key in [k for k in ("ten", "cmu") if k in paths]:
         path = str(paths[key])
         log(f"buyofu segment --json {paths[key].name} x{reps_fast} (whole process) ...")
-        ours = whole_process([*cli, "segment", "--json", path], reps_fast)
+        # as a user runs it: numpy's BLAS on one core (ONE_CORE, as everywhere here), but
+        # OMP_NUM_THREADS unset, so Arrow's CSV reader has its default pool (every core)
+        ours = whole_process([*cli, "segment", "--json", path], reps_fast, env=USER_THREADS)
         doc = json.loads(ours.pop("out"))
         files[key]["n_frames"] = doc["n_frames"]
         ours["n_boundaries"] = {p: len(r.get("boundaries", [])) for p, r in doc["parts"].items()}
@@ -617,7 +626,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             base = whole_process(
                 [sys.executable, "-m", "buyofu.cli", "segment", "--json", path],
                 reps_fast,
-                env={"PYTHONPATH": str(src / "backend")},
+                env={**USER_THREADS, "PYTHONPATH": str(src / "backend")},
             )
             base.pop("out")
             base["rev"] = src.name.removeprefix("baseline-")
@@ -857,9 +866,11 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         "",
         "Every measurement runs in a child process with `OMP_NUM_THREADS=1 "
         "OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1`: numpy on one core. Arrow's CSV reader "
-        "(the BVH motion block) uses its own thread pool, every core by default; the "
-        "'one thread' rows pin it to one (`pyarrow.set_cpu_count(1)`, or "
-        "`OMP_NUM_THREADS=1` for the command). Figures are medians "
+        "(the BVH motion block) uses its own thread pool, every core by default (Arrow "
+        "reads OMP_NUM_THREADS too: the read rows set the pool to every core, the "
+        "whole-process runs of buyofu leave OMP_NUM_THREADS unset); the 'one thread' rows "
+        "pin it to one (`pyarrow.set_cpu_count(1)`, or `OMP_NUM_THREADS=1` for the "
+        "command). Figures are medians "
         f"(fast measurements x{2 if res['quick'] else 5}, slow ones x{1 if res['quick'] else 3}, "
         "the naive peer as listed in results.json), ratios are between measurements of the same "
         "run. Rates are truncated, times rounded up.",
