@@ -209,11 +209,39 @@ def cmd_segment(args: argparse.Namespace) -> int:
     # 10-minute take's 1 s); they are left to the end of the process.
     enabled = gc.isenabled()
     gc.disable()
+    _keep_freed_memory()
     try:
         return _segment(args)
     finally:
         if enabled:
             gc.enable()
+
+
+# glibc's mallopt parameters (malloc.h)
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+
+
+def _keep_freed_memory() -> None:
+    """One take per process: let glibc's malloc keep and reuse what is freed.
+
+    By default glibc gives the top of its heap back to the kernel as soon as 128 KiB of
+    it is free, and maps (then unmaps) every block above a threshold that only grows
+    once such a block is freed. The kinematics and the segmentation allocate and free
+    thousands of arrays of 64 KiB to a few MiB, so the same memory was handed back and
+    faulted in again some 10,000 times (0.03-0.1 s of system time on a 10-minute take). Blocks up to 32 MiB (glibc's largest threshold) now come from the
+    heap, and the heap is trimmed only past 256 MiB free; the process's peak memory does
+    not change. Another C library, or no ``mallopt``: nothing is changed.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):  # pragma: no cover - not glibc
+        return
+    mallopt(_M_MMAP_THRESHOLD, 32 << 20)
+    mallopt(_M_TRIM_THRESHOLD, 256 << 20)
 
 
 def _segment(args: argparse.Namespace) -> int:

@@ -47,11 +47,14 @@ VALID_CHANNELS = {
 }
 
 # Frames are converted in chunks so memory stays near the size of the parsed numbers
-# (the same numbers at any chunk size: every step is per frame). On the 10-minute take,
-# in a fresh process, 16384 frames (a joint's (4, frames) float32 buffer is 256 KB) read
-# about 8 % faster than 8192 (more numpy calls) and than 36000 (more page faults);
-# 65536 was 30 % slower than 8192.
-CHUNK_FRAMES = 16384
+# (the same numbers at any chunk size: every step is per frame). Not a power of two: at
+# 16384 frames every row of a chunk's (joints, 3 or 4, frames) float32 buffers starts a
+# multiple of 64 KiB from the others, the rows an operation reads at once fall in the same
+# cache sets, and the kinematics of the 10-minute take took 0.13-0.15 s instead of
+# 0.10-0.11 s at 16000 or 16400 (bench/bench_core.py, 2026-12-22). 16000 frames (a
+# joint's (4, frames) buffer is 250 KB) read faster than 8192 (more numpy calls) and
+# than 36000 or 72000 (more memory, more page faults in a fresh process).
+CHUNK_FRAMES = 16000
 
 
 @dataclass
