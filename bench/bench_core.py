@@ -326,6 +326,33 @@ def whole_process(
     }
 
 
+def whole_processes(
+    runs: dict[str, tuple[list[str], int, dict[str, str | None] | None]],
+) -> dict[str, dict[str, Any]]:
+    """:func:`whole_process` of several commands, ``{name: (cmd, reps, env)}``, their runs
+    interleaved (one run of each in turn, for as many rounds as each has runs), so a
+    machine that gets busier or quieter during the benchmark moves every command's times
+    alike and their ratios stay comparable."""
+    acc: dict[str, dict[str, Any]] = {
+        name: {"cmd": cmd, "walls_s": [], "cpus_s": [], "peak_rss_mb": 0.0, "out": ""}
+        for name, (cmd, _, _) in runs.items()
+    }
+    for i in range(max(reps for _, reps, _ in runs.values())):
+        for name, (cmd, reps, env) in runs.items():
+            if i >= reps:
+                continue
+            stdout, wall, peak, cpu = run_process(cmd, env=env)
+            a = acc[name]
+            a["walls_s"].append(wall)
+            a["cpus_s"].append(cpu)
+            a["peak_rss_mb"] = max(a["peak_rss_mb"], peak)
+            a["out"] = stdout
+    for a in acc.values():
+        a["wall_s"] = med(a["walls_s"])
+        a["cpu_s"] = med(a["cpus_s"])
+    return acc
+
+
 def log(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
@@ -608,35 +635,46 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             compile_bytecode(baseline_source(args.baseline) / "backend" / "buyofu")
     for key in [k for k in ("ten", "cmu") if k in paths]:
         path = str(paths[key])
-        log(f"buyofu segment --json {paths[key].name} x{reps_fast} (whole process) ...")
-        # as a user runs it: numpy's BLAS on one core (ONE_CORE, as everywhere here), but
-        # OMP_NUM_THREADS unset, so Arrow's CSV reader has its default pool (every core)
-        ours = whole_process([*cli, "segment", "--json", path], reps_fast, env=USER_THREADS)
-        doc = json.loads(ours.pop("out"))
-        files[key]["n_frames"] = doc["n_frames"]
-        ours["n_boundaries"] = {p: len(r.get("boundaries", [])) for p, r in doc["parts"].items()}
-        one = whole_process(
-            [*cli, "segment", "--json", path], reps_fast, env={"OMP_NUM_THREADS": "1"}
-        )
-        one.pop("out")
-        entry: dict[str, Any] = {"buyofu": ours, "buyofu_one_thread": one}
+        # One run of each command in turn (buyofu, buyofu with Arrow on one thread, the
+        # baseline, the peers), so the ratios are of runs under the same load.
+        # buyofu as a user runs it: numpy's BLAS on one core (ONE_CORE, as everywhere
+        # here), but OMP_NUM_THREADS unset, so Arrow's CSV reader has its default pool
+        # (every core); the one-thread rows set it to 1.
+        seg = [*cli, "segment", "--json", path]
+        runs: dict[str, tuple[list[str], int, dict[str, str | None] | None]] = {
+            "buyofu": (seg, reps_fast, USER_THREADS),
+            "buyofu_one_thread": (seg, reps_fast, {"OMP_NUM_THREADS": "1"}),
+        }
         if args.baseline:
             src = baseline_source(args.baseline)
-            log(f"the baseline {src.name} on {paths[key].name} x{reps_fast} ...")
-            base = whole_process(
+            runs["baseline"] = (
                 [sys.executable, "-m", "buyofu.cli", "segment", "--json", path],
                 reps_fast,
-                env={**USER_THREADS, "PYTHONPATH": str(src / "backend")},
+                {**USER_THREADS, "PYTHONPATH": str(src / "backend")},
             )
-            base.pop("out")
-            base["rev"] = src.name.removeprefix("baseline-")
-            entry["baseline"] = base
-        variants = [("peer", [], args.naive_reps)]
+        peers = {"peer": ([*peer_cmd, path], args.naive_reps, None)}
         if not args.skip_early:
-            variants.append(("peer_early", ["--decimate-early"], reps_slow))
-        for name, extra, reps in variants:
-            log(f"naive peer{' ' + extra[0] if extra else ''} on {paths[key].name} x{reps} ...")
-            r = whole_process([*peer_cmd, path, *extra], reps)
+            peers["peer_early"] = ([*peer_cmd, path, "--decimate-early"], reps_slow, None)
+        runs.update(peers)
+        log(
+            f"{paths[key].name}, whole processes, interleaved: "
+            + ", ".join(f"{name} x{reps}" for name, (_, reps, _) in runs.items())
+            + " ..."
+        )
+        got = whole_processes(runs)
+        ours, one = got["buyofu"], got["buyofu_one_thread"]
+        doc = json.loads(ours.pop("out"))
+        one.pop("out")
+        files[key]["n_frames"] = doc["n_frames"]
+        ours["n_boundaries"] = {p: len(r.get("boundaries", [])) for p, r in doc["parts"].items()}
+        entry: dict[str, Any] = {"buyofu": ours, "buyofu_one_thread": one}
+        if args.baseline:
+            base = got["baseline"]
+            base.pop("out")
+            base["rev"] = baseline_source(args.baseline).name.removeprefix("baseline-")
+            entry["baseline"] = base
+        for name in peers:
+            r = got[name]
             out = json.loads(r.pop("out"))
             r["times"] = out["times"]
             r["ratio"] = r["wall_s"] / ours["wall_s"]
@@ -904,7 +942,10 @@ def fragment(res: dict[str, Any], tab: str) -> str:
     lines += [
         "- Whole processes: the wall time of a fresh process from start to exit (interpreter, "
         "imports, reading, the work, writing the JSON to a file), medians of "
-        f"{2 if res['quick'] else 5} runs for buyofu, the peer as listed in results.json. "
+        f"{2 if res['quick'] else 5} runs for buyofu, the peer as listed in results.json; "
+        "the runs of buyofu, its variants, the baseline and the peers on a file are "
+        "interleaved (one of each in turn), so a change in the machine's load moves them "
+        "alike. "
         "`buyofu segment --json FILE` segments all five parts; the peer "
         "(`bench/naive_yukawa.py`, written from the paper alone: its own line-by-line BVH "
         "parser, forward kinematics over every joint with nested lists, the Haar step by "
