@@ -301,16 +301,29 @@ def _marker_map_note(args: argparse.Namespace, motion: Any, result: Any) -> str:
     missing = {p: r.reason for p, r in result.parts.items() if not r.available}
     if not missing:
         return ""
+    from buyofu.readers.marker_inference import MAP_HINT
+
     info = rep.extra.get("marker_map", {})
     labels = rep.extra.get("labels", [])
+    covered = [p for p, r in result.parts.items() if r.available]
     if info.get("source") == "none":
         why = (
             f"no shipped marker map covers its {len(labels)} marker labels"
             f" ({', '.join(labels[:6])}{', ...' if len(labels) > 6 else ''})"
         )
+    elif info.get("source") == "inferred":
+        why = (
+            "no shipped marker map covers its labels, and the map read from the labels"
+            f" covers only {', '.join(covered) or 'no part'}"
+        )
     else:
         why = f"the shipped marker map {info.get('name')!r} it matched has no markers for them"
-    reasons = "; ".join(f"{p}: {r}" for p, r in missing.items())
+
+    def reason(text: str) -> str:
+        # the readers' hint on what to do is said once, at the end
+        return text.replace(f"; {MAP_HINT}", "").replace(MAP_HINT, "").strip("; ")
+
+    reasons = "; ".join(f"{p}: {reason(r)}" for p, r in missing.items())
     return (
         f"buyofu: note: {rep.file}: parts {', '.join(missing)} are unavailable because {why}"
         f" ({reasons}). Give a marker map with --markers MAP.json (see docs/formats.md)."

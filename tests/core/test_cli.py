@@ -168,6 +168,18 @@ def test_a_c3d_no_map_covers_says_which_parts_why_and_to_give_markers(tmp_path):
     assert all(not p["available"] for p in doc["parts"].values())
 
 
+def test_a_c3d_whose_labels_give_some_parts_says_the_map_was_inferred(shared_data):
+    # The DFKI labels name no side: the map read from them covers the torso only. The
+    # note says so (not "the shipped marker map 'inferred'") and gives the hint once.
+    out = run("segment", str(shared_data / "dfki" / "subject1_run1.c3d"))
+    assert out.returncode == 0, out.stderr
+    note = out.stderr
+    assert "parts HD, RAM, LAM, LG are unavailable" in note
+    assert "the map read from the labels covers only BD" in note
+    assert "shipped marker map 'inferred'" not in note
+    assert note.count("--markers") == 1 and "a side is never guessed" in note
+
+
 def test_a_missing_part_is_an_error_only_when_asked_for(tmp_path, shared_data):
     c3d = shared_data / "dfki" / "subject1_run1.c3d"
     markers = shared_data / "dfki" / "markers.json"
