@@ -24,6 +24,13 @@ class MotionFormatError(ValueError):
         return ": ".join(parts)
 
     def to_dict(self) -> dict[str, str]:
+        """The error as data, for a JSON report.
+
+        Returns
+        -------
+        dict of str to str
+            ``{"file", "where", "message"}``; ``where`` may be empty.
+        """
         return {"file": self.file, "where": self.where, "message": self.message}
 
 

@@ -328,6 +328,19 @@ def chance_score(rec: Recording, count: int, fps: float, n_frames: int, tol: flo
     """The chance floor: ``count`` evenly spaced boundaries, scored as
     :func:`score_recording` scores a detector's.
 
+    Parameters
+    ----------
+    rec : Recording
+        Its truth is the reference.
+    count : int
+        How many boundaries (a detector's count on this take).
+    fps : float
+        The take's frame rate.
+    n_frames : int
+        The take's length at ``fps``; the boundaries are spread over it.
+    tol : float
+        Matching window in 30 fps frames.
+
     Returns
     -------
     Score

@@ -62,10 +62,24 @@ class Feed:
     source_defined: np.ndarray | None = None  # ``defined`` at the file's rate
 
     def defined_mask(self) -> np.ndarray:
+        """Where the feed is defined, whether or not ``defined`` was given.
+
+        Returns
+        -------
+        np.ndarray
+            ``(n_frames,)`` bool: ``defined``, or all True when it is None.
+        """
         n = self.positions.shape[0]
         return np.ones(n, dtype=bool) if self.defined is None else self.defined
 
     def bridged_mask(self) -> np.ndarray:
+        """Where a short gap was filled, whether or not ``bridged`` was given.
+
+        Returns
+        -------
+        np.ndarray
+            ``(n_frames,)`` bool: ``bridged``, or all False when it is None.
+        """
         n = self.positions.shape[0]
         return np.zeros(n, dtype=bool) if self.bridged is None else self.bridged
 
@@ -94,7 +108,18 @@ class Bridged:
 
 
 def defined_runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """``[start, end)`` of each run of True in a 1-d bool array."""
+    """``[start, end)`` of each run of True in a 1-d bool array.
+
+    Parameters
+    ----------
+    mask : np.ndarray
+        ``(n,)`` bool.
+
+    Returns
+    -------
+    list of tuple of int
+        ``(start, end)`` of each run, in order; empty when ``mask`` has no True.
+    """
     d = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
     return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist(), strict=True))
 
@@ -118,6 +143,23 @@ def fill_missing(x: np.ndarray, max_gap: float = np.inf) -> Bridged:
     at most ``max_gap`` rows between valid rows; longer gaps and the rows before the
     first / after the last valid row stay NaN (undefined: holding the edge value would
     be a rest that did not happen). Raises :class:`PartUnavailable` when no row is valid.
+
+    Parameters
+    ----------
+    x : np.ndarray
+        ``(n_frames, k)`` samples; a row with a NaN or inf in any column is missing.
+    max_gap : float, optional
+        Longest gap bridged, in rows (frames at the samples' rate); default: no limit.
+
+    Returns
+    -------
+    Bridged
+        ``values`` float64 ``(n_frames, k)``, the missing rows outside bridged gaps NaN.
+
+    Raises
+    ------
+    PartUnavailable
+        When no row is valid.
 
     >>> b = fill_missing(np.array([[np.nan], [0.0], [np.nan], [2.0], [np.nan] * 1]), 1)
     >>> b.values[:, 0].tolist()[1:4], b.defined.tolist(), b.bridged.tolist()
@@ -143,7 +185,20 @@ def fill_missing(x: np.ndarray, max_gap: float = np.inf) -> Bridged:
 
 def slerp(q0: np.ndarray, q1: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Spherical linear interpolation of ``(n, 4)`` unit quaternions at ``u`` ``(n,)`` in
-    [0, 1], along the shorter arc (``q1`` is taken in ``q0``'s hemisphere first)."""
+    [0, 1], along the shorter arc (``q1`` is taken in ``q0``'s hemisphere first).
+
+    Parameters
+    ----------
+    q0, q1 : np.ndarray
+        ``(n, 4)`` unit quaternions ``(x, y, z, w)``, the ends of each arc.
+    u : np.ndarray
+        ``(n,)`` position along each arc: 0 gives ``q0``, 1 gives ``q1`` (up to sign).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n, 4)`` unit quaternions.
+    """
     dot = np.einsum("ij,ij->i", q0, q1)
     q1 = np.where(dot[:, None] < 0, -q1, q1)
     dot = np.clip(np.abs(dot), -1.0, 1.0)
@@ -161,7 +216,28 @@ def fill_quaternions(q: np.ndarray, max_gap: float = np.inf, normalise: bool = T
     by slerp between the valid samples on either side, after putting the later one in
     the earlier one's hemisphere (``q`` and ``-q`` are one rotation; interpolating the
     components of two opposite signs would pass near zero). Rows are normalised (without
-    a gap, only if ``normalise``: :func:`resample_rows` normalises after filtering)."""
+    a gap, only if ``normalise``: :func:`resample_rows` normalises after filtering).
+
+    Parameters
+    ----------
+    q : np.ndarray
+        ``(n_frames, 4)`` quaternions ``(x, y, z, w)``; a row with any non-finite
+        component is missing.
+    max_gap : float, optional
+        Longest gap bridged, in rows (frames at the samples' rate); default: no limit.
+    normalise : bool, optional
+        Normalise the rows when none is missing (default True).
+
+    Returns
+    -------
+    Bridged
+        ``values`` float64 ``(n_frames, 4)``, the missing rows outside bridged gaps NaN.
+
+    Raises
+    ------
+    PartUnavailable
+        When no row is valid.
+    """
     q = np.asarray(q, dtype=np.float64)
     bad = ~np.isfinite(q @ np.ones(4))
     n = q.shape[0]
@@ -186,7 +262,21 @@ def fill_quaternions(q: np.ndarray, max_gap: float = np.inf, normalise: bool = T
 def speed_of(positions: np.ndarray, fps: float) -> np.ndarray:
     """``(n_frames, 3)`` metres → ``(n_frames,)`` speed in m/s (central differences,
     one-sided at the ends). NaN rows stay NaN; each run of finite rows is differentiated
-    on its own, so no speed is taken across a gap."""
+    on its own, so no speed is taken across a gap.
+
+    Parameters
+    ----------
+    positions : np.ndarray
+        ``(n_frames, 3)`` positions in metres at ``fps``; NaN rows are missing.
+    fps : float
+        Frame rate of ``positions``, frames per second.
+
+    Returns
+    -------
+    np.ndarray
+        ``(n_frames,)`` speed in m/s; 0 for a defined row alone between gaps, and all 0
+        for a take shorter than two frames.
+    """
     n = positions.shape[0]
     if n < 2:
         return np.zeros(n)
@@ -204,7 +294,19 @@ def speed_of(positions: np.ndarray, fps: float) -> np.ndarray:
 
 
 def continuous_quaternions(q: np.ndarray) -> np.ndarray:
-    """Flip signs of ``(n, 4)`` quaternions so consecutive ones lie in one hemisphere."""
+    """Flip signs of ``(n, 4)`` quaternions so consecutive ones lie in one hemisphere.
+
+    Parameters
+    ----------
+    q : np.ndarray
+        ``(n, 4)`` quaternions ``(x, y, z, w)``; the first keeps its sign. The sign is not
+        followed across a NaN row (the row after one keeps its own).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n, 4)`` float64 copy, the same rotations.
+    """
     q = np.array(q, dtype=np.float64)
     if len(q) < 2:
         return q
@@ -217,7 +319,19 @@ def continuous_quaternions(q: np.ndarray) -> np.ndarray:
 
 
 def heading_quaternions(q_waist: np.ndarray) -> np.ndarray:
-    """Twist about the vertical (Y) axis of ``(n, 4)`` (x, y, z, w) orientations."""
+    """Twist about the vertical (Y) axis of ``(n, 4)`` (x, y, z, w) orientations.
+
+    Parameters
+    ----------
+    q_waist : np.ndarray
+        ``(n, 4)`` unit quaternions ``(x, y, z, w)`` in the Y-up world; NaN rows missing.
+
+    Returns
+    -------
+    np.ndarray
+        ``(n, 4)`` unit quaternions about Y (only ``y`` and ``w`` nonzero); the identity
+        where the twist is undefined (a 180 degree swing), NaN where the input is.
+    """
     twist = np.zeros_like(q_waist)
     twist[:, 1] = q_waist[:, 1]
     twist[:, 3] = q_waist[:, 3]
@@ -240,7 +354,18 @@ def _orientation(
 
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of ``(..., 4)`` quaternions ``(x, y, z, w)``: rotation ``a`` after ``b``."""
+    """Hamilton product of ``(..., 4)`` quaternions ``(x, y, z, w)``: rotation ``a`` after ``b``.
+
+    Parameters
+    ----------
+    a, b : np.ndarray
+        ``(..., 4)`` quaternions, broadcast against each other.
+
+    Returns
+    -------
+    np.ndarray
+        ``(..., 4)`` product ``a ⊗ b``.
+    """
     ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
     bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
     return np.stack(
@@ -255,14 +380,38 @@ def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def quat_inv(q: np.ndarray) -> np.ndarray:
-    """Inverse of unit quaternions (the conjugate)."""
+    """Inverse of unit quaternions (the conjugate).
+
+    Parameters
+    ----------
+    q : np.ndarray
+        ``(..., 4)`` unit quaternions ``(x, y, z, w)``.
+
+    Returns
+    -------
+    np.ndarray
+        ``(..., 4)`` float64 copy with ``x, y, z`` negated.
+    """
     out = np.array(q, dtype=np.float64)
     out[..., :3] *= -1.0
     return out
 
 
 def quat_apply_inverse(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Rotate ``(n, 3)`` vectors by the inverse of ``(n, 4)`` unit quaternions."""
+    """Rotate ``(n, 3)`` vectors by the inverse of ``(n, 4)`` unit quaternions.
+
+    Parameters
+    ----------
+    q : np.ndarray
+        ``(n, 4)`` unit quaternions ``(x, y, z, w)``.
+    v : np.ndarray
+        ``(n, 3)`` vectors (any unit).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n, 3)``, ``R(q[i])^T v[i]`` for each row; NaN where either input is.
+    """
     u = -q[:, :3]
     w = q[:, 3:4]
     t = 2.0 * np.cross(u, v)
@@ -297,7 +446,19 @@ def _relative_feature(q_ref_frame: np.ndarray, q_point: np.ndarray) -> np.ndarra
 
 
 def heading_change(q_waist: np.ndarray) -> np.ndarray:
-    """The waist's rotation about the vertical since its first defined frame, ``(n, 4)``."""
+    """The waist's rotation about the vertical since its first defined frame, ``(n, 4)``.
+
+    Parameters
+    ----------
+    q_waist : np.ndarray
+        ``(n, 4)`` waist orientations ``(x, y, z, w)`` in the Y-up world; NaN rows missing.
+
+    Returns
+    -------
+    np.ndarray
+        ``(n, 4)`` unit quaternions about Y (:func:`heading_quaternions` relative to its
+        value at the first defined frame, the identity there); NaN where the input is.
+    """
     head_q = heading_quaternions(q_waist)
     ok = np.isfinite(head_q[:, 3])
     first = int(np.argmax(ok)) if ok.any() else 0
@@ -356,6 +517,37 @@ def prepare_part(
     bridged at the file's rate, low-passed and resampled (:func:`resample_rows`: the
     capture resampled to that rate with an anti-alias filter), and the features are
     computed at the analysis rate; ``Feed.source_defined`` keeps the file-rate mask.
+
+    Parameters
+    ----------
+    motion : Motion
+        The capture, at its file rate ``motion.fps``.
+    part_map : PartMap
+        Which point plays each role (the part's roles and the waist, ``root``).
+    part : str
+        A key of ``PART_ROLES``: ``"HD"``, ``"BD"``, ``"RAM"``, ``"LAM"`` or ``"LG"``.
+    body_frame : str, optional
+        One of ``BODY_FRAMES`` (above); unused for ``"LG"``.
+    max_gap_s : float, optional
+        Longest gap bridged, seconds (default ``MAX_GAP_S``, 0.2 s).
+    cache : dict, optional
+        Shared between the parts of one motion (above); None for a private one.
+    analysis_fps : float, optional
+        Rate of the feeds, frames per second; 0 (default) or ``motion.fps``: no resampling.
+
+    Returns
+    -------
+    list of Feed
+        One per role of ``PART_ROLES[part]`` that ``part_map`` maps, in that order, each
+        sampled at the analysis rate (speed in m/s at that rate).
+
+    Raises
+    ------
+    PartUnavailable
+        When no point is mapped to the part's roles, or a mapped point (or the waist) has
+        no valid sample.
+    ValueError
+        When ``body_frame`` is not one of ``BODY_FRAMES``.
     """
     memo: dict[tuple[str, int], Any] = {} if cache is None else cache
     src_fps = motion.fps
@@ -515,15 +707,32 @@ def prepare_part(
 
 
 def analysis_times(n_frames: int, fps: float, analysis_fps: float) -> np.ndarray:
-    """Positions (in native frames, float) of the analysis-rate samples of a take."""
+    """Positions (in native frames, float) of the analysis-rate samples of a take.
+
+    Parameters
+    ----------
+    n_frames : int
+        Length of the take at ``fps``.
+    fps : float
+        The take's (native) frame rate, frames per second.
+    analysis_fps : float
+        The analysis rate, frames per second (> 0).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n_out,)`` float, ``0, r, 2r, ...`` with ``r = fps / analysis_fps``, up to the
+        last native frame ``n_frames - 1``.
+    """
     n_out = int(np.floor((n_frames - 1) * analysis_fps / fps)) + 1
     return np.arange(n_out) * (fps / analysis_fps)
 
 
 # The anti-alias low-pass, in shares of the analysis Nyquist frequency (analysis_fps / 2):
 # flat up to PASS_EDGE (10 Hz at 30 fps, above the 6-10 Hz of voluntary human movement),
-# at least 53 dB down (a Hamming window's stopband) from the Nyquist frequency (15 Hz) up,
-# so what is above it cannot fold back into the band; the cut-off (-6 dB) is midway.
+# 47-53 dB down, depending on the ratio of the rates (docs/algorithm.md), from the Nyquist
+# frequency (15 Hz) up, so what is above it cannot fold back into the band; the cut-off
+# (-6 dB) is midway.
 ANTIALIAS_PASS_EDGE = 2.0 / 3.0
 ANTIALIAS_STOP_EDGE = 1.0
 HAMMING_WIDTH = 3.3  # a Hamming-windowed sinc of N taps has a transition ~3.3 / N cycles/sample
@@ -537,6 +746,18 @@ def antialias_kernel(fps: float, analysis_fps: float) -> np.ndarray:
     frequency (12.5 Hz for 30 fps), transition from ``ANTIALIAS_PASS_EDGE`` (10 Hz) to
     the Nyquist frequency (15 Hz); the length grows with ``fps / analysis_fps`` (81 taps,
     0.67 s, at 120 → 30 fps).
+
+    Parameters
+    ----------
+    fps : float
+        The rate the kernel is applied at (the file's), frames per second.
+    analysis_fps : float
+        The lower rate resampled to, frames per second; it sets the band edges.
+
+    Returns
+    -------
+    np.ndarray
+        ``(n_taps,)`` float64, odd length, symmetric, summing to 1.
 
     >>> k = antialias_kernel(120.0, 30.0)
     >>> len(k), round(float(k.sum()), 12)
@@ -562,6 +783,23 @@ def lowpass(x: np.ndarray, kernel: np.ndarray, step: int = 1, start: int = 0) ->
     (it fades over half the kernel). Fitting a line or a parabola to the ends instead
     was tried: on the DFKI takes, which start with the hand accelerating, it left a
     step at the start and so a boundary there in most takes.
+
+    Parameters
+    ----------
+    x : np.ndarray
+        ``(n,)`` or ``(n, k)`` samples, finite (filter one defined run at a time).
+    kernel : np.ndarray
+        Odd-length symmetric FIR taps, e.g. :func:`antialias_kernel`.
+    step : int, optional
+        Keep every ``step``-th sample (default 1: all).
+    start : int, optional
+        Index of the first sample kept (default 0).
+
+    Returns
+    -------
+    np.ndarray
+        ``x[start::step]``'s shape, filtered; unfiltered when ``n < 2`` or the kernel
+        has one tap.
 
     >>> x = np.linspace(0.0, 1.0, 200)
     >>> bool(np.allclose(lowpass(x, antialias_kernel(120.0, 30.0)), x))  # a ramp passes
@@ -609,6 +847,31 @@ def resample_rows(
     quaternions, put in one hemisphere along each run before filtering (``q`` and
     ``-q`` are one rotation) and normalised after: for the small spread of orientations
     within one kernel this is the chordal mean of the rotations, weighted.
+
+    Parameters
+    ----------
+    values : np.ndarray
+        ``(n, k)`` samples at ``fps``; only the rows in ``defined`` are read.
+    defined : np.ndarray
+        ``(n,)`` bool, the usable rows.
+    bridged : np.ndarray
+        ``(n,)`` bool, the rows filled in a short gap.
+    fps : float
+        Rate of ``values``, frames per second.
+    analysis_fps : float
+        The rate resampled to, frames per second (> 0).
+    quaternion : bool, optional
+        The rows are ``(x, y, z, w)`` quaternions (default False).
+
+    Returns
+    -------
+    values : np.ndarray
+        ``(n_out, k)`` float64 at ``analysis_fps`` (``n_out = len(analysis_times(n, ...))``),
+        NaN where not defined.
+    defined : np.ndarray
+        ``(n_out,)`` bool.
+    bridged : np.ndarray
+        ``(n_out,)`` bool, defined samples near a bridged frame.
     """
     values = np.asarray(values, dtype=np.float64)
     flat = values.reshape(values.shape[0], -1)
@@ -651,6 +914,21 @@ def resample_feed(feed: Feed, fps: float, analysis_fps: float) -> Feed:
     :func:`buyofu.segment.segment` resamples the inputs instead (``prepare_part``'s
     ``analysis_fps``), which is cheaper and, for positions taken relative to the waist
     origin or in the world, the same.
+
+    Parameters
+    ----------
+    feed : Feed
+        A feed prepared at ``fps`` (e.g. :func:`prepare_part` without ``analysis_fps``).
+    fps : float
+        The feed's rate, frames per second.
+    analysis_fps : float
+        The rate resampled to, frames per second; 0 (or below) or ``fps``: none.
+
+    Returns
+    -------
+    Feed
+        At ``analysis_fps`` (``source_defined``: the input's ``defined``, at ``fps``), or
+        ``feed`` itself when no resampling is asked for.
     """
     if analysis_fps <= 0 or abs(analysis_fps - fps) < 1e-9:
         return feed

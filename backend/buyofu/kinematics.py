@@ -39,6 +39,18 @@ def euler_matrices(angles_deg: np.ndarray, order: str) -> np.ndarray:
 
     Intrinsic rotations in the listed order, ``R = R_order[0] @ R_order[1] @ R_order[2]``:
     the BVH and Acclaim convention (equal to scipy's ``from_euler(order.upper())``).
+
+    Parameters
+    ----------
+    angles_deg : np.ndarray
+        ``(F, len(order))`` angles in degrees, column ``k`` about axis ``order[k]``.
+    order : str
+        One to three letters of ``XYZ``, either case.
+
+    Returns
+    -------
+    np.ndarray
+        ``(F, 3, 3)`` float64 rotation matrices.
     """
     angles = np.radians(np.asarray(angles_deg, dtype=np.float64))
     if angles.shape[0] == 0:
@@ -58,6 +70,18 @@ def fixed_axis_matrices(angles_deg: np.ndarray, axes: str) -> np.ndarray:
     (world) axes, first listed applied first, which is :func:`euler_matrices` with the
     order and the angles reversed.
 
+    Parameters
+    ----------
+    angles_deg : np.ndarray
+        ``(F, len(axes))`` angles in degrees, column ``k`` about axis ``axes[k]``.
+    axes : str
+        Up to three letters of ``XYZ``; empty gives identities.
+
+    Returns
+    -------
+    np.ndarray
+        ``(F, 3, 3)`` float64 rotation matrices.
+
     >>> r = fixed_axis_matrices(np.array([[90.0, 90.0]]), "XZ")[0]
     >>> (np.round(r @ [0.0, 1.0, 0.0], 6) + 0.0).tolist()  # Y turned about X to Z, Z stays
     [0.0, 0.0, 1.0]
@@ -72,7 +96,20 @@ def fixed_axis_matrices(angles_deg: np.ndarray, axes: str) -> np.ndarray:
 def axis_frame(angles_xyz_deg: np.ndarray, order: str) -> np.ndarray:
     """The ``(3, 3)`` frame of an Acclaim ``axis A B C ORDER`` line: the angles are
     listed X, Y, Z and applied about fixed axes in ``ORDER`` (``axis a b c XYZ`` is
-    ``Rz(c) Ry(b) Rx(a)``)."""
+    ``Rz(c) Ry(b) Rx(a)``).
+
+    Parameters
+    ----------
+    angles_xyz_deg : np.ndarray
+        ``(3,)`` angles in degrees about X, Y and Z, in that order whatever ``order`` is.
+    order : str
+        The order the rotations are applied in, e.g. ``"XYZ"`` (either case).
+
+    Returns
+    -------
+    np.ndarray
+        ``(3, 3)`` float64 rotation matrix.
+    """
     angles = np.asarray(angles_xyz_deg, dtype=np.float64)
     listed = [AXES.index(a) for a in order.upper()]
     return fixed_axis_matrices(angles[None, listed], order.upper())[0]
@@ -80,7 +117,18 @@ def axis_frame(angles_xyz_deg: np.ndarray, order: str) -> np.ndarray:
 
 def matmul33(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``(F, 3, 3) @ (F, 3, 3)`` as 27 vectorised multiply-adds (faster than np.matmul
-    on stacks of small matrices)."""
+    on stacks of small matrices).
+
+    Parameters
+    ----------
+    a, b : np.ndarray
+        ``(F, 3, 3)`` stacks of matrices.
+
+    Returns
+    -------
+    np.ndarray
+        ``(F, 3, 3)`` float64, ``a[f] @ b[f]`` for each frame.
+    """
     out = np.empty(np.broadcast_shapes(a.shape, b.shape))
     for i in range(3):
         a0, a1, a2 = a[:, i, 0:1], a[:, i, 1:2], a[:, i, 2:3]
@@ -89,7 +137,20 @@ def matmul33(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def apply33(a: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``(F, 3, 3) @ (F, 3)`` (or ``(3,)``) → ``(F, 3)``."""
+    """``(F, 3, 3) @ (F, 3)`` (or ``(3,)``) → ``(F, 3)``.
+
+    Parameters
+    ----------
+    a : np.ndarray
+        ``(F, 3, 3)`` matrices.
+    v : np.ndarray
+        ``(F, 3)`` vectors, one per frame, or one ``(3,)`` vector for all frames.
+
+    Returns
+    -------
+    np.ndarray
+        ``(F, 3)``, ``a[f] @ v[f]`` for each frame.
+    """
     v = np.broadcast_to(v, (a.shape[0], 3))
     return a[:, :, 0] * v[:, 0:1] + a[:, :, 1] * v[:, 1:2] + a[:, :, 2] * v[:, 2:3]
 
@@ -102,11 +163,24 @@ def forward_kinematics(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Global positions and rotations of a joint tree.
 
-    ``parents``: parent index per joint, -1 for a root; a parent precedes its children.
-    ``offsets``: ``(J, 3)`` joint offset from its parent in the parent's frame.
-    ``local_rotations``: ``(F, J, 3, 3)``. ``translations``: ``(F, J, 3)`` extra local
-    translation (BVH position channels), added to the offset, or None.
-    Returns ``(positions (F, J, 3), rotations (F, J, 3, 3))`` in the file's units.
+    Parameters
+    ----------
+    parents : sequence of int
+        Parent index per joint, -1 for a root; a parent precedes its children.
+    offsets : np.ndarray
+        ``(J, 3)`` joint offset from its parent in the parent's frame, in the file's units.
+    local_rotations : np.ndarray
+        ``(F, J, 3, 3)`` rotation of each joint relative to its parent.
+    translations : np.ndarray, optional
+        ``(F, J, 3)`` extra local translation (BVH position channels), added to the
+        offset; None for none.
+
+    Returns
+    -------
+    positions : np.ndarray
+        ``(F, J, 3)`` float64 global positions, in the file's units.
+    rotations : np.ndarray
+        ``(F, J, 3, 3)`` float64 global rotations.
     """
     n_frames, n_joints = local_rotations.shape[:2]
     positions = np.empty((n_frames, n_joints, 3))
@@ -128,6 +202,16 @@ def matrices_to_quaternions(matrices: np.ndarray) -> np.ndarray:
     """``(..., 3, 3)`` rotation matrices → ``(..., 4)`` unit quaternions ``(x, y, z, w)``.
 
     Shepperd's method, vectorised (the algorithm scipy uses), with ``w >= 0``.
+
+    Parameters
+    ----------
+    matrices : np.ndarray
+        ``(..., 3, 3)`` rotation matrices.
+
+    Returns
+    -------
+    np.ndarray
+        ``(..., 4)`` float64 unit quaternions ``(x, y, z, w)``, ``w >= 0``.
     """
     shape = matrices.shape[:-2]
     m = matrices.reshape(-1, 3, 3)
@@ -167,7 +251,25 @@ Z_UP_TO_Y_UP_QUAT = np.array([-np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5)])
 
 
 def to_y_up(positions: np.ndarray, up_axis: str) -> np.ndarray:
-    """Rotate ``(..., 3)`` positions from a ``"Z"``- or ``"Y"``-up world into Y up."""
+    """Rotate ``(..., 3)`` positions from a ``"Z"``- or ``"Y"``-up world into Y up.
+
+    Parameters
+    ----------
+    positions : np.ndarray
+        ``(..., 3)`` positions in the file's world.
+    up_axis : str
+        The file's up axis, ``"Y"`` or ``"Z"`` (either case).
+
+    Returns
+    -------
+    np.ndarray
+        ``(..., 3)`` positions, Y up; ``positions`` itself (not a copy) when already Y up.
+
+    Raises
+    ------
+    ValueError
+        For an up axis other than Y or Z.
+    """
     if up_axis.upper() == "Y":
         return positions
     if up_axis.upper() == "Z":
@@ -176,7 +278,21 @@ def to_y_up(positions: np.ndarray, up_axis: str) -> np.ndarray:
 
 
 def quaternions_to_y_up(quats: np.ndarray, up_axis: str) -> np.ndarray:
-    """Express ``(..., 4)`` global orientations (x, y, z, w) in the Y-up world."""
+    """Express ``(..., 4)`` global orientations (x, y, z, w) in the Y-up world.
+
+    Parameters
+    ----------
+    quats : np.ndarray
+        ``(..., 4)`` global orientations in the file's world; a row with any NaN is missing.
+    up_axis : str
+        The file's up axis, ``"Y"`` or ``"Z"`` (either case; anything but Y is taken as Z).
+
+    Returns
+    -------
+    np.ndarray
+        ``(..., 4)`` orientations in the Y-up world, float64, NaN rows where the input
+        had a non-finite component; ``quats`` itself (not a copy) when already Y up.
+    """
     if up_axis.upper() == "Y":
         return quats
     flat = quats.reshape(-1, 4)
@@ -201,7 +317,20 @@ _AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
 
 def quat_mul_jm(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """Hamilton product ``a ⊗ b`` of ``(4, F)`` quaternions (rotation ``b``, then ``a``
-    in the parent's frame: ``R(a ⊗ b) = R(a) @ R(b)``); ``out`` must not be ``a`` or ``b``."""
+    in the parent's frame: ``R(a ⊗ b) = R(a) @ R(b)``); ``out`` must not be ``a`` or ``b``.
+
+    Parameters
+    ----------
+    a, b : np.ndarray
+        ``(4, F)`` quaternions ``(x, y, z, w)`` (broadcast against each other).
+    out : np.ndarray, optional
+        ``(4, F)`` array to write the product into; None allocates one.
+
+    Returns
+    -------
+    np.ndarray
+        ``(4, F)`` product: ``out`` when given, else a new ``np.result_type(a, b)`` array.
+    """
     ax, ay, az, aw = a
     bx, by, bz, bw = b
     if out is None:
@@ -220,6 +349,19 @@ def euler_quaternions_jm(angles_deg: np.ndarray, order: str) -> np.ndarray:
     :func:`euler_matrices`: ``q = q_order[0] ⊗ q_order[1] ⊗ q_order[2]``, each an
     elementary ``(sin(θ/2) e_axis, cos(θ/2))``.
 
+    Parameters
+    ----------
+    angles_deg : np.ndarray
+        ``(len(order), F)`` angles in degrees, row ``k`` about axis ``order[k]``; float32
+        stays float32, other dtypes are taken as float64.
+    order : str
+        One to three letters of ``XYZ``, either case.
+
+    Returns
+    -------
+    np.ndarray
+        ``(4, F)`` unit quaternions ``(x, y, z, w)``, in the angles' float dtype.
+
     >>> q = euler_quaternions_jm(np.array([[90.0], [0.0], [0.0]]), "ZYX")
     >>> np.round(q[:, 0], 6).tolist()  # 90 degrees about Z
     [0.0, 0.0, 0.707107, 0.707107]
@@ -236,7 +378,24 @@ def euler_quaternions_sc(
 ) -> np.ndarray:
     """:func:`euler_quaternions_jm` from the sines and cosines of the half angles
     (``(k, F)`` each, one row per axis of ``order``), so a reader can take them for all
-    its channels at once."""
+    its channels at once.
+
+    Parameters
+    ----------
+    sin_half, cos_half : np.ndarray
+        ``(len(order), F)`` sines and cosines of the half angles, row ``k`` for axis
+        ``order[k]``.
+    order : str
+        One to three letters of ``XYZ``, either case.
+    out : np.ndarray, optional
+        ``(4, F)`` array to write the result into; None allocates one of ``sin_half``'s
+        dtype.
+
+    Returns
+    -------
+    np.ndarray
+        ``(4, F)`` unit quaternions ``(x, y, z, w)`` (``out`` when given).
+    """
     axes = [_AXIS_INDEX[c] for c in order.upper()]
     n = sin_half.shape[1]
     q = np.empty((4, n), dtype=sin_half.dtype) if out is None else out
@@ -262,7 +421,20 @@ def euler_quaternions_sc(
 
 
 def quat_apply_jm(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Rotate ``(3, F)`` vectors (or a constant ``(3,)``) by ``(4, F)`` unit quaternions."""
+    """Rotate ``(3, F)`` vectors (or a constant ``(3,)``) by ``(4, F)`` unit quaternions.
+
+    Parameters
+    ----------
+    q : np.ndarray
+        ``(4, F)`` unit quaternions ``(x, y, z, w)``.
+    v : np.ndarray
+        ``(3, F)`` vectors, one per frame, or one ``(3,)`` vector for all frames.
+
+    Returns
+    -------
+    np.ndarray
+        ``(3, F)`` rotated vectors, ``R(q[:, f]) v[:, f]``.
+    """
     u = q[:3]
     w = q[3]
     if v.ndim == 1:

@@ -193,6 +193,13 @@ class Score:
     ratio: float  # N_d / N_c
 
     def to_dict(self) -> dict[str, float]:
+        """The scores as data, for a JSON report.
+
+        Returns
+        -------
+        dict of str to float
+            Every attribute by name (``n_c``, ``n_d`` and ``matched`` stay int; NaN stays NaN).
+        """
         return asdict(self)
 
 

@@ -47,6 +47,13 @@ class IngestReport:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        """The report as data, for JSON.
+
+        Returns
+        -------
+        dict of str to Any
+            Every field by name (``dataclasses.asdict``: the dicts and lists are copies).
+        """
         return asdict(self)
 
 
@@ -116,22 +123,46 @@ class Motion:
 
     @property
     def n_frames(self) -> int:
-        """Number of frames."""
+        """Number of frames.
+
+        Returns
+        -------
+        int
+            ``positions.shape[0]``, frames at ``fps``.
+        """
         return int(self.positions.shape[0])
 
     @property
     def n_points(self) -> int:
-        """Number of points (joints, End Sites or markers)."""
+        """Number of points (joints, End Sites or markers).
+
+        Returns
+        -------
+        int
+            ``positions.shape[1]``.
+        """
         return int(self.positions.shape[1])
 
     @property
     def duration(self) -> float:
-        """Seconds from the first to one frame past the last."""
+        """Seconds from the first to one frame past the last.
+
+        Returns
+        -------
+        float
+            ``n_frames / fps``, seconds.
+        """
         return self.n_frames / self.fps
 
     @property
     def has_orientation(self) -> np.ndarray:
-        """``(n_points,)`` bool: the point carries orientations at least somewhere."""
+        """``(n_points,)`` bool: the point carries orientations at least somewhere.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_points,)
+            True where some frame has a finite ``w``; all False without ``orientations``.
+        """
         if self.orientations is None:
             return np.zeros(self.n_points, dtype=bool)
         return np.any(np.isfinite(self.orientations[..., 3]), axis=0)
@@ -173,6 +204,16 @@ class Motion:
 
     def index(self, name: str) -> int:
         """The index of the point called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A point name, exactly as in ``names``.
+
+        Returns
+        -------
+        int
+            Its index along the point axis of ``positions`` and ``orientations``.
 
         Raises
         ------

@@ -80,11 +80,29 @@ class SyntheticTake:
 
     @property
     def n_frames(self) -> int:
+        """The take's length.
+
+        Returns
+        -------
+        int
+            The number of rows of ``channels``.
+        """
         return int(self.channels.shape[0])
 
 
 def min_jerk(tau: np.ndarray) -> np.ndarray:
-    """Minimum-jerk profile 0 → 1 on tau in [0, 1]."""
+    """Minimum-jerk profile 0 → 1 on tau in [0, 1].
+
+    Parameters
+    ----------
+    tau : np.ndarray
+        Normalised time; clipped to [0, 1], so the profile holds 0 before and 1 after.
+
+    Returns
+    -------
+    np.ndarray
+        ``10 τ³ − 15 τ⁴ + 6 τ⁵``, the shape of ``tau``.
+    """
     t = np.clip(tau, 0.0, 1.0)
     return t**3 * (10 - 15 * t + 6 * t**2)
 
@@ -118,6 +136,35 @@ def generate(
     angle, a sinusoid of that amplitude at a random frequency in ``jitter_hz`` (below
     ``fps / 2``) and phase, the vibration of a marker or a sensor strap; it is drawn
     from its own generator, so the motion itself is that of the take without jitter.
+
+    Parameters
+    ----------
+    seconds : float, optional
+        Duration; the take has ``round(seconds * fps)`` frames.
+    fps : float, optional
+        Frames per second.
+    seed : int, optional
+        Seed of the random schedule, targets and noise.
+    noise_deg : float, optional
+        Standard deviation of the Gaussian noise, degrees (0: none).
+    moving : tuple of str, optional
+        The parts that move (default all of ``buyofu.body.PARTS``); the others hold the
+        base pose and have no planted boundaries of their own.
+    jitter_deg : float, optional
+        Amplitude of the jitter, degrees (0: none).
+    jitter_hz : (float, float), optional
+        The range of the jitter's frequencies, Hz.
+
+    Returns
+    -------
+    SyntheticTake
+        ``channels`` ``(n_frames, 96)`` (root position in cm, then Z, Y, X degrees per
+        joint) and ``boundaries`` per part in frames at ``fps``.
+
+    Raises
+    ------
+    ValueError
+        With ``jitter_deg``, a ``jitter_hz`` not inside ``(0, fps / 2)``.
     """
     rng = np.random.default_rng(seed)
     n = int(round(seconds * fps))
@@ -181,7 +228,22 @@ def generate(
 
 def bvh_text(take: SyntheticTake, decimals: int = 4, scale: float = 1.0) -> bytes:
     """The take as a BVH file (bytes); ``scale`` multiplies every length (a larger or
-    smaller performer: bone offsets and the root's position)."""
+    smaller performer: bone offsets and the root's position).
+
+    Parameters
+    ----------
+    take : SyntheticTake
+        The take.
+    decimals : int, optional
+        Decimals of the motion values written (default 4).
+    scale : float, optional
+        Factor on the lengths (default 1: the skeleton's centimetres).
+
+    Returns
+    -------
+    bytes
+        ASCII BVH text in centimetres, one frame per row at ``take.fps``.
+    """
     lines = ["HIERARCHY"]
     children: dict[str | None, list[int]] = {}
     for i, (_, parent, _) in enumerate(SKELETON):
@@ -226,6 +288,18 @@ def bvh_text(take: SyntheticTake, decimals: int = 4, scale: float = 1.0) -> byte
 
 
 def to_motion(take: SyntheticTake) -> Motion:
+    """The take through the BVH reader, as a real file would go.
+
+    Parameters
+    ----------
+    take : SyntheticTake
+        The take.
+
+    Returns
+    -------
+    Motion
+        Positions in metres, global orientations, at ``take.fps``.
+    """
     from buyofu.readers.bvh import parse_bvh
 
     return parse_bvh(bvh_text(take), "synthetic.bvh", units="cm")
@@ -234,7 +308,24 @@ def to_motion(take: SyntheticTake) -> Motion:
 def demo_motion(
     seconds: float = 30.0, fps: float = 30.0, seed: int = 0, moving: tuple[str, ...] = PARTS
 ) -> tuple[Motion, dict[str, list[int]]]:
-    """A synthetic :class:`Motion` and its planted boundaries per part."""
+    """A synthetic :class:`Motion` and its planted boundaries per part.
+
+    Parameters
+    ----------
+    seconds, fps : float, optional
+        Duration (default 30 s) and frames per second, as for :func:`generate`.
+    seed : int, optional
+        As for :func:`generate`.
+    moving : tuple of str, optional
+        The parts that move, as for :func:`generate`.
+
+    Returns
+    -------
+    motion : Motion
+        The take read back from BVH (metres).
+    boundaries : dict of str to list of int
+        Per part, the planted boundary frames at ``fps``.
+    """
     take = generate(seconds, fps, seed, moving=moving)
     return to_motion(take), take.boundaries
 
@@ -249,7 +340,22 @@ FIGURES: dict[str, tuple[tuple[float, float, float], float]] = {
 
 
 def repeated_take(sequence: list[str], **kw: Any) -> tuple[Motion, list[tuple[int, int]]]:
-    """:func:`repeated_bvh` read back: the :class:`Motion` and the figures' spans."""
+    """:func:`repeated_bvh` read back: the :class:`Motion` and the figures' spans.
+
+    Parameters
+    ----------
+    sequence : list of str
+        Names of :data:`FIGURES`, in order.
+    **kw : Any
+        Keyword arguments of :func:`repeated_bvh`.
+
+    Returns
+    -------
+    motion : Motion
+        The take (metres).
+    spans : list of (int, int)
+        Each figure's ``[start, end)`` frames.
+    """
     from buyofu.readers.bvh import parse_bvh
 
     text, spans = repeated_bvh(sequence, **kw)
@@ -274,6 +380,32 @@ def repeated_bvh(
     The whole performer can face another way (``heading_deg``, about the vertical), stand
     elsewhere (``offset_cm``), be larger (``scale``: every length) and move slower
     (``stretch``): the same figures, for testing what symbols must not depend on.
+
+    Parameters
+    ----------
+    sequence : list of str
+        Names of :data:`FIGURES`, in order.
+    fps : float, optional
+        Frames per second.
+    seed : int, optional
+        Seed of the durations, rests and amplitudes.
+    heading_deg : float, optional
+        The root's rotation about the vertical, degrees.
+    offset_cm : (float, float, float), optional
+        Added to the root's position, centimetres (before ``scale``, which multiplies it too).
+    scale : float, optional
+        Factor on every length.
+    stretch : float, optional
+        Factor on each figure's duration (the rests do not change).
+    amplitude_jitter : float, optional
+        Each figure's amplitude is multiplied by a uniform ``1 ± amplitude_jitter``.
+
+    Returns
+    -------
+    text : bytes
+        The BVH file, centimetres.
+    spans : list of (int, int)
+        Each figure's ``[start, end)`` frames at ``fps``.
     """
     rng = np.random.default_rng(seed)
     plan = []

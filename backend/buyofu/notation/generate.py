@@ -86,7 +86,19 @@ class Generated:
 
 
 def check_clip(clip: Clip) -> None:
-    """Refuse a clip without joint rotations (a marker-only capture such as C3D)."""
+    """Refuse a clip without joint rotations (a marker-only capture such as C3D).
+
+    Parameters
+    ----------
+    clip : Clip
+        The clip to check.
+
+    Raises
+    ------
+    NotationError
+        A point other than an End Site has no orientation, or the clip's frames are not
+        inside its capture.
+    """
     m = clip.motion
     if m.orientations is None or not bool(np.all(m.has_orientation | m.is_end_site)):
         raise NotationError(
@@ -102,7 +114,18 @@ def check_clip(clip: Clip) -> None:
 
 def local_rotations(motion: Motion) -> np.ndarray:
     """``(n_frames, n_points, 4)`` rotations relative to the parent (the root's: global),
-    scalar-last, from a motion's global orientations."""
+    scalar-last, from a motion's global orientations.
+
+    Parameters
+    ----------
+    motion : Motion
+        A motion with ``orientations`` (asserted): global, scalar-last.
+
+    Returns
+    -------
+    np.ndarray
+        ``(n_frames, n_points, 4)`` float64 quaternions ``(x, y, z, w)``.
+    """
     assert motion.orientations is not None
     q = motion.orientations.astype(np.float64)
     out = q.copy()
@@ -113,7 +136,20 @@ def local_rotations(motion: Motion) -> np.ndarray:
 
 
 def bone_offsets(motion: Motion, frame: int = 0) -> np.ndarray:
-    """``(n_points, 3)`` metres: each joint's offset in its parent's frame (root: 0)."""
+    """``(n_points, 3)`` metres: each joint's offset in its parent's frame (root: 0).
+
+    Parameters
+    ----------
+    motion : Motion
+        A motion with ``orientations`` (asserted).
+    frame : int, optional
+        The frame measured (default the first).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n_points, 3)`` float64, metres.
+    """
     assert motion.orientations is not None
     pos = motion.positions[frame].astype(np.float64)
     ori = motion.orientations[frame].astype(np.float64)
@@ -128,7 +164,26 @@ def forward(
     parents: tuple[int, ...], offsets: np.ndarray, root_pos: np.ndarray, local: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Positions ``(n, J, 3)`` and global orientations ``(n, J, 4)`` from local rotations
-    ``(n, J, 4)``, bone offsets ``(J, 3)`` and the root's position ``(n, 3)``."""
+    ``(n, J, 4)``, bone offsets ``(J, 3)`` and the root's position ``(n, 3)``.
+
+    Parameters
+    ----------
+    parents : tuple of int
+        Each joint's parent, -1 for a root; a parent must come before its children.
+    offsets : np.ndarray
+        ``(J, 3)`` metres, each joint's offset in its parent's frame (a root's is unused).
+    root_pos : np.ndarray
+        ``(n, 3)`` metres, the position of every root joint.
+    local : np.ndarray
+        ``(n, J, 4)`` rotations relative to the parent, scalar-last (a root's: global).
+
+    Returns
+    -------
+    positions : np.ndarray
+        ``(n, J, 3)`` float64, metres.
+    orientations : np.ndarray
+        ``(n, J, 4)`` float64 global quaternions ``(x, y, z, w)``, ``w >= 0``.
+    """
     n, n_j = local.shape[:2]
     pos = np.zeros((n, n_j, 3))
     glob = np.zeros((n, n_j, 4))
@@ -150,7 +205,25 @@ def forward(
 def resample(clip: Clip, length: int, names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
     """The clip stretched to ``length`` frames: local rotations ``(length, J, 4)`` for the
     base skeleton's joints ``names`` (NaN for a joint the clip lacks) and the root's
-    position ``(length, 3)``."""
+    position ``(length, 3)``.
+
+    Parameters
+    ----------
+    clip : Clip
+        The clip; its motion must have orientations.
+    length : int
+        Output frames (>= 1); source times ``k · (n − 1) / (length − 1)``.
+    names : tuple of str
+        The base skeleton's joint names, matched by name with the clip's.
+
+    Returns
+    -------
+    local : np.ndarray
+        ``(length, len(names), 4)`` float64 scalar-last local rotations, NaN for a joint
+        the clip lacks.
+    root_pos : np.ndarray
+        ``(length, 3)`` float64, the clip's root position in metres.
+    """
     m = clip.motion
     seg = m.frames(clip.start_frame, clip.end_frame)
     local = local_rotations(seg)
@@ -210,11 +283,18 @@ def generate(
     n_frames : int, optional
         The output length; default the end of the last placement.
 
+    Returns
+    -------
+    Generated
+        The motion (``fps``, the base skeleton, global orientations; its bone offsets in
+        ``metadata["offsets"]``) and every lane's joins and gaps, in output frames.
+
     Raises
     ------
     NotationError
-        No placement, an unknown part, overlapping clips on a lane, a clip without joint
-        rotations, or a clip lacking a joint of its part that the base skeleton has.
+        No placement, an unknown part, a negative start or a length below 1, overlapping
+        clips on a lane, a clip without joint rotations or outside its capture's frames,
+        or a clip lacking a joint of its part that the base skeleton has.
     """
     if not placements:
         raise NotationError("the notation has no placed symbol to generate motion from")

@@ -49,6 +49,27 @@ class Transcribed:
 
 
 def symbol_distance(shape: PrimitiveShape, sym: SymbolShapes, rule: str = "member") -> float:
+    """The distance from a shape to a symbol, by ``rule`` (see the module docstring).
+
+    Parameters
+    ----------
+    shape : PrimitiveShape
+        The primitive.
+    sym : SymbolShapes
+        A symbol of the shape's part with at least one member.
+    rule : {"member", "exemplar"}, optional
+        Distance to the nearest member (default), or to the exemplar alone.
+
+    Returns
+    -------
+    float
+        :func:`buyofu.symbols.distance` (its default metric), body sizes.
+
+    Raises
+    ------
+    ValueError
+        An unknown rule, or a member of another layout.
+    """
     if rule == "exemplar":
         return distance(shape, sym.members[sym.exemplar])
     if rule == "member":
@@ -104,7 +125,22 @@ def transcribe(
 
 def to_notation_frames(start: int, end: int, fps: float, notation_fps: float) -> tuple[int, int]:
     """A primitive's ``[start, end)`` frames at ``fps`` → ``(start, length)`` at the
-    notation's rate (rounded; length at least one frame)."""
+    notation's rate (rounded; length at least one frame).
+
+    Parameters
+    ----------
+    start, end : int
+        The primitive's ``[start, end)`` frames at ``fps``.
+    fps : float
+        The capture's frame rate.
+    notation_fps : float
+        The notation's frame rate.
+
+    Returns
+    -------
+    tuple of (int, int)
+        ``(start, length)`` in frames at ``notation_fps``.
+    """
     s = int(round(start * notation_fps / fps))
     e = int(round(end * notation_fps / fps))
     return s, max(1, e - s)

@@ -29,6 +29,23 @@ FORMATS = {
 
 
 def detect_format(path: str | Path) -> str:
+    """The reader a file needs, from its extension (case ignored).
+
+    Parameters
+    ----------
+    path : str or Path
+        File name or path; only its suffix is looked at, the file is not opened.
+
+    Returns
+    -------
+    str
+        ``"bvh"``, ``"asf_amc"`` (for ``.amc`` and ``.asf``), ``"c3d"`` or ``"sensor_csv"``.
+
+    Raises
+    ------
+    MotionFormatError
+        When the extension is none of :data:`FORMATS`.
+    """
     ext = Path(path).suffix.lower()
     try:
         return FORMATS[ext]
@@ -62,6 +79,39 @@ def read_motion(
     (defaults to ``path``'s name), so a service reading an uploaded temporary file can
     name the user's file. ``points`` lets the BVH reader compute only the joints a
     caller needs (:func:`buyofu.readers.bvh.parse_bvh`); other readers return every point.
+
+    Parameters
+    ----------
+    path : str or Path
+        Capture file to read; for ASF/AMC, the AMC motion file.
+    asf : str or Path, optional
+        ASF skeleton of an AMC file; required for AMC, refused for other formats.
+    markers : str, Path, dict, MarkerMap or None, optional
+        C3D marker map: a map file's path, its parsed dict, or a :class:`MarkerMap`; None
+        lets the C3D reader choose. Refused for other formats.
+    units : str, optional
+        Length unit of the file's coordinates (``m``, ``cm``, ``mm``, ``in``, ``ft``); None
+        keeps what the file says or the reader assumes.
+    up_axis : str, optional
+        ``"Y"`` or ``"Z"``; None keeps the file's or the reader's default.
+    fps : float, optional
+        File frame rate, frames per second; None keeps the file's (120 for AMC).
+    name : str, optional
+        File name for messages and for picking the format; default ``path``'s name.
+    points : callable, optional
+        BVH only: given the parsed motion, returns the joint names to compute; None
+        computes every joint. Ignored by the other readers.
+
+    Returns
+    -------
+    Motion
+        The capture, with its :class:`~buyofu.motion.IngestReport` attached.
+
+    Raises
+    ------
+    MotionFormatError
+        For an unsupported extension, an option given for the wrong format, an AMC without
+        ``asf``, an ASF given as ``path``, or bad input found by the reader.
     """
     fmt = detect_format(name or path)
     display = name or Path(path).name

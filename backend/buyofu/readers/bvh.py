@@ -68,6 +68,14 @@ class BvhJoint:
 
     @property
     def rotation_order(self) -> str:
+        """The axes of the joint's rotation channels, in channel order.
+
+        Returns
+        -------
+        str
+            E.g. ``"ZXY"`` for ``Zrotation Xrotation Yrotation``; ``""`` without rotation
+            channels.
+        """
         return "".join(c[0] for c in self.channels if c.endswith("rotation"))
 
 
@@ -99,7 +107,28 @@ class _Lines:
 
 def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
     """Parse everything up to the first frame. ``data`` is the whole file (bytes, or a
-    read-only mmap: only its first pages are read here)."""
+    read-only mmap: only its first pages are read here).
+
+    Parameters
+    ----------
+    data : bytes or mmap.mmap
+        The whole BVH file.
+    file : str
+        File name the error messages name.
+
+    Returns
+    -------
+    BvhHierarchy
+        Joints in file order (End Sites included), the declared frame count and
+        ``Frame Time`` (seconds), and where the first frame starts (line and byte offset).
+
+    Raises
+    ------
+    MotionFormatError
+        For an empty or binary file, a malformed HIERARCHY (unbalanced braces, bad
+        ``OFFSET`` or ``CHANNELS``, no ROOT), a missing ``MOTION``, ``Frames:`` or
+        ``Frame Time:``, a frame count below 1 or a ``Frame Time`` outside 1e-6-3600 s.
+    """
     m = re.search(rb"^[ \t]*MOTION[ \t]*\r?$", data, flags=re.MULTILINE)
     if not data[:4096].strip() and not data[:].strip():  # the whole file only if its head is blank
         raise MotionFormatError(file, "", "empty file; expected a BVH starting with HIERARCHY")
@@ -405,6 +434,33 @@ def read_bvh(
     pose otherwise); ``up_axis`` (``"Y"``, the BVH convention, or ``"Z"``) the file's
     vertical axis, rotated into Y up; ``fps`` replaces the ``Frame Time`` rate.
     ``points`` (see :func:`parse_bvh`) limits the kinematics to the joints a caller needs.
+
+    Parameters
+    ----------
+    path : str or Path
+        BVH file to read (memory-mapped when possible).
+    units : str, optional
+        Length unit of the file's numbers; None guesses it from the rest pose's largest
+        extent (:func:`~buyofu.readers.units.guess_units_from_extent`).
+    up_axis : str, optional
+        ``"Y"`` or ``"Z"``; None means Y.
+    fps : float, optional
+        Frame rate, frames per second; None takes ``1 / Frame Time``, snapped to a whole
+        rate within 0.01 %.
+    name : str, optional
+        File name for messages and the report; default ``path``'s name.
+    points : callable, optional
+        As in :func:`parse_bvh`; None computes every joint.
+
+    Returns
+    -------
+    Motion
+        As :func:`parse_bvh` returns it.
+
+    Raises
+    ------
+    MotionFormatError
+        When the file cannot be read, or for any bad input (see :func:`parse_bvh`).
     """
     file = name or Path(path).name
     try:
@@ -446,6 +502,40 @@ def parse_bvh(
     orientations are the same numbers as in a full read; the ingest report still
     describes the whole file. ``buyofu segment`` uses it to skip fingers, toes and End
     Sites; the service and the viewer read every joint.
+
+    Parameters
+    ----------
+    data : bytes
+        The whole BVH file.
+    file : str
+        File name for messages and the report.
+    units : str, optional
+        Length unit of the file's numbers; None guesses it from the rest pose's largest
+        extent (:func:`~buyofu.readers.units.guess_units_from_extent`).
+    up_axis : str, optional
+        ``"Y"`` or ``"Z"``; None means Y.
+    fps : float, optional
+        Frame rate, frames per second; None takes ``1 / Frame Time``, snapped to a whole
+        rate within 0.01 %.
+    points : callable, optional
+        Called with the skeleton, returns joint names to keep; unknown names are ignored,
+        and when none is known every joint is kept. None keeps every joint.
+
+    Returns
+    -------
+    Motion
+        ``Frames:`` frames at the file's (or the given) rate: positions ``(n_frames,
+        n_points, 3)`` float32 metres, Y up; orientations ``(n_frames, n_points, 4)``
+        float32 global quaternions (x, y, z, w) with w >= 0; with its
+        :class:`~buyofu.motion.IngestReport` (format ``"bvh"``). Rows past ``Frames:``
+        are ignored.
+
+    Raises
+    ------
+    MotionFormatError
+        For a bad hierarchy or header (:func:`parse_hierarchy`), a motion block with too
+        few frames or rows of the wrong length, a value that is not a finite number, bad
+        ``units``/``up_axis``/``fps``, or offsets and positions beyond the float32 range.
     """
     return _parse_bvh(data, file, None, units=units, up_axis=up_axis, fps=fps, points=points)
 
@@ -669,7 +759,19 @@ def _refuse_overflow(
 
 def skeleton(h: BvhHierarchy) -> Motion:
     """The joints and End Sites of a hierarchy as a :class:`Motion` with no frames (for
-    choosing a part map before the frames are read)."""
+    choosing a part map before the frames are read).
+
+    Parameters
+    ----------
+    h : BvhHierarchy
+        Parsed hierarchy (:func:`parse_hierarchy`).
+
+    Returns
+    -------
+    Motion
+        ``(0, n_joints, 3)`` positions, every joint and End Site in file order; ``fps``
+        is ``1 / Frame Time`` unrounded (not snapped as :func:`parse_bvh` does).
+    """
     n = len(h.joints)
     return Motion(
         positions=np.zeros((0, n, 3), dtype=np.float32),

@@ -83,6 +83,13 @@ class C3dMarkers:
 
     @property
     def n_frames(self) -> int:
+        """Frames of marker data read.
+
+        Returns
+        -------
+        int
+            ``positions.shape[0]``.
+        """
         return int(self.positions.shape[0])
 
 
@@ -286,7 +293,29 @@ def _labels(params: Mapping[str, Any], n_markers: int, warns: list[str]) -> list
 
 
 def read_c3d_markers(path: str | Path, *, name: str | None = None) -> C3dMarkers:
-    """Every marker of a C3D file, in the file's units and axes, before any map."""
+    """Every marker of a C3D file, in the file's units and axes, before any map.
+
+    Parameters
+    ----------
+    path : str or Path
+        C3D file to read.
+    name : str, optional
+        File name for messages; default ``path``'s name.
+
+    Returns
+    -------
+    C3dMarkers
+        Labels (blank ones numbered ``markerN``, repeats suffixed ``#2``...), positions
+        ``(n_frames, n_markers, 3)`` float64 in file units with NaN where the residual is
+        negative or a coordinate is not finite, and ``POINT:RATE`` (else the header rate)
+        as ``fps``.
+
+    Raises
+    ------
+    MotionFormatError
+        When the file cannot be read, is not a (little-endian) C3D, is truncated or
+        malformed, has no markers or no frames, or has no valid frame rate.
+    """
     file = name or Path(path).name
     try:
         raw = Path(path).read_bytes()
@@ -552,6 +581,38 @@ def read_c3d(
     of a shipped map such as ``"plug_in_gait"``); None tries the shipped maps.
     ``units`` overrides ``POINT:UNITS``; ``up_axis`` (``"Y"``/``"Z"``) overrides
     ``POINT:Y_SCREEN``; ``fps`` overrides ``POINT:RATE``.
+
+    Parameters
+    ----------
+    path : str or Path
+        C3D file to read.
+    markers : str, Path, Mapping, MarkerMap or None, optional
+        Marker map (see above); every label a user map names must be in the file (a
+        shipped map is applied leniently). None: the first shipped map that fits, else
+        one inferred from the labels, else one point per marker.
+    units : str, optional
+        Unit of the marker coordinates; None reads ``POINT:UNITS`` (mm when absent).
+    up_axis : str, optional
+        ``"Y"`` or ``"Z"``; None reads ``POINT:Y_SCREEN``/``X_SCREEN`` (Z when neither
+        says).
+    fps : float, optional
+        Frame rate, frames per second; None keeps the file's.
+    name : str, optional
+        File name for messages and the report; default ``path``'s name.
+
+    Returns
+    -------
+    Motion
+        One frame per C3D frame: positions ``(n_frames, n_points, 3)`` float32 metres, Y
+        up, NaN where all of a point's markers are missing; orientations ``(n_frames,
+        n_points, 4)`` float32 quaternions (x, y, z, w), NaN for points of fewer than three
+        markers; with its :class:`~buyofu.motion.IngestReport` (format ``"c3d"``).
+
+    Raises
+    ------
+    MotionFormatError
+        For an unreadable or malformed file (:func:`read_c3d_markers`), a bad marker map
+        or one naming labels the file lacks, or bad ``units``/``up_axis``/``fps``.
     """
     file = name or Path(path).name
     rate = None if fps is None else check_fps(fps, file)

@@ -251,7 +251,19 @@ MAP_HINT = (
 
 
 def tokens(label: str) -> list[str]:
-    """``"Subject:LShoulderBack"`` → ``["l", "shoulder", "back"]``."""
+    """``"Subject:LShoulderBack"`` → ``["l", "shoulder", "back"]``.
+
+    Parameters
+    ----------
+    label : str
+        Marker label as in the file.
+
+    Returns
+    -------
+    list of str
+        Lower-case tokens of the label without its subject prefix, split on separators
+        and case changes (step 1 of the module docstring).
+    """
     base = strip_prefix(label)
     out: list[str] = []
     for piece in _SEPARATORS.split(base):
@@ -302,7 +314,20 @@ def _split_glued(tok: str) -> tuple[str | None, tuple[str, str] | None, str | No
 
 
 def read_label(label: str) -> _Reading:
-    """The body word, side and position words of one label."""
+    """The body word, side and position words of one label.
+
+    Parameters
+    ----------
+    label : str
+        Marker label as in the file.
+
+    Returns
+    -------
+    _Reading
+        Body word and its segment class (None for both when the label names no body
+        part), side (``"left"``/``"right"``, None when absent or contradictory) and the
+        position words.
+    """
     toks = tokens(label)
     bodies: list[tuple[int, str, str]] = []  # (token index, word, class)
     sides: list[tuple[int, str, str]] = []  # (token index, side, word)
@@ -356,6 +381,13 @@ class Assignment:
     rule: str
 
     def to_dict(self) -> dict[str, str]:
+        """The assignment as JSON-ready data.
+
+        Returns
+        -------
+        dict
+            ``marker`` (its label), ``role`` (the point it feeds) and ``rule`` (why).
+        """
         return {"marker": self.marker, "role": self.role, "rule": self.rule}
 
 
@@ -369,6 +401,15 @@ class InferredMap:
     unavailable_parts: dict[str, str] = field(default_factory=dict)  # part code -> why
 
     def to_dict(self) -> dict[str, Any]:
+        """How the labels were read, as JSON-ready data (the report's ``inference``).
+
+        Returns
+        -------
+        dict
+            ``assignments`` (list of :meth:`Assignment.to_dict`), ``unused`` (list of
+            ``{"marker", "reason"}``) and ``unavailable_parts`` (part code -> why); the map
+            itself is left out.
+        """
         return {
             "assignments": [a.to_dict() for a in self.assignments],
             "unused": [{"marker": k, "reason": v} for k, v in self.unused.items()],
@@ -418,6 +459,20 @@ def infer_marker_map(labels: Sequence[str], *, name: str = "inferred") -> Inferr
 
     The map may be empty (no label names a body word); then ``map.points`` is empty and
     every part is in ``unavailable_parts``.
+
+    Parameters
+    ----------
+    labels : Sequence[str]
+        The file's marker labels.
+    name : str, optional
+        Name of the inferred map; default ``"inferred"``.
+
+    Returns
+    -------
+    InferredMap
+        The map (roles in :data:`ROLE_ORDER`, ``source`` ``"inferred"``), each assigned
+        marker's role and rule, the unused markers with why, and the parts (``HD``,
+        ``BD``, ``RAM``, ``LAM``, ``LG``) no point feeds, with why.
     """
     readings = {lab: read_label(lab) for lab in labels}
     # Left/right beside a position word on one body word are positions (step 3).
@@ -516,7 +571,21 @@ def infer_marker_map(labels: Sequence[str], *, name: str = "inferred") -> Inferr
 
 
 def missing_part_reasons(points: Sequence[str], map_name: str) -> dict[str, str]:
-    """Why each part has no point under a given or shipped map named ``map_name``."""
+    """Why each part has no point under a given or shipped map named ``map_name``.
+
+    Parameters
+    ----------
+    points : Sequence[str]
+        Point names the map gives in this file.
+    map_name : str
+        Map name the reasons quote.
+
+    Returns
+    -------
+    dict of str to str
+        Part code (``HD``, ``BD``, ``RAM``, ``LAM``, ``LG``) -> reason, for each part none
+        of whose roles is in ``points``; empty when every part has one.
+    """
     out: dict[str, str] = {}
     have = set(points)
     for part, (roles, _need) in _PART_NEEDS.items():

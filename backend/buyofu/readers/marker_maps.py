@@ -68,7 +68,19 @@ ROLE_PARENTS: dict[str, tuple[str, ...]] = {
 
 
 def role_parents(names: Sequence[str]) -> tuple[int, ...]:
-    """Parent index of each point named by a role (-1 for free names and the root)."""
+    """Parent index of each point named by a role (-1 for free names and the root).
+
+    Parameters
+    ----------
+    names : Sequence[str]
+        Point names of a motion, in its order.
+
+    Returns
+    -------
+    tuple of int
+        For each name, the index in ``names`` of the first of its :data:`ROLE_PARENTS`
+        present, else -1.
+    """
     index = {n: i for i, n in enumerate(names)}
     out = []
     for n in names:
@@ -82,7 +94,18 @@ def role_parents(names: Sequence[str]) -> tuple[int, ...]:
 
 
 def strip_prefix(label: str) -> str:
-    """``"Subject:LFHD"`` → ``"LFHD"`` (Vicon Nexus writes ``SUBJECT:LABEL``)."""
+    """``"Subject:LFHD"`` → ``"LFHD"`` (Vicon Nexus writes ``SUBJECT:LABEL``).
+
+    Parameters
+    ----------
+    label : str
+        Marker label as in the file.
+
+    Returns
+    -------
+    str
+        The part after the last ``:``, spaces stripped (the whole label without one).
+    """
     return label.rsplit(":", 1)[-1].strip()
 
 
@@ -97,7 +120,13 @@ class MarkerMap:
 
     @property
     def labels(self) -> tuple[str, ...]:
-        """Every label the map names, once, in map order."""
+        """Every label the map names, once, in map order.
+
+        Returns
+        -------
+        tuple of str
+            Labels in order of first appearance over ``points``.
+        """
         seen: dict[str, None] = {}
         for labels in self.points.values():
             for label in labels:
@@ -105,6 +134,14 @@ class MarkerMap:
         return tuple(seen)
 
     def to_dict(self) -> dict[str, Any]:
+        """The map as JSON-ready data (as in the ingest report's ``marker_map``).
+
+        Returns
+        -------
+        dict
+            ``name``, ``description``, ``source`` and ``points`` (point -> list of labels),
+            plus ``reference`` when set; ``min_label_share`` is left out.
+        """
         out: dict[str, Any] = {
             "name": self.name,
             "description": self.description,
@@ -123,7 +160,30 @@ def _map_error(map_name: str, where: str, message: str) -> MotionFormatError:
 def marker_map_from_dict(
     data: Any, *, name: str = "marker map", source: str = "given"
 ) -> MarkerMap:
-    """Validate a parsed map. ``name`` is used in messages when the map has none."""
+    """Validate a parsed map. ``name`` is used in messages when the map has none.
+
+    Parameters
+    ----------
+    data : Any
+        Parsed JSON: an object with ``points`` and optional ``name``, ``description``,
+        ``reference`` and ``min_label_share`` (a number in (0, 1], default 1).
+    name : str, optional
+        Map name for messages, and the map's name when ``data`` has none.
+    source : str, optional
+        ``"given"`` (default), ``"default"`` or ``"inferred"``, stored as ``source``.
+
+    Returns
+    -------
+    MarkerMap
+        Point names and labels stripped of surrounding spaces; a single label string
+        becomes a one-label point.
+
+    Raises
+    ------
+    MotionFormatError
+        When ``data`` is not an object, a field has the wrong type or value, ``points`` is
+        empty, a point has no labels, or a point lists a label twice.
+    """
     if not isinstance(data, Mapping):
         raise _map_error(name, "", "a marker map is a JSON object with a 'points' object")
     map_name = data.get("name", name)
@@ -177,7 +237,28 @@ def marker_map_from_dict(
 def load_marker_map(
     source: str | Path | Mapping[str, Any], *, source_kind: str = "given"
 ) -> MarkerMap:
-    """A map from a JSON file, a parsed dict, or the name of a shipped default map."""
+    """A map from a JSON file, a parsed dict, or the name of a shipped default map.
+
+    Parameters
+    ----------
+    source : str, Path or Mapping
+        Path of a JSON map file; a parsed map; or, when no such file exists, the name of
+        a shipped map (e.g. ``"plug_in_gait"``).
+    source_kind : str, optional
+        ``source`` recorded on a map read from a file or a dict; default ``"given"``.
+        A shipped map keeps ``"default"``.
+
+    Returns
+    -------
+    MarkerMap
+        The validated map.
+
+    Raises
+    ------
+    MotionFormatError
+        When the file does not exist and is no shipped map's name, cannot be read, is
+        not UTF-8 or not valid JSON, or the map is invalid (:func:`marker_map_from_dict`).
+    """
     if isinstance(source, Mapping):
         return marker_map_from_dict(source, name="marker map", source=source_kind)
     path = Path(source)
@@ -204,6 +285,30 @@ def load_marker_map(
 def parse_marker_map(
     text: str, *, name: str, stem: str | None = None, source_kind: str = "given"
 ) -> MarkerMap:
+    """A map from the text of a JSON map file.
+
+    Parameters
+    ----------
+    text : str
+        JSON text of the map.
+    name : str
+        File name the error messages name.
+    stem : str, optional
+        Map name when the JSON has no ``name``; default ``name``.
+    source_kind : str, optional
+        ``source`` recorded on the map; default ``"given"``.
+
+    Returns
+    -------
+    MarkerMap
+        The validated map.
+
+    Raises
+    ------
+    MotionFormatError
+        For invalid or too deeply nested JSON, or an invalid map; the error names
+        ``name``.
+    """
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -229,7 +334,14 @@ _DEFAULTS: list[MarkerMap] | None = None
 
 
 def default_marker_maps() -> list[MarkerMap]:
-    """The shipped maps in the order they are tried."""
+    """The shipped maps in the order they are tried.
+
+    Returns
+    -------
+    list of MarkerMap
+        One map per :data:`DEFAULT_MAP_FILES` entry, ``source`` ``"default"``; read once
+        and cached, a new list on each call.
+    """
     global _DEFAULTS
     if _DEFAULTS is None:
         maps = []
@@ -302,6 +414,29 @@ def resolve_map(m: MarkerMap, labels: Sequence[str], *, file: str, strict: bool)
     ``strict`` (user maps): a label the file lacks is a :class:`MotionFormatError`
     naming the map, the point and the label. Otherwise (default maps) absent labels are
     skipped and reported.
+
+    Parameters
+    ----------
+    m : MarkerMap
+        Map to apply.
+    labels : Sequence[str]
+        The file's marker labels, in column order.
+    file : str
+        Capture file name the error messages name.
+    strict : bool
+        True: absent or ambiguous labels raise; False: they are skipped (absent) or the
+        first match is used (ambiguous), with a warning.
+
+    Returns
+    -------
+    ResolvedMap
+        Marker columns and file labels per point (points with no label found are in
+        ``dropped``), and ``label_share``: the share of the map's labels found.
+
+    Raises
+    ------
+    MotionFormatError
+        With ``strict``, when a label is not in the file or matches several markers.
     """
     index = _LabelIndex(labels)
     indices: dict[str, list[int]] = {}
@@ -347,7 +482,22 @@ def resolve_map(m: MarkerMap, labels: Sequence[str], *, file: str, strict: bool)
 
 
 def match_default_map(labels: Sequence[str], *, file: str) -> ResolvedMap | None:
-    """The first shipped map that fits ``labels``, or None."""
+    """The first shipped map that fits ``labels``, or None.
+
+    Parameters
+    ----------
+    labels : Sequence[str]
+        The file's marker labels, in column order.
+    file : str
+        Capture file name for messages.
+
+    Returns
+    -------
+    ResolvedMap or None
+        The first map, in :data:`DEFAULT_MAP_FILES` order, that gives at least one point
+        and finds at least its ``min_label_share`` of its labels (applied leniently);
+        None when none does.
+    """
     for m in default_marker_maps():
         r = resolve_map(m, labels, file=file, strict=False)
         if r.indices and r.label_share >= m.min_label_share:

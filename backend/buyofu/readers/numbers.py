@@ -30,19 +30,52 @@ SHOWN_CHARS = 40
 
 
 def where_of(line: int | str) -> str:
-    """``7`` → ``"line 7"``; a place that is already a string (``":units"``) is kept."""
+    """``7`` → ``"line 7"``; a place that is already a string (``":units"``) is kept.
+
+    Parameters
+    ----------
+    line : int or str
+        Line number, or a place already written out.
+
+    Returns
+    -------
+    str
+        The place as an error message names it.
+    """
     return f"line {line}" if isinstance(line, int) else line
 
 
 def shown(token: str | bytes) -> str:
-    """A token as an error message shows it: quoted, at most 40 characters."""
+    """A token as an error message shows it: quoted, at most 40 characters.
+
+    Parameters
+    ----------
+    token : str or bytes
+        Token as read; bytes are decoded as UTF-8, bad bytes replaced.
+
+    Returns
+    -------
+    str
+        ``repr`` of the token's first :data:`SHOWN_CHARS` characters.
+    """
     if isinstance(token, bytes):
         token = token.decode("utf-8", "replace")
     return repr(token[:SHOWN_CHARS])
 
 
 def is_number(token: str | bytes) -> bool:
-    """True when Python's ``float`` reads ``token`` (``nan`` and ``inf`` included)."""
+    """True when Python's ``float`` reads ``token`` (``nan`` and ``inf`` included).
+
+    Parameters
+    ----------
+    token : str or bytes
+        Token to test.
+
+    Returns
+    -------
+    bool
+        Whether ``float(token)`` succeeds.
+    """
     try:
         float(token)
     except ValueError:
@@ -51,7 +84,29 @@ def is_number(token: str | bytes) -> bool:
 
 
 def parse_number(token: str, file: str, line: int | str, what: str) -> float:
-    """``token`` as a finite float; ``line`` is a line number or a place such as ``":units"``."""
+    """``token`` as a finite float; ``line`` is a line number or a place such as ``":units"``.
+
+    Parameters
+    ----------
+    token : str
+        Text to read.
+    file : str
+        File name the error message names.
+    line : int or str
+        Line number (shown as ``line N``) or a place such as ``":units"``, kept as is.
+    what : str
+        What is being read (``"OFFSET"``, ``"direction"``), named in the error message.
+
+    Returns
+    -------
+    float
+        The finite value.
+
+    Raises
+    ------
+    MotionFormatError
+        When ``token`` is not a number, or is NaN or infinite.
+    """
     try:
         value = float(token)
     except ValueError:
@@ -68,7 +123,31 @@ def parse_number(token: str, file: str, line: int | str, what: str) -> float:
 def parse_numbers(
     tokens: Sequence[str], count: int, file: str, line: int | str, what: str
 ) -> np.ndarray:
-    """Exactly ``count`` finite numbers as a float64 array ``(count,)``."""
+    """Exactly ``count`` finite numbers as a float64 array ``(count,)``.
+
+    Parameters
+    ----------
+    tokens : Sequence[str]
+        Tokens to read, one number each.
+    count : int
+        Number of tokens required.
+    file : str
+        File name the error message names.
+    line : int or str
+        Line number (shown as ``line N``) or a place such as ``":units"``, kept as is.
+    what : str
+        What is being read (``"OFFSET"``, ``"direction"``), named in the error message.
+
+    Returns
+    -------
+    np.ndarray
+        ``(count,)`` float64 values, in token order.
+
+    Raises
+    ------
+    MotionFormatError
+        When there are not exactly ``count`` tokens, or one is not a finite number.
+    """
     if len(tokens) != count:
         raise MotionFormatError(
             file, where_of(line), f"{what} needs {count} numbers, got {len(tokens)}"
@@ -77,7 +156,27 @@ def parse_numbers(
 
 
 def check_fps(fps: float, file: str, where: str = "fps") -> float:
-    """A frame rate given by the caller (``fps=``, ``--fps``): a positive finite number."""
+    """A frame rate given by the caller (``fps=``, ``--fps``): a positive finite number.
+
+    Parameters
+    ----------
+    fps : float
+        Frame rate as given, frames per second; anything ``float()`` accepts.
+    file : str
+        File name the error message names.
+    where : str, optional
+        Place the error message names; default ``"fps"``.
+
+    Returns
+    -------
+    float
+        The rate as a float, frames per second.
+
+    Raises
+    ------
+    MotionFormatError
+        When ``fps`` is not a number, or is not finite and positive.
+    """
     try:
         value = float(fps)
     except (TypeError, ValueError):
@@ -88,7 +187,19 @@ def check_fps(fps: float, file: str, where: str = "fps") -> float:
 
 
 def first_bad_token(tokens: Sequence[str | bytes]) -> int | None:
-    """Index of the first token that is not a number, or None (slow path, errors only)."""
+    """Index of the first token that is not a number, or None (slow path, errors only).
+
+    Parameters
+    ----------
+    tokens : Sequence[str or bytes]
+        Tokens of a block that numpy failed to parse.
+
+    Returns
+    -------
+    int or None
+        Index into ``tokens`` of the first one :func:`is_number` refuses; None when all
+        read (``nan`` and ``inf`` count as numbers here).
+    """
     for k, tok in enumerate(tokens):
         if not is_number(tok):
             return k

@@ -321,7 +321,39 @@ def read_sensor_csv(
     name: str | None = None,
 ) -> Motion:
     """Read a six-DOF sensor CSV into a :class:`Motion` (metres, Y up); ``units``,
-    ``up_axis`` and ``fps`` override the header (and the time column)."""
+    ``up_axis`` and ``fps`` override the header (and the time column).
+
+    Parameters
+    ----------
+    path : str or Path
+        Sensor CSV file to read (a UTF-8 byte-order mark is skipped).
+    units : str, optional
+        Unit of the position columns; None reads the ``units`` key (m when absent).
+    up_axis : str, optional
+        ``"Y"`` or ``"Z"``; None reads the ``up`` key (Y when absent).
+    fps : float, optional
+        Frame rate, frames per second; None reads the ``fps`` key, else the median step
+        of the ``time`` column.
+    name : str, optional
+        File name for messages and the report; default ``path``'s name.
+
+    Returns
+    -------
+    Motion
+        One point per sensor, in column order; one frame per frame number from the first
+        to the last (gaps NaN), else per data row. Positions ``(n_frames, n_sensors, 3)``
+        float32 metres, Y up; orientations ``(n_frames, n_sensors, 4)`` float32
+        quaternions (x, y, z, w), NaN for sensors without ``rx/ry/rz``; with its
+        :class:`~buyofu.motion.IngestReport` (format ``"sensor_csv"``).
+
+    Raises
+    ------
+    MotionFormatError
+        When the file cannot be read, is empty or not UTF-8, for a header key given twice
+        or with a bad value, a bad column row, a cell that is not a number, frame numbers
+        or times that do not increase, too large a frame gap, bad ``units``/``up_axis``/
+        ``fps``, or no frame rate at all.
+    """
     file = name or Path(path).name
     rate = None if fps is None else check_fps(fps, file)
     try:
@@ -598,6 +630,21 @@ def example_sensor_csv(seconds: float = 6.0, fps: float = 30.0, seed: int = 7) -
     """A deterministic 15-sensor capture: standing, a right-arm forward reach and return,
     a left-arm sideways raise and lower, and a shallow knee bend. Centimetres, degrees,
     intrinsic XYZ Euler angles, Y up, the subject facing +Z (+X is their left).
+
+    Parameters
+    ----------
+    seconds : float, optional
+        Duration in seconds (the movements are timed between 1 and 5.8 s).
+    fps : float, optional
+        Frame rate of the rows and of the ``# fps`` header, frames per second.
+    seed : int, optional
+        Seed of the sensor noise (0.5 mm on positions, 0.1 degrees on angles).
+
+    Returns
+    -------
+    str
+        The CSV text: header comments, a ``frame`` column and six columns per sensor
+        (:data:`EXAMPLE_SENSORS`), ``round(seconds * fps)`` rows, values to 2 decimals.
     """
     rng = np.random.default_rng(seed)
     n = int(round(seconds * fps))
@@ -704,7 +751,20 @@ def example_sensor_csv(seconds: float = 6.0, fps: float = 30.0, seed: int = 7) -
 
 
 def write_example_sensor_csv(path: str | Path, **kwargs: Any) -> Path:
-    """Write :func:`example_sensor_csv` to ``path`` (how the shipped example is made)."""
+    """Write :func:`example_sensor_csv` to ``path`` (how the shipped example is made).
+
+    Parameters
+    ----------
+    path : str or Path
+        File to write (UTF-8; replaced if it exists).
+    **kwargs : Any
+        Passed to :func:`example_sensor_csv` (``seconds``, ``fps``, ``seed``).
+
+    Returns
+    -------
+    Path
+        ``path`` as a :class:`~pathlib.Path`.
+    """
     out = Path(path)
     out.write_text(example_sensor_csv(**kwargs), encoding="utf-8")
     return out

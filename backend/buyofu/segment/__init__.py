@@ -85,13 +85,29 @@ class MethodRegistry(Mapping[str, "Method"]):
         return name in self._lazy or name in self._loaded
 
     def add(self, method: Method) -> None:
+        """Register ``method`` under its ``name``, replacing a method of that name.
+
+        A new name goes last in the order; a replaced one keeps its place.
+
+        Parameters
+        ----------
+        method : Method
+            The method object (see :class:`buyofu.segment.base.Method`).
+        """
         if method.name not in self:
             self._order.append(method.name)
         self._lazy.pop(method.name, None)
         self._loaded[method.name] = method
 
     def summaries(self) -> list[tuple[str, str]]:
-        """``(name, summary)`` of every method, importing none that is not loaded yet."""
+        """``(name, summary)`` of every method, importing none that is not loaded yet.
+
+        Returns
+        -------
+        list of (str, str)
+            One pair per method, in registration order; a built-in not loaded yet gives
+            its :class:`BuiltinMethod` summary.
+        """
         out = []
         for name in self._order:
             m = self._loaded.get(name)

@@ -49,6 +49,28 @@ class Params:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any] | None) -> Any:
+        """Build and validate the parameters from values given by name.
+
+        Parameters
+        ----------
+        data : dict or None
+            Parameter values by field name (times in seconds); a name not given, or
+            ``None`` for all, takes the default. A number given for a float field is
+            converted to float.
+
+        Returns
+        -------
+        Params
+            An instance of ``cls``, validated.
+
+        Raises
+        ------
+        ParameterError
+            For an unknown name; a value of the wrong type (a bool field needs a bool, a
+            number field an int or float but not a bool, a string field a str);
+            ``max_gap_s`` outside ``[0, 10]`` seconds; or a value the subclass's
+            ``validate`` rejects.
+        """
         data = dict(data or {})
         known = {f.name: f for f in fields(cls)}
         unknown = sorted(set(data) - set(known))
@@ -86,10 +108,23 @@ class Params:
         pass
 
     def to_dict(self) -> dict[str, Any]:
+        """Every parameter by name, defaults included.
+
+        Returns
+        -------
+        dict
+            ``field name → value``, in field order; ``from_dict`` accepts it back.
+        """
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
     def changed(self) -> dict[str, Any]:
-        """The parameters whose value differs from the method's default, by name."""
+        """The parameters whose value differs from the method's default, by name.
+
+        Returns
+        -------
+        dict
+            ``field name → value`` for those fields only; empty for the defaults.
+        """
         defaults = type(self)()
         return {
             f.name: getattr(self, f.name)
@@ -102,6 +137,12 @@ class Params:
 
         A manual correction that would make a shorter one is refused by the web page. The
         base rule is one analysis frame (0 when the method runs at the file's rate).
+
+        Returns
+        -------
+        float
+            Seconds: ``1 / analysis_fps``, or 0.0 when there is no ``analysis_fps`` or it
+            is 0.
         """
         fps = float(getattr(self, "analysis_fps", 0.0) or 0.0)
         return 1.0 / fps if fps > 0 else 0.0
@@ -113,9 +154,39 @@ class Method(Protocol):
     summary: str
 
     @property
-    def params_type(self) -> type[Params]: ...
+    def params_type(self) -> type[Params]:
+        """The method's parameter class.
 
-    def run_part(self, part: str, feeds: list[Feed], fps: float, params: Any) -> PartOutput: ...
+        Returns
+        -------
+        type of Params
+            The :class:`Params` subclass whose ``from_dict`` reads the method's parameters.
+        """
+        ...
+
+    def run_part(self, part: str, feeds: list[Feed], fps: float, params: Any) -> PartOutput:
+        """Find one part's boundaries.
+
+        Parameters
+        ----------
+        part : str
+            The part code (``HD``, ``BD``, ``RAM``, ``LAM``, ``LG``).
+        feeds : list of Feed
+            The part's representative points, all of the same length, sampled at
+            ``fps``; :func:`buyofu.segment.segment` passes one stretch between long gaps
+            at a time.
+        fps : float
+            The analysis rate the feeds are sampled at, frames per second.
+        params : Params
+            An instance of ``params_type``.
+
+        Returns
+        -------
+        PartOutput
+            Boundaries in analysis frames (strictly increasing, in ``1 .. n - 1``), their
+            cases and sources, the thresholds used and one :class:`FeedCurves` per feed.
+        """
+        ...
 
 
 def merge_close(candidates: list[Candidate], thr_d_frames: float) -> list[Candidate]:
@@ -124,6 +195,19 @@ def merge_close(candidates: list[Candidate], thr_d_frames: float) -> list[Candid
     Walk the sorted candidates; while the next one is closer than ``thr_d_frames`` to
     the current one, replace both by ``floor((n1 + n2) / 2)`` with the union of their
     cases; the merged candidate is compared with the next in turn.
+
+    Parameters
+    ----------
+    candidates : list of Candidate
+        In any order; not modified.
+    thr_d_frames : float
+        Merge distance in frames (at the rate the candidates' frames are in); a gap
+        strictly under it merges.
+
+    Returns
+    -------
+    list of Candidate
+        New candidates in frame order, with the merged cases and sources (copied sets).
     """
     ordered = sorted(candidates, key=lambda c: c.frame)
     out: list[Candidate] = []
@@ -146,7 +230,27 @@ def merge_close(candidates: list[Candidate], thr_d_frames: float) -> list[Candid
 def finish(
     candidates: list[Candidate], n_frames: int
 ) -> tuple[list[int], list[list[int]], list[dict[str, list[int]]]]:
-    """Apply the output convention: frames in 1 .. n_frames - 1, strictly increasing."""
+    """Apply the output convention: frames in 1 .. n_frames - 1, strictly increasing.
+
+    Frames are clamped into that range; a candidate that lands on or before the previous
+    one's frame is folded into it (cases and sources united).
+
+    Parameters
+    ----------
+    candidates : list of Candidate
+        In any order.
+    n_frames : int
+        Length of the curve the frames index.
+
+    Returns
+    -------
+    boundaries : list of int
+        The frames; empty when ``n_frames < 2``.
+    cases : list of list of int
+        Each boundary's cases, sorted.
+    sources : list of dict
+        Each boundary's ``point → sorted cases``.
+    """
     frames: list[int] = []
     cases: list[list[int]] = []
     sources: list[dict[str, list[int]]] = []
@@ -177,6 +281,28 @@ def merge_and_finish(
     case ``c``) and the feed point each came from (its sources: that point with its
     cases). A long take has thousands of candidates per part; this merges plain ints
     and small dicts instead of copying a :class:`Candidate` and its sets at each step.
+
+    Parameters
+    ----------
+    frames : list of int
+        Each candidate's frame, in any order.
+    cases : list of int
+        Each candidate's cases as bits (bit ``c - 1`` for case ``c``).
+    points : list of str
+        The feed point each candidate came from.
+    thr_d_frames : float
+        Merge distance in frames; a gap strictly under it merges.
+    n_frames : int
+        Length of the curve the frames index.
+
+    Returns
+    -------
+    boundaries : list of int
+        Strictly increasing frames in ``1 .. n_frames - 1``; empty when ``n_frames < 2``.
+    cases : list of list of int
+        Each boundary's cases, sorted.
+    sources : list of dict
+        Each boundary's ``point → sorted cases``.
     """
     # procedure 3, as merge_close: candidates in frame order (a stable sort), each
     # closer than thr_d to the last kept one merged into it at the floored mean

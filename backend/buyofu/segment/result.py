@@ -78,6 +78,13 @@ def primitives_from(boundaries: list[int], n_frames: int) -> list[list[int]]:
 def check_boundaries(boundaries: list[int], n_frames: int) -> None:
     """Assert the output convention: strictly increasing, in ``1 .. n_frames - 1``.
 
+    Parameters
+    ----------
+    boundaries : list of int
+        A part's boundaries, frames at the capture's rate.
+    n_frames : int
+        Length of the take.
+
     Raises
     ------
     AssertionError
@@ -102,6 +109,21 @@ class FeedCurves:
     extra: dict[str, np.ndarray] = field(default_factory=dict)
 
     def to_dict(self, decimals: int = 5) -> dict[str, Any]:
+        """The curves as JSON-ready lists.
+
+        Parameters
+        ----------
+        decimals : int
+            Digits each value is rounded to.
+
+        Returns
+        -------
+        dict
+            ``role``, ``point``, ``speed``, ``speed_step``, ``rotation`` (None without a
+            rotation feature) and one key per ``extra`` curve; each curve a list of
+            floats with None where it is NaN.
+        """
+
         def arr(a: np.ndarray | None) -> list[float | None] | None:
             if a is None:
                 return None
@@ -140,6 +162,20 @@ class PartResult:
     pieces: list[list[int]] = field(default_factory=list)
 
     def to_dict(self, curves: bool = False) -> dict[str, Any]:
+        """The part's entry in :meth:`SegmentationResult.to_dict`.
+
+        Parameters
+        ----------
+        curves : bool
+            Also include ``curves_fps`` and ``curves`` (:meth:`FeedCurves.to_dict`).
+
+        Returns
+        -------
+        dict
+            ``{"available": False, "reason": ...}`` for an unavailable part; otherwise
+            ``available``, ``boundaries``, ``filled_boundaries``, ``pieces``, ``cases``,
+            ``values``, ``primitives``, ``thresholds``, ``points`` and ``notes``.
+        """
         if not self.available:
             return {"available": False, "reason": self.reason}
         out: dict[str, Any] = {
@@ -183,8 +219,9 @@ class SegmentationResult:
         -------
         dict
             ``method``, ``version``, ``fps``, ``n_frames``, ``duration_s``, ``parts``
-            (per part: ``available``, and ``boundaries``, ``cases``, ``values``,
-            ``primitives``, ``thresholds``, ``points``, ``notes``, or the ``reason``),
+            (per part: ``available``, and ``boundaries``, ``filled_boundaries``,
+            ``pieces``, ``cases``, ``values``, ``primitives``, ``thresholds``, ``points``,
+            ``notes`` (with ``curves``: ``curves_fps``, ``curves``), or the ``reason``),
             ``params``, ``part_map``, ``ingest``.
         """
         return {
@@ -200,7 +237,13 @@ class SegmentationResult:
         }
 
     def union_boundaries(self) -> list[int]:
-        """Every available part's boundaries together (the CMU whole-body scoring)."""
+        """Every available part's boundaries together (the CMU whole-body scoring).
+
+        Returns
+        -------
+        list of int
+            Sorted, unique frames at ``fps``.
+        """
         out: set[int] = set()
         for r in self.parts.values():
             if r.available:

@@ -156,7 +156,14 @@ class SpeedValley2026Params(Params):
     def min_primitive_s(self) -> float:
         """Two smoothing sigmas (0.1 s by default), and at least one analysis frame: speed
         humps nearer than 2 × ``smooth_s`` merge into one under the Gaussian, so the method
-        cannot put two boundaries closer than that on purpose."""
+        cannot put two boundaries closer than that on purpose.
+
+        Returns
+        -------
+        float
+            Seconds: ``max(2 * smooth_s, 1 / analysis_fps)`` (``2 * smooth_s`` when
+            ``analysis_fps`` is 0).
+        """
         return max(2 * self.smooth_s, super().min_primitive_s())
 
 
@@ -165,7 +172,21 @@ class SpeedValley2026Params(Params):
 
 
 def waist_travel(motion: Motion, part_map: PartMap) -> float | None:
-    """Metres: diagonal of the waist's horizontal 5-95 percentile box (None: no waist)."""
+    """Metres: diagonal of the waist's horizontal 5-95 percentile box (None: no waist).
+
+    Parameters
+    ----------
+    motion : Motion
+        The capture (positions in metres, Y up: the box is over X and Z).
+    part_map : PartMap
+        Gives the waist point (role ``WAIST_ROLE``).
+
+    Returns
+    -------
+    float or None
+        The diagonal in metres, over the frames where the waist is defined; None when
+        the map has no waist or fewer than 2 such frames.
+    """
     name = part_map.roles.get(WAIST_ROLE)
     if name is None:
         return None
@@ -180,7 +201,27 @@ def waist_travel(motion: Motion, part_map: PartMap) -> float | None:
 def frame_for(
     motion: Motion, part_map: PartMap, part: str, body_frame: str
 ) -> tuple[str, str | None]:
-    """The ``body_frame`` to prepare ``part`` in, and a note saying why (``auto`` only)."""
+    """The ``body_frame`` to prepare ``part`` in, and a note saying why (``auto`` only).
+
+    Parameters
+    ----------
+    motion : Motion
+        The capture.
+    part_map : PartMap
+        The part map (its waist decides ``auto``).
+    part : str
+        The part code; ``LG`` always gets ``waist_origin`` under ``auto``.
+    body_frame : str
+        The parameter: ``auto`` or one of ``BODY_FRAMES``, which is returned as it is.
+
+    Returns
+    -------
+    frame : str
+        The frame for :func:`buyofu.features.prepare_part`.
+    note : str or None
+        For ``auto`` on a part other than ``LG``: the frame chosen and why (the
+        waist's travel); None otherwise.
+    """
     if body_frame != "auto":
         return body_frame, None
     if part == "LG":
@@ -213,7 +254,21 @@ def _dog_kernel(fps: float, smooth_s: float) -> np.ndarray | None:
 
 def smoothing_gain(fps: float, smooth_s: float) -> float:
     """How much white noise on the positions the smoothing keeps, relative to the raw
-    central difference: the ratio of the two kernels' norms (1 without smoothing)."""
+    central difference: the ratio of the two kernels' norms (1 without smoothing).
+
+    Parameters
+    ----------
+    fps : float
+        Frame rate of the positions, frames per second.
+    smooth_s : float
+        Gaussian sigma in seconds; 0 means no smoothing.
+
+    Returns
+    -------
+    float
+        The ratio (about 0.29 at 30 fps and the default 0.05 s); 1.0 when ``smooth_s *
+        fps`` is not positive.
+    """
     kernel = _dog_kernel(fps, smooth_s)
     if kernel is None:
         return 1.0
@@ -225,6 +280,20 @@ def smoothed_velocity(positions: np.ndarray, fps: float, smooth_s: float) -> np.
 
     The same numbers as ``scipy.ndimage.gaussian_filter1d(order=1, mode="nearest")``
     (kernel truncated at 4 sigma, edges repeated), without importing scipy.
+
+    Parameters
+    ----------
+    positions : np.ndarray
+        ``(n, 3)`` positions in metres at ``fps``; NaN spreads over the kernel's width.
+    fps : float
+        Frame rate of ``positions``, frames per second.
+    smooth_s : float
+        Gaussian sigma in seconds; 0 gives the central difference (``np.gradient``).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n, 3)`` velocity in m/s; zeros when ``n < 2``.
     """
     positions = np.asarray(positions, dtype=np.float64)
     if positions.shape[0] < 2:
@@ -241,7 +310,18 @@ def smoothed_velocity(positions: np.ndarray, fps: float, smooth_s: float) -> np.
 
 
 def local_maxima(x: np.ndarray) -> np.ndarray:
-    """Indices of the local maxima of ``(n,)``; a flat top gives its middle sample."""
+    """Indices of the local maxima of ``(n,)``; a flat top gives its middle sample.
+
+    Parameters
+    ----------
+    x : np.ndarray
+        ``(n,)`` curve.
+
+    Returns
+    -------
+    np.ndarray
+        Increasing int64 indices; the first and last samples are never maxima.
+    """
     d = np.diff(x)
     nz = np.flatnonzero(d)
     if nz.size < 2:
@@ -257,6 +337,18 @@ def prominences(x: np.ndarray, peaks: np.ndarray) -> np.ndarray:
     The base on each side is the lowest point between the peak and the nearest strictly
     higher peak on that side (or the end of the curve); the prominence is the peak's
     height above the higher of its two bases. A monotone stack: O(n + number of peaks).
+
+    Parameters
+    ----------
+    x : np.ndarray
+        ``(n,)`` curve.
+    peaks : np.ndarray
+        ``(k,)`` increasing indices of peaks of ``x`` (as :func:`local_maxima` gives).
+
+    Returns
+    -------
+    np.ndarray
+        ``(k,)`` prominences, in the units of ``x``.
     """
     k = peaks.size
     if k == 0:
@@ -287,6 +379,20 @@ def local_noise(raw_speed: np.ndarray, fps: float, at: np.ndarray) -> np.ndarray
     """Jitter of ``raw_speed`` (m/s, standard deviation) around each frame of ``at``.
 
     1.4826 × MAD / sqrt(6) of the speed's second difference over ``NOISE_WINDOW_S``.
+
+    Parameters
+    ----------
+    raw_speed : np.ndarray
+        ``(n,)`` unsmoothed speed in m/s at ``fps``.
+    fps : float
+        Frame rate of ``raw_speed``, frames per second (sets the window in frames).
+    at : np.ndarray
+        Frame indices into ``raw_speed`` to measure at.
+
+    Returns
+    -------
+    np.ndarray
+        ``(len(at),)`` jitter in m/s; zeros when ``n < 3``.
     """
     n = raw_speed.shape[0]
     if n < 3 or at.size == 0:
@@ -306,7 +412,9 @@ class PeakTable:
     """Every local maximum of one speed curve with what the thresholds need.
 
     Depends only on the curve, not on the share parameters, so the tuner computes it
-    once per curve. Frames are in the zero-padded curve (the take's frame + 1).
+    once per curve. The peaks are found on the curve padded with a zero at each end (so a
+    take that starts or ends moving has a movement there), and given as frames of the take
+    itself (the padded index - 1, clipped to the take).
     """
 
     speed: np.ndarray  # (n,) smoothed speed, m/s
@@ -325,6 +433,23 @@ def peak_table(
 
     The jitter is measured on ``raw_speed`` and multiplied by ``gain`` (what the
     smoothing keeps of it, :func:`smoothing_gain`), so it is the jitter of ``speed``.
+
+    Parameters
+    ----------
+    speed : np.ndarray
+        ``(n,)`` smoothed speed in m/s at ``fps``.
+    raw_speed : np.ndarray
+        ``(n,)`` unsmoothed speed in m/s, the jitter is measured on.
+    fps : float
+        Frame rate of both curves, frames per second.
+    gain : float
+        Factor applied to the measured jitter (default 1: none).
+
+    Returns
+    -------
+    PeakTable
+        The scale, the take's median jitter (sampled once a second) and every local
+        maximum of ``speed`` with its height, prominence and local jitter.
     """
     v = np.asarray(speed, dtype=np.float64)
     n = v.shape[0]
@@ -358,7 +483,20 @@ def _rest_floor(v: np.ndarray, lo: int, hi: int, m: int, rest_abs: float) -> flo
 
 
 def movements(table: PeakTable, params: SpeedValley2026Params) -> np.ndarray:
-    """Step 3: the frames of the speed peaks that are movements."""
+    """Step 3: the frames of the speed peaks that are movements.
+
+    Parameters
+    ----------
+    table : PeakTable
+        The curve's peaks (:func:`peak_table`).
+    params : SpeedValley2026Params
+        Its ``rest_level``, ``move_prom`` and ``noise_k`` are used.
+
+    Returns
+    -------
+    np.ndarray
+        Increasing frame indices into the speed curve.
+    """
     rest_abs = params.rest_level * table.scale
     need = np.maximum(params.move_prom * table.scale, params.noise_k * table.noise_at)
     keep = (table.heights >= rest_abs) & (table.prominence >= need)
@@ -376,6 +514,30 @@ def valley_boundaries(
 
     ``raw_speed``: the unsmoothed speed the jitter is measured on (default ``v`` itself,
     taken as it is); ``table``: :func:`peak_table` computed beforehand.
+
+    Parameters
+    ----------
+    v : np.ndarray
+        ``(n,)`` smoothed speed in m/s at ``fps``.
+    fps : float
+        Frame rate of ``v``, frames per second.
+    params : SpeedValley2026Params
+        The method's parameters (``smooth_s`` only sets the jitter gain).
+    raw_speed : np.ndarray, optional
+        ``(n,)`` unsmoothed speed in m/s; its jitter is scaled by
+        :func:`smoothing_gain`. Ignored when ``table`` is given.
+    table : PeakTable, optional
+        Computed from ``v`` beforehand; default computed here.
+
+    Returns
+    -------
+    candidates : list of Candidate
+        Frames of ``v`` with case 5, 6 or 7, in valley order, without sources and not
+        yet in the output convention (:func:`buyofu.segment.base.finish`); empty when
+        ``n < 3``, the speed scale is about 0, or there is no movement.
+    thresholds : dict
+        ``speed_scale``, ``rest_abs``, ``prom_abs``, ``noise_sd`` and
+        ``noise_prom_abs``, in m/s.
     """
     v = np.asarray(v, dtype=np.float64)
     n = v.shape[0]
@@ -432,7 +594,27 @@ def valley_boundaries(
 def part_speeds(
     feeds: list[Feed], fps: float, smooth_s: float
 ) -> tuple[np.ndarray, np.ndarray, list[FeedCurves]]:
-    """Step 1 for a part: smoothed speed, raw speed (both ``(n,)``) and the curves."""
+    """Step 1 for a part: smoothed speed, raw speed (both ``(n,)``) and the curves.
+
+    Parameters
+    ----------
+    feeds : list of Feed
+        The part's points, at ``fps``; several are combined as the root sum of squares.
+    fps : float
+        Frame rate of the feeds, frames per second.
+    smooth_s : float
+        Gaussian sigma in seconds (:func:`smoothed_velocity`).
+
+    Returns
+    -------
+    speed : np.ndarray
+        ``(n,)`` smoothed speed in m/s; empty without feeds.
+    raw_speed : np.ndarray
+        ``(n,)`` the feeds' own speeds combined the same way, m/s; empty without feeds.
+    curves : list of FeedCurves
+        One per feed; ``speed_step`` and ``extra["smoothed_speed"]`` hold its smoothed
+        speed.
+    """
     curves: list[FeedCurves] = []
     sq = None
     raw_sq = None
@@ -462,12 +644,51 @@ class SpeedValley2026:
     def body_frame_for(
         self, motion: Motion, part_map: PartMap, part: str, params: SpeedValley2026Params
     ) -> tuple[str, str | None]:
-        """Step 0 (``segment()`` asks before preparing the part's feeds)."""
+        """Step 0 (``segment()`` asks before preparing the part's feeds).
+
+        Parameters
+        ----------
+        motion : Motion
+            The capture.
+        part_map : PartMap
+            The part map in use.
+        part : str
+            The part code.
+        params : SpeedValley2026Params
+            Its ``body_frame`` is used.
+
+        Returns
+        -------
+        frame : str
+            The body frame to prepare the part in.
+        note : str or None
+            Why, for ``body_frame = "auto"`` (:func:`frame_for`).
+        """
         return frame_for(motion, part_map, part, params.body_frame)
 
     def run_part(
         self, part: str, feeds: list[Feed], fps: float, params: SpeedValley2026Params
     ) -> PartOutput:
+        """Steps 1-5 on one part (see the module docstring).
+
+        Parameters
+        ----------
+        part : str
+            The part code (not used: every part is treated alike).
+        feeds : list of Feed
+            The part's points, all of the same length, at ``fps``.
+        fps : float
+            The analysis rate, frames per second.
+        params : SpeedValley2026Params
+            The method's parameters.
+
+        Returns
+        -------
+        PartOutput
+            Boundaries in analysis frames with cases 5-7 (each attributed to every feed
+            point), the :func:`valley_boundaries` thresholds and the curves; no
+            boundaries for fewer than 2 frames.
+        """
         speed, raw, curves = part_speeds(feeds, fps, params.smooth_s)
         n_frames = feeds[0].positions.shape[0] if feeds else 0
         if n_frames < 2:

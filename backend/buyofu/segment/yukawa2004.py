@@ -101,7 +101,14 @@ class Yukawa2004Params(Params):
 
     def min_primitive_s(self) -> float:
         """``thr_d_s``: procedure 3 merges candidates closer than it, so no two boundaries
-        of one part are nearer (10 frames at 30 fps = 1/3 s by default)."""
+        of one part are nearer (10 frames at 30 fps = 1/3 s by default).
+
+        Returns
+        -------
+        float
+            Seconds: ``max(thr_d_s, 1 / analysis_fps)`` (``thr_d_s`` when
+            ``analysis_fps`` is 0).
+        """
         return max(self.thr_d_s, super().min_primitive_s())
 
 
@@ -120,6 +127,22 @@ def speed_candidates(
 
     With ``speed`` (the speed the step function approximates), each case-1 and case-2
     frame is localised on it (:func:`localise`) before the case-3 test.
+
+    Parameters
+    ----------
+    step : np.ndarray
+        ``(n,)`` Haar step function of the speed, m/s.
+    thr_v_abs : float
+        Jump threshold in m/s (``thr_v`` times the speed range).
+    thr_d_frames : float
+        Case-3 distance in frames of ``step``; a pair strictly closer merges.
+    speed : np.ndarray, optional
+        ``(n,)`` speed in m/s to localise on; default the jump indices are kept.
+
+    Returns
+    -------
+    list of Candidate
+        One per case-1, case-2 or case-3 frame, pair by pair, without sources.
     """
     first, second = _speed_pairs(step, thr_v_abs, speed)
     frames, cases = _pair_candidates(first, second, thr_d_frames)
@@ -179,7 +202,27 @@ def localise_pairs(
     ``speed`` without NaN (``np.argmax`` takes NaN as the maximum; the callers use the
     loop then). ``i``, ``j``, ``lo`` and ``hi`` hold one entry per pair; the spans
     searched may overlap. A long take has thousands of pairs, and one loop step per
-    pair costs more than the whole of this."""
+    pair costs more than the whole of this.
+
+    Parameters
+    ----------
+    speed : np.ndarray
+        ``(n,)`` speed in m/s, without NaN.
+    step : np.ndarray
+        ``(n,)`` its Haar step function, m/s.
+    i, j : np.ndarray
+        Frames of each pair's negative and positive jump.
+    lo, hi : np.ndarray
+        Each pair's search bounds: the frame after the previous recorded jump (or 0)
+        and the next recorded jump (or ``n - 1``).
+    thr_v_abs : float
+        Jump threshold in m/s, the margin above each constant level.
+
+    Returns
+    -------
+    i, j : np.ndarray
+        The localised frames, one per pair.
+    """
     peak_1 = _span_argmax(speed, lo, i)
     reach = _span_find(speed, peak_1, j, step[i + 1] + thr_v_abs, last=False)
     peak_2 = _span_argmax(speed, j, hi)
@@ -248,6 +291,24 @@ def localise(
 
     The peak bounds the search, so a candidate never moves across the movement before
     or after it. Where the speed does not reach the level, the jump index is kept.
+
+    Parameters
+    ----------
+    speed : np.ndarray
+        ``(n,)`` speed in m/s.
+    step : np.ndarray
+        ``(n,)`` its Haar step function, m/s.
+    i, j : int
+        Frames of the negative and the positive jump.
+    lo, hi : int
+        Search bounds before ``i`` and after ``j``.
+    thr_v_abs : float
+        Jump threshold in m/s, the margin above each constant level.
+
+    Returns
+    -------
+    i, j : int
+        The localised frames; the jump indices when the two would cross.
     """
     peak_1 = lo + int(np.argmax(speed[lo : i + 1]))
     reach = np.flatnonzero(speed[peak_1 : j + 1] <= step[i + 1] + thr_v_abs)
@@ -264,6 +325,16 @@ def local_extrema(r: np.ndarray) -> np.ndarray:
     """Indices of strict local extrema of ``(n,)``: sign changes of the difference.
 
     Plateaus count once, at their first frame.
+
+    Parameters
+    ----------
+    r : np.ndarray
+        ``(n,)`` curve.
+
+    Returns
+    -------
+    np.ndarray
+        Increasing indices, maxima and minima together.
     """
     d = np.sign(np.diff(r))
     nz = np.flatnonzero(d != 0)
@@ -284,6 +355,18 @@ def rotation_extrema(r: np.ndarray, thr_r_abs: float) -> np.ndarray:
     at least ``thr_r_abs`` before the next kept extremum of the other kind, and it is
     the most extreme value in that stretch. Consecutive kept extrema alternate max/min
     and differ by at least ``thr_r_abs``; the first and last frames are never extrema.
+
+    Parameters
+    ----------
+    r : np.ndarray
+        ``(n,)`` rotation feature Qw.
+    thr_r_abs : float
+        Swing threshold in the units of Qw (``thr_r`` times its range).
+
+    Returns
+    -------
+    np.ndarray
+        Increasing frame indices of the kept extrema.
     """
     ext = local_extrema(r)
     if ext.size == 0:
@@ -348,6 +431,20 @@ def arrival_at_extrema(r: np.ndarray, extrema: np.ndarray, margin: float) -> np.
     goes back past the previous kept extremum (or the first frame); when the curve is
     within the margin all the way back there, the extremum stays put.
 
+    Parameters
+    ----------
+    r : np.ndarray
+        ``(n,)`` rotation feature Qw.
+    extrema : np.ndarray
+        Increasing frame indices of the kept extrema (:func:`rotation_extrema`).
+    margin : float
+        How close to the extreme value counts as arrived, in the units of ``r``.
+
+    Returns
+    -------
+    np.ndarray
+        ``(len(extrema),)`` int64 frames, each at or before its extremum.
+
     >>> r = np.array([0.0, 1.0, 2.0, 2.9, 2.95, 3.0, 2.98, 2.0, 1.0])
     >>> arrival_at_extrema(r, np.array([5]), 0.2).tolist()
     [3]
@@ -387,6 +484,28 @@ class Yukawa2004:
     def run_part(
         self, part: str, feeds: list[Feed], fps: float, params: Yukawa2004Params
     ) -> PartOutput:
+        """Procedures 1-3 on one part (see the module docstring).
+
+        Parameters
+        ----------
+        part : str
+            The part code (not used: every part is treated alike).
+        feeds : list of Feed
+            The part's points, all of the same length, at ``fps``.
+        fps : float
+            The analysis rate, frames per second (``thr_d_s`` and the Haar level are
+            converted at it).
+        params : Yukawa2004Params
+            The method's parameters.
+
+        Returns
+        -------
+        PartOutput
+            Boundaries in analysis frames with cases 1-4 and the feeds behind each; the
+            thresholds ``thr_d_frames``, ``haar_level`` and per feed point
+            ``thr_v_abs[point]`` (m/s), ``thr_r_abs[point]`` and, with ``localise =
+            "curve"``, ``arrival_margin[point]``; and each feed's curves.
+        """
         thr_d = params.thr_d_s * fps
         if params.step_mode == "blocks":
             level = level_for(params.step_block_s, fps)

@@ -120,7 +120,26 @@ def _cut_k(z: np.ndarray, k: int) -> np.ndarray:
 def cluster_hdbscan(
     d: np.ndarray, min_cluster_size: int = MIN_CLUSTER_SIZE, min_samples: int | None = None
 ) -> tuple[np.ndarray, dict[str, Any]]:
-    """HDBSCAN on the precomputed distances (square or condensed)."""
+    """HDBSCAN on the precomputed distances (square or condensed).
+
+    Parameters
+    ----------
+    d : np.ndarray
+        Distances between the ``n`` shapes in body sizes, square ``(n, n)`` or SciPy's
+        condensed ``(n (n - 1) / 2,)``.
+    min_cluster_size : int, optional
+        HDBSCAN's smallest cluster (default :data:`MIN_CLUSTER_SIZE`).
+    min_samples : int or None, optional
+        HDBSCAN's neighbourhood size for core points; None: ``min_cluster_size``.
+
+    Returns
+    -------
+    labels : np.ndarray
+        ``(n,)`` int, the cluster of each shape, -1 for noise (all -1 when ``n`` is below
+        ``max(2, min_cluster_size)``).
+    params : dict
+        ``min_cluster_size`` and ``min_samples``, as given.
+    """
     from sklearn.cluster import HDBSCAN
 
     n = _n_of(d)
@@ -134,7 +153,25 @@ def cluster_hdbscan(
 
 
 def cluster_agglomerative(d: np.ndarray, max_k: int = MAX_K) -> tuple[np.ndarray, dict[str, Any]]:
-    """Average linkage, the number of clusters with the best silhouette (2 .. max_k)."""
+    """Average linkage, the number of clusters with the best silhouette (2 .. max_k).
+
+    Parameters
+    ----------
+    d : np.ndarray
+        Distances between the ``n`` shapes in body sizes, square ``(n, n)`` or SciPy's
+        condensed ``(n (n - 1) / 2,)``.
+    max_k : int, optional
+        The most clusters tried (default :data:`MAX_K`); never more than ``n - 1``.
+
+    Returns
+    -------
+    labels : np.ndarray
+        ``(n,)`` int, the cluster of each shape, 0 .. k - 1 (all 0 for fewer than three
+        shapes, or when no cut makes two clusters).
+    params : dict
+        ``k`` and ``silhouette`` (rounded to 4 places; None when ``k`` is 1), and
+        ``linkage`` when a cut was chosen.
+    """
     from sklearn.metrics import silhouette_score
 
     n = _n_of(d)
@@ -158,7 +195,22 @@ def cluster_agglomerative(d: np.ndarray, max_k: int = MAX_K) -> tuple[np.ndarray
 def attach_singletons(d: np.ndarray, labels: np.ndarray) -> np.ndarray:
     """``labels`` with each unassigned (-1) shape given the cluster of least mean distance
     to it (average linkage's own criterion: the cluster it would be merged into first),
-    all against the clusters as they were; unchanged when there is no cluster."""
+    all against the clusters as they were; unchanged when there is no cluster.
+
+    Parameters
+    ----------
+    d : np.ndarray
+        Distances between the ``n`` shapes in body sizes, square ``(n, n)`` or SciPy's
+        condensed ``(n (n - 1) / 2,)``.
+    labels : np.ndarray
+        ``(n,)`` int cluster of each shape, -1 for unassigned.
+
+    Returns
+    -------
+    np.ndarray
+        ``(n,)`` int labels, no -1 left unless there is no cluster (a copy when any
+        shape was attached).
+    """
     labels = np.asarray(labels, dtype=int)
     lone = np.flatnonzero(labels < 0)
     clustered = np.flatnonzero(labels >= 0)
@@ -181,7 +233,27 @@ def cluster_threshold(
 ) -> tuple[np.ndarray, dict[str, Any]]:
     """Average linkage cut at ``threshold`` (body sizes). Clusters of one make no symbol:
     with ``attach`` their primitive joins the nearest cluster by mean distance
-    (:func:`attach_singletons`), without it it is left out (-1)."""
+    (:func:`attach_singletons`), without it it is left out (-1).
+
+    Parameters
+    ----------
+    d : np.ndarray
+        Distances between the ``n`` shapes in body sizes, square ``(n, n)`` or SciPy's
+        condensed ``(n (n - 1) / 2,)``.
+    threshold : float, optional
+        The cut: groups whose mean distance exceeds it stay apart, body sizes
+        (default :data:`THRESHOLD`).
+    attach : bool, optional
+        Whether a lone primitive joins the nearest cluster (default :data:`ATTACH`).
+
+    Returns
+    -------
+    labels : np.ndarray
+        ``(n,)`` int cluster of each shape, -1 for one left out (all -1 for fewer than two
+        shapes); ids are not renumbered (:func:`suggest` does that).
+    params : dict
+        ``threshold``, ``linkage`` and ``attach``.
+    """
     from scipy.cluster.hierarchy import fcluster
 
     n = _n_of(d)
@@ -217,11 +289,36 @@ def suggest(
 ) -> Suggested:
     """Cluster one part's shapes into suggested symbols.
 
-    ``method``: a name of :data:`CLUSTER_METHODS` (default :data:`DEFAULT_CLUSTER_METHOD`);
-    ``n_symbols``: force that many symbols (average linkage); ``progress``: called with a
-    fraction in [0, 1] now and then; ``matrix``: precomputed distances, square
-    (:func:`~buyofu.symbols.similar.distance_matrix`) or condensed;
-    other keyword arguments go to the method (e.g. ``min_cluster_size``).
+    Parameters
+    ----------
+    shapes : sequence of PrimitiveShape
+        The shapes to cluster, all of one part.
+    n_symbols : int or None, optional
+        Force that many symbols (average linkage; at most ``len(shapes)``); None: the
+        method chooses.
+    method : str or None, optional
+        A name of :data:`CLUSTER_METHODS` (default :data:`DEFAULT_CLUSTER_METHOD`).
+    progress : callable or None, optional
+        Called with a fraction in [0, 1] now and then (0.6 once the distances are known).
+    matrix : np.ndarray or None, optional
+        Precomputed distances of ``shapes`` in their order, square
+        (:func:`~buyofu.symbols.similar.distance_matrix`) or condensed; None: computed by
+        :func:`~buyofu.symbols.similar.condensed_distances` with the default metric.
+    **method_params : Any
+        Other keyword arguments go to the method (e.g. ``min_cluster_size``); unused with
+        ``n_symbols``.
+
+    Returns
+    -------
+    Suggested
+        Symbols numbered by decreasing size with their medoids; ``method`` is
+        ``"<method>+n_symbols"`` when ``n_symbols`` was given; ``version`` :data:`VERSION`.
+
+    Raises
+    ------
+    ValueError
+        An unknown method, ``n_symbols`` below 1, shapes of more than one part, or a
+        ``matrix`` that is not of ``len(shapes)`` shapes.
     """
     name = method or DEFAULT_CLUSTER_METHOD
     if name not in CLUSTER_METHODS:

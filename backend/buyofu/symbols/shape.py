@@ -96,23 +96,49 @@ class PrimitiveShape:
 
     @property
     def vector(self) -> np.ndarray:
-        """``series`` flattened: float32 ``(n_samples * 4 * n_roles,)``."""
+        """``series`` flattened: float32 ``(n_samples * 4 * n_roles,)``.
+
+        Returns
+        -------
+        np.ndarray
+            The flat vector; a view of ``series`` when it is already contiguous float32.
+        """
         return np.ascontiguousarray(self.series, dtype=np.float32).reshape(-1)
 
     @property
     def window_vectors(self) -> np.ndarray:
         """``vector`` of each of the :data:`WINDOWS` pieces, ``(n_windows, D)`` float32
-        (none: ``(0, D)``); with ``vector``, what a partial match compares."""
+        (none: ``(0, D)``); with ``vector``, what a partial match compares.
+
+        Returns
+        -------
+        np.ndarray
+            ``(len(windows), series.size)`` float32, one flattened window per row.
+        """
         if self.windows is None:
             return np.zeros((0, self.series.size), dtype=np.float32)
         return np.ascontiguousarray(self.windows, dtype=np.float32).reshape(len(self.windows), -1)
 
     @property
     def n_roles(self) -> int:
+        """The number of the part's representative points (``buyofu.body.PART_ROLES``).
+
+        Returns
+        -------
+        int
+            ``len(has_rotation)``: one entry per role, mapped or not.
+        """
         return len(self.has_rotation)
 
     def channel_mask(self) -> np.ndarray:
-        """Which of the ``4 * n_roles`` channels hold data."""
+        """Which of the ``4 * n_roles`` channels hold data.
+
+        Returns
+        -------
+        np.ndarray
+            ``(4 * n_roles,)`` bool: True for every ``x, y, z`` channel, and for a role's
+            rotation channel when ``has_rotation`` says it is real.
+        """
         mask = np.ones(CHANNELS_PER_ROLE * self.n_roles, dtype=bool)
         for r, has in enumerate(self.has_rotation):
             mask[CHANNELS_PER_ROLE * r + 3] = has
@@ -120,7 +146,13 @@ class PrimitiveShape:
 
     def to_bytes(self) -> bytes:
         """A compact, self-describing encoding: ``BFS1``, a JSON header's length (uint32
-        little endian), the header, then ``series`` as little-endian float32."""
+        little endian), the header, then ``series`` as little-endian float32.
+
+        Returns
+        -------
+        bytes
+            The record; ``windows``, when present, follow ``series`` in the same encoding.
+        """
         header = {
             "part": self.part,
             "start": int(self.start),
@@ -142,7 +174,23 @@ class PrimitiveShape:
 
     @classmethod
     def from_bytes(cls, data: bytes) -> PrimitiveShape:
-        """The inverse of :meth:`to_bytes`; ``ValueError`` for anything else."""
+        """The inverse of :meth:`to_bytes`; ``ValueError`` for anything else.
+
+        Parameters
+        ----------
+        data : bytes-like
+            A whole record, as :meth:`to_bytes` writes it.
+
+        Returns
+        -------
+        PrimitiveShape
+            The shape, ``series`` and ``windows`` as float32.
+
+        Raises
+        ------
+        ValueError
+            Not a ``BFS1`` record, or a corrupt header or value count.
+        """
         data = bytes(data)
         if len(data) < 8 or data[:4] != MAGIC:
             raise ValueError("not a primitive shape (BFS1) record")
@@ -198,6 +246,22 @@ def body_scale(motion: Motion, part_map: PartMap, part: str) -> tuple[float, str
     median lengths of its links over the take (a bone length, which the movement does
     not change). Without any: the 90th percentile distance of the part's points from the
     waist. Never below 1 cm.
+
+    Parameters
+    ----------
+    motion : Motion
+        The take (positions in metres).
+    part_map : PartMap
+        The roles of ``motion``'s points.
+    part : str
+        A key of ``buyofu.body.PART_ROLES``, whose points are measured when no chain is.
+
+    Returns
+    -------
+    scale : float
+        Metres; 1.0 when nothing measures more than 1 cm.
+    what : str
+        The chain's name (e.g. ``"right arm"``), ``"the part's reach"`` or ``"none (1 m)"``.
     """
     for name, chain in SCALE_CHAINS:
         if all(r in part_map.roles for r in chain):
@@ -268,12 +332,42 @@ def describe(
 ) -> list[PrimitiveShape]:
     """The shapes of ``spans`` (``[start, end)`` frames at ``motion.fps``) of one part.
 
-    ``tempo_spans``: the take's primitives of the part that set its tempo (``T`` of
-    ``PrimitiveShape.tempo``), when ``spans`` are only some of them (default: ``spans``).
+    Parameters
+    ----------
+    motion : Motion
+        The take.
+    part : str
+        A key of ``buyofu.body.PART_ROLES`` (``"HD"``, ``"BD"``, ``"RAM"``, ``"LAM"``,
+        ``"LG"``).
+    spans : list of (int, int)
+        ``[start, end)`` frames at ``motion.fps``, each inside the take.
+    part_map : PartMap or None, optional
+        The roles of ``motion``'s points; None: :func:`buyofu.body.auto_part_map`.
+    n_samples : int, optional
+        Samples per series (default :data:`N_SAMPLES`).
+    parametrisation : {"arc", "time"}, optional
+        How the samples are spaced (default :data:`PARAMETRISATION`).
+    rotation_weight : float, optional
+        Body sizes per radian of the rotation channels (default :data:`ROTATION_WEIGHT`).
+    window_by : str, optional
+        ``"arc"``: the :data:`WINDOWS` are shares of the path length of the part's first
+        mapped point; otherwise (default ``"time"``) shares of the frames.
+    tempo_spans : list of (int, int) or None, optional
+        The take's primitives of the part that set its tempo (``T`` of
+        ``PrimitiveShape.tempo``), when ``spans`` are only some of them (default:
+        ``spans``).
 
-    Raises :class:`buyofu.features.PartUnavailable` when the part's points (or all their
-    samples) are missing, and :class:`buyofu.errors.ParameterError` for an unknown part
-    or a span outside the take.
+    Returns
+    -------
+    list of PrimitiveShape
+        One per span, in order, each with its ``windows`` and ``tempo``.
+
+    Raises
+    ------
+    buyofu.features.PartUnavailable
+        The part's points (or all their samples) are missing.
+    buyofu.errors.ParameterError
+        An unknown part or parametrisation, or a span outside the take.
     """
     if part not in PART_ROLES:
         raise ParameterError(f"unknown part {part!r}; parts are {', '.join(PART_ROLES)}")
@@ -391,7 +485,20 @@ def relative_tempo(
 ) -> np.ndarray:
     """``log(length / T)`` of each span length, ``T`` the :data:`TEMPO_QUANTILE`
     percentile of the ``reference`` lengths (default: ``lengths``; one span alone: 0).
-    The unit cancels, so frames do."""
+    The unit cancels, so frames do.
+
+    Parameters
+    ----------
+    lengths : array_like of int
+        Span lengths; a length below 1 counts as 1.
+    reference : array_like of int or None, optional
+        The lengths that set ``T`` (also at least 1 each); None or empty: ``lengths``.
+
+    Returns
+    -------
+    np.ndarray
+        ``(len(lengths),)`` float64 natural logarithms.
+    """
     x = np.maximum(np.asarray(lengths, dtype=np.float64), 1.0)
     if x.size == 0:
         return np.zeros(0)
@@ -402,7 +509,22 @@ def relative_tempo(
 def window_spans(start: int, end: int, path: np.ndarray | None = None) -> list[tuple[int, int]]:
     """The ``[start, end)`` frames of the :data:`WINDOWS` of a primitive (at least two
     frames each): shares of its frames, or with ``path`` (its ``(n, 3)`` positions) of
-    its path's length."""
+    its path's length.
+
+    Parameters
+    ----------
+    start, end : int
+        The primitive's ``[start, end)`` frames.
+    path : np.ndarray or None, optional
+        ``(end - start, 3)`` positions along the primitive (any unit: only shares of the
+        length count); None, or a path that does not move: shares of the frames.
+
+    Returns
+    -------
+    list of (int, int)
+        One ``[start, end)`` per :data:`WINDOWS` entry, inside the primitive (the whole
+        primitive when it has one frame).
+    """
     n = end - start
     out = []
     cum = None
@@ -449,7 +571,14 @@ def _relative_angle(q_waist: np.ndarray, q_point: np.ndarray) -> np.ndarray:
 
 
 def shape_params() -> dict[str, Any]:
-    """The feature parameters, as stored with a suggestion."""
+    """The feature parameters, as stored with a suggestion.
+
+    Returns
+    -------
+    dict
+        ``n_samples``, ``parametrisation``, ``rotation_weight``, ``windows`` (lists) and
+        ``tempo_quantile``: this module's constants.
+    """
     return {
         "n_samples": N_SAMPLES,
         "parametrisation": PARAMETRISATION,

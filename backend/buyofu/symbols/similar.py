@@ -52,7 +52,30 @@ def _windows(s: PrimitiveShape) -> np.ndarray:
 def distance(
     a: PrimitiveShape, b: PrimitiveShape, metric: str = DEFAULT_METRIC, penalty: float = PENALTY
 ) -> float:
-    """The exact distance between two shapes of one part (symmetric, >= 0, 0 for equal)."""
+    """The exact distance between two shapes of one part (symmetric, >= 0, 0 for equal).
+
+    Parameters
+    ----------
+    a, b : PrimitiveShape
+        Shapes of one part (the same series layout).
+    metric : {"partial", "euclidean", "dtw"}, optional
+        ``"euclidean"``: root-mean-square over the samples of the common channels;
+        ``"partial"`` (default :data:`DEFAULT_METRIC`): that, or ``penalty`` times the same
+        between one's whole and a window of the other, whichever is less; ``"dtw"``.
+    penalty : float, optional
+        The factor on a window-to-whole distance, ``"partial"`` only (default
+        :data:`PENALTY`).
+
+    Returns
+    -------
+    float
+        Body sizes.
+
+    Raises
+    ------
+    ValueError
+        Shapes of different layouts, or an unknown metric.
+    """
     x, y = _common(a, b)
     if metric in ("euclidean", "partial"):
         best = float(np.sqrt(((x - y) ** 2).sum() / len(x)))
@@ -73,7 +96,18 @@ def distance(
 
 
 def tempo_gap(a: PrimitiveShape, b: PrimitiveShape) -> float:
-    """``|a.tempo - b.tempo|``, 0 when either is not known."""
+    """``|a.tempo - b.tempo|``, 0 when either is not known.
+
+    Parameters
+    ----------
+    a, b : PrimitiveShape
+        The shapes.
+
+    Returns
+    -------
+    float
+        The difference of the log relative durations (>= 0).
+    """
     if a.tempo is None or b.tempo is None:
         return 0.0
     return abs(float(a.tempo) - float(b.tempo))
@@ -83,7 +117,22 @@ def similar_distance(
     a: PrimitiveShape, b: PrimitiveShape, tempo_weight: float = TEMPO_WEIGHT
 ) -> float:
     """The distance of similar-primitive lists: :func:`distance` and the weighted
-    difference of the relative durations, in quadrature."""
+    difference of the relative durations, in quadrature.
+
+    Parameters
+    ----------
+    a, b : PrimitiveShape
+        Shapes of one part.
+    tempo_weight : float, optional
+        Body sizes per unit of log relative duration (default :data:`TEMPO_WEIGHT`; 0: the
+        shape distance alone).
+
+    Returns
+    -------
+    float
+        Body sizes; the shape term is :func:`distance` with its default metric and
+        penalty.
+    """
     d = distance(a, b)
     return float(np.hypot(d, tempo_weight * tempo_gap(a, b)))
 
@@ -96,7 +145,30 @@ def similar_distances(
 ) -> np.ndarray:
     """:func:`similar_distance` (the ``"partial"`` shape distance) from ``query`` to each
     candidate, float64 ``(n,)``, computed together: the same numbers as one call per
-    candidate, in a fraction of the time (what re-ranking an index's answer costs)."""
+    candidate, in a fraction of the time (what re-ranking an index's answer costs).
+
+    Parameters
+    ----------
+    query : PrimitiveShape
+        The shape compared.
+    candidates : sequence of PrimitiveShape
+        Shapes of the query's layout.
+    tempo_weight : float, optional
+        Body sizes per unit of log relative duration (default :data:`TEMPO_WEIGHT`; 0: the
+        shape distance alone).
+    penalty : float, optional
+        The ``"partial"`` factor on piece distances (default :data:`PENALTY`).
+
+    Returns
+    -------
+    np.ndarray
+        ``(len(candidates),)`` float64, body sizes.
+
+    Raises
+    ------
+    ValueError
+        A candidate of another layout.
+    """
     n = len(candidates)
     if n == 0:
         return np.zeros(0)
@@ -140,7 +212,23 @@ def similar_distances(
 def with_tempo(
     matrix: np.ndarray, shapes: Sequence[PrimitiveShape], tempo_weight: float = TEMPO_WEIGHT
 ) -> np.ndarray:
-    """A square :func:`distance_matrix` of ``shapes`` made into :func:`similar_distance`."""
+    """A square :func:`distance_matrix` of ``shapes`` made into :func:`similar_distance`.
+
+    Parameters
+    ----------
+    matrix : np.ndarray
+        ``(n, n)`` shape distances, body sizes.
+    shapes : sequence of PrimitiveShape
+        The ``n`` shapes, in the matrix's order (their ``tempo``; unknown adds nothing).
+    tempo_weight : float, optional
+        Body sizes per unit of log relative duration (default :data:`TEMPO_WEIGHT`; 0: the
+        shape distance alone).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n, n)`` float64, a new array.
+    """
     d = np.array(matrix, dtype=np.float64)
     if tempo_weight == 0 or len(shapes) == 0:
         return d
@@ -246,7 +334,30 @@ def condensed_distances(
     penalty: float = PENALTY,
 ) -> np.ndarray:
     """The upper triangle of :func:`distance_matrix`, row by row (SciPy's condensed
-    form, ``n (n - 1) / 2`` float64): half the memory, what average linkage takes."""
+    form, ``n (n - 1) / 2`` float64): half the memory, what average linkage takes.
+
+    Parameters
+    ----------
+    shapes : sequence of PrimitiveShape
+        Shapes of one part (one series layout).
+    metric : {"partial", "euclidean", "dtw"}, optional
+        The :func:`distance` metric (default :data:`DEFAULT_METRIC`).
+    progress : callable or None, optional
+        Called now and then with the fraction of rows done, in [0, 1].
+    penalty : float, optional
+        The ``"partial"`` metric's factor on piece distances (default :data:`PENALTY`).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n (n - 1) / 2,)`` float64, body sizes (empty for fewer than two shapes). Above
+        :data:`FLOAT32_FROM` shapes, ``"partial"`` is computed in float32.
+
+    Raises
+    ------
+    ValueError
+        Shapes of different layouts, or an unknown metric.
+    """
     from scipy.spatial.distance import pdist, squareform
 
     n = len(shapes)
@@ -295,7 +406,29 @@ def distance_matrix(
     penalty: float = PENALTY,
 ) -> np.ndarray:
     """``(n, n)`` float64 of :func:`distance` between every pair (zero diagonal, exactly
-    symmetric)."""
+    symmetric).
+
+    Parameters
+    ----------
+    shapes : sequence of PrimitiveShape
+        Shapes of one part (one series layout).
+    metric : {"partial", "euclidean", "dtw"}, optional
+        The :func:`distance` metric (default :data:`DEFAULT_METRIC`).
+    progress : callable or None, optional
+        Called now and then with the fraction of rows done, in [0, 1].
+    penalty : float, optional
+        The ``"partial"`` metric's factor on piece distances (default :data:`PENALTY`).
+
+    Returns
+    -------
+    np.ndarray
+        ``(n, n)`` float64, body sizes.
+
+    Raises
+    ------
+    ValueError
+        Two or more shapes of different layouts, or an unknown metric.
+    """
     from scipy.spatial.distance import squareform
 
     n = len(shapes)
@@ -356,7 +489,33 @@ def nearest(
     :func:`similar_distance`, nearest first (exact; ties broken by index). ``allowed``
     (indices or a boolean mask) limits the candidates, e.g. to the primitives a reader
     may see; ``matrix`` reuses a :func:`distance_matrix` (the shape distance; the tempo
-    term is added here)."""
+    term is added here).
+
+    Parameters
+    ----------
+    shapes : sequence of PrimitiveShape
+        Shapes of one part.
+    k : int, optional
+        How many neighbours per shape, at most (default 50).
+    allowed : sequence of int, boolean mask or None, optional
+        The candidates' indices, or an ``(n,)`` mask; None: every shape.
+    matrix : np.ndarray or None, optional
+        Square ``(n, n)`` shape distances of ``shapes``; None: computed.
+    tempo_weight : float, optional
+        Body sizes per unit of log relative duration (default :data:`TEMPO_WEIGHT`; 0: the
+        shape distance alone).
+
+    Returns
+    -------
+    list of list of int
+        Per shape, up to ``k`` indices into ``shapes``, never itself.
+
+    Raises
+    ------
+    ValueError
+        A boolean ``allowed`` that is not of ``n`` entries (or, computing the matrix,
+        shapes of different layouts).
+    """
     n = len(shapes)
     if n == 0:
         return []
@@ -381,7 +540,30 @@ def rerank(
     tempo_weight: float = TEMPO_WEIGHT,
 ) -> list[tuple[int, float]]:
     """Candidates (e.g. an approximate index's answer) as ``(position, exact
-    similar_distance)``, nearest first, the first ``k`` of them."""
+    similar_distance)``, nearest first, the first ``k`` of them.
+
+    Parameters
+    ----------
+    query : PrimitiveShape
+        The shape compared.
+    candidates : sequence of PrimitiveShape
+        Shapes of the query's layout.
+    k : int or None, optional
+        How many to keep; None: all.
+    tempo_weight : float, optional
+        Body sizes per unit of log relative duration (default :data:`TEMPO_WEIGHT`; 0: the
+        shape distance alone).
+
+    Returns
+    -------
+    list of (int, float)
+        Position in ``candidates`` and distance in body sizes; ties by position.
+
+    Raises
+    ------
+    ValueError
+        A candidate of another layout.
+    """
     dist = similar_distances(query, candidates, tempo_weight)
     scored = [(i, float(v)) for i, v in enumerate(dist)]
     scored.sort(key=lambda t: (t[1], t[0]))

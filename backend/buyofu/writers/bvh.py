@@ -44,7 +44,19 @@ ORDERS = {"ZXY", "ZYX", "XYZ", "XZY", "YXZ", "YZX"}
 
 
 def bvh_refusal(motion: Motion) -> str | None:
-    """Why ``motion`` cannot be written as BVH, or None if it can."""
+    """Why ``motion`` cannot be written as BVH, or None if it can.
+
+    Parameters
+    ----------
+    motion : Motion
+        The capture.
+
+    Returns
+    -------
+    str or None
+        The reason (no orientations or no points, or the first five joints, end sites
+        aside, without a rotation in any frame); None if it can be written.
+    """
     if motion.orientations is None or motion.n_points == 0:
         return "it has no joint rotations (a marker-only capture): BVH needs a skeleton"
     joints = [p for p in range(motion.n_points) if not _is_end(motion, p)]
@@ -82,7 +94,29 @@ def bvh_text(
     decimals: int = 5,
 ) -> str:
     """The BVH document of ``motion`` (the frames ``frames`` selects: a step decimates,
-    and the frame time follows it)."""
+    and the frame time follows it).
+
+    Parameters
+    ----------
+    motion : Motion
+        The capture, with orientations for every joint (:func:`bvh_refusal`).
+    frames : slice, optional
+        The frames written (default all).
+    units, order : str
+        Length unit and Euler order, as for :func:`write_bvh`.
+    decimals : int
+        Digits after the point for every number written.
+
+    Returns
+    -------
+    str
+        The file's text.
+
+    Raises
+    ------
+    ValueError
+        As :func:`write_bvh`.
+    """
     buf = io.StringIO()
     write_bvh(motion, buf, frames=frames, units=units, order=order, decimals=decimals)
     return buf.getvalue()
@@ -98,6 +132,23 @@ def write_bvh(
     decimals: int = 5,
 ) -> None:
     """Write ``motion`` as BVH to a path or a text stream.
+
+    Parameters
+    ----------
+    motion : Motion
+        The capture, with orientations for every joint (:func:`bvh_refusal`).
+    out : str, Path or text stream
+        A path (written as UTF-8, replacing the file) or a stream written to.
+    frames : slice, optional
+        The frames written (default all); its step sets the frame time,
+        ``step / motion.fps`` seconds.
+    units : str
+        Length unit of the offsets and root positions: ``m``, ``cm`` (default), ``mm``
+        or ``in``.
+    order : str
+        Euler order of the rotation channels, e.g. ``ZXY`` (default, CMU's).
+    decimals : int
+        Digits after the point for every number written.
 
     Raises
     ------

@@ -81,7 +81,34 @@ def read_asf_amc(
     are missing samples (NaN), counted in ``missing_share`` and ``inserted_frames``.
     Positions ``(n_frames, n_points, 3)`` float32 metres, Y up; orientations
     ``(n_frames, n_points, 4)`` float32 global quaternions (x, y, z, w).
-    Raises :class:`MotionFormatError` for any bad input.
+
+    Parameters
+    ----------
+    asf_path : str or Path
+        ASF skeleton file.
+    amc_path : str or Path
+        AMC motion file.
+    units : str, optional
+        Unit of the numbers in both files; None reads ``:units length`` as the multiplier
+        to inches.
+    up_axis : str, optional
+        ``"Y"`` or ``"Z"``; None means Y (the files declare none).
+    name : str, optional
+        AMC file name for messages and the report; default ``amc_path``'s name.
+    fps : float, optional
+        Frame rate, frames per second; None takes ``:SAMPLES-PER-SECOND``, else 120.
+
+    Returns
+    -------
+    Motion
+        One frame per AMC frame number from the first to the last, at ``fps``, with its
+        :class:`~buyofu.motion.IngestReport` (format ``"asf_amc"``).
+
+    Raises
+    ------
+    MotionFormatError
+        For any bad input (unreadable files, bad syntax, bad ``units``/``up_axis``/``fps``,
+        positions beyond the float32 range).
     """
     asf_file = Path(asf_path).name
     amc_file = name or Path(amc_path).name

@@ -51,7 +51,13 @@ class AmcMotion:
 
     @property
     def span(self) -> int:
-        """Frames from the first number to the last, gaps included."""
+        """Frames from the first number to the last, gaps included.
+
+        Returns
+        -------
+        int
+            ``last - first + 1`` frame numbers; ``n_frames`` when no numbers are stored.
+        """
         if not self.frame_numbers.size:
             return self.n_frames
         return int(self.frame_numbers[-1] - self.frame_numbers[0]) + 1
@@ -59,14 +65,43 @@ class AmcMotion:
     @property
     def slots(self) -> np.ndarray:
         """``(n_frames,)`` the frame of the motion each file frame goes to (its number
-        minus the first)."""
+        minus the first).
+
+        Returns
+        -------
+        np.ndarray
+            ``(n_frames,)`` int64 indices into ``0 .. span - 1``, strictly increasing.
+        """
         if not self.frame_numbers.size:
             return np.arange(self.n_frames)
         return self.frame_numbers - self.frame_numbers[0]
 
 
 def parse_amc(text: str, file: str, skeleton: AsfSkeleton) -> AmcMotion:
-    """Parse the text of an AMC motion file for ``skeleton`` (see the module docstring)."""
+    """Parse the text of an AMC motion file for ``skeleton`` (see the module docstring).
+
+    Parameters
+    ----------
+    text : str
+        Whole text of the AMC file.
+    file : str
+        AMC file name the error messages name.
+    skeleton : AsfSkeleton
+        Parsed ASF whose bones (and root ``order``) say how many values each line holds.
+
+    Returns
+    -------
+    AmcMotion
+        Values per bone as written, one row per frame in the file; the angle unit is the
+        AMC's ``:DEGREES``/``:RADIANS``, else the ASF's.
+
+    Raises
+    ------
+    MotionFormatError
+        For an empty file or one without frames, unknown bones, wrong value counts, bad or
+        non-finite numbers, frame numbers not increasing or with too large a gap, a bone
+        missing or repeated in a frame.
+    """
     lines = text.split("\n")
     dof_counts = {b.name: len(b.dof) for b in skeleton.bones.values()}
     dof_counts["root"] = len(skeleton.root.order)

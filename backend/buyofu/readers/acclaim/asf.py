@@ -68,6 +68,27 @@ class AsfSkeleton:
 
 
 def read_text(path: str | Path, file: str, kind: str) -> str:
+    """The text of an ASF or AMC file, decoded as UTF-8 (bad bytes replaced).
+
+    Parameters
+    ----------
+    path : str or Path
+        File to read.
+    file : str
+        File name the error messages name.
+    kind : str
+        ``"ASF"`` or ``"AMC"``, named in the error messages.
+
+    Returns
+    -------
+    str
+        The whole file's text.
+
+    Raises
+    ------
+    MotionFormatError
+        When the file cannot be read, or holds a NUL byte (not a text file).
+    """
     try:
         data = Path(path).read_bytes()
     except OSError as exc:
@@ -94,7 +115,28 @@ def _asf_tokens(raw: str) -> list[str]:
 
 
 def parse_asf(text: str, file: str) -> AsfSkeleton:
-    """Parse the text of an ASF skeleton file (see the module docstring)."""
+    """Parse the text of an ASF skeleton file (see the module docstring).
+
+    Parameters
+    ----------
+    text : str
+        Whole text of the ASF file.
+    file : str
+        ASF file name the error messages name (and the skeleton records).
+
+    Returns
+    -------
+    AsfSkeleton
+        Bones in file order, root, hierarchy and units as written; ``length_multiplier``
+        1.0 and ``angle_unit`` ``"deg"`` when ``:units`` omits them.
+
+    Raises
+    ------
+    MotionFormatError
+        For an empty file, a missing ``:bonedata``, ``:root`` or ``:hierarchy``, an
+        unclosed block, a bad bone key, a non-positive ``length`` or an unknown ``angle``
+        unit, or a hierarchy naming unknown bones or with a cycle.
+    """
     lines = text.split("\n")
     if not any(_asf_tokens(raw) for raw in lines):
         raise MotionFormatError(file, "", "empty file; expected an ASF skeleton (:bonedata ...)")

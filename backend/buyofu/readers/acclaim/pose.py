@@ -50,6 +50,19 @@ class PointTree:
 
 
 def build_points(skeleton: AsfSkeleton) -> PointTree:
+    """The points of ``skeleton`` in BVH order (see the module docstring).
+
+    Parameters
+    ----------
+    skeleton : AsfSkeleton
+        Parsed ASF; its ``children`` (the ``:hierarchy``) give the tree.
+
+    Returns
+    -------
+    PointTree
+        Root first, then depth first with children in ``:hierarchy`` order, each leaf bone
+        followed by its ``<bone>_end`` End Site; ``parents`` index into ``names`` (root -1).
+    """
     tree = PointTree(names=[], parents=[], bones=[], is_end_site=[])
     stack: list[tuple[str, int]] = [("root", -1)]
     while stack:
@@ -72,7 +85,26 @@ def build_points(skeleton: AsfSkeleton) -> PointTree:
 def compute_pose(
     skeleton: AsfSkeleton, motion: AmcMotion, tree: PointTree
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Positions ``(F, P, 3)`` in file units and rotations ``(F, P, 3, 3)``, float64."""
+    """Positions ``(F, P, 3)`` in file units and rotations ``(F, P, 3, 3)``, float64.
+
+    Parameters
+    ----------
+    skeleton : AsfSkeleton
+        Parsed ASF: rest directions, lengths, axis frames and dof (angles in its unit).
+    motion : AmcMotion
+        Parsed AMC values for ``skeleton``, in the AMC's angle unit.
+    tree : PointTree
+        Points of ``skeleton`` from :func:`build_points`.
+
+    Returns
+    -------
+    positions : np.ndarray
+        ``(F, P, 3)`` float64 positions in file units, in the files' axes (no up-axis
+        change); ``F`` is ``motion.n_frames`` (frames in the file, gaps not filled), ``P``
+        is ``len(tree.names)``.
+    rotations : np.ndarray
+        ``(F, P, 3, 3)`` float64 global rotation matrices ``G`` (End Sites: their bone's).
+    """
     to_degrees = 180.0 / np.pi
     asf_angle_scale = to_degrees if skeleton.angle_unit == "rad" else 1.0
     amc_angle_scale = to_degrees if motion.angle_unit == "rad" else 1.0
