@@ -155,6 +155,35 @@ def apply33(a: np.ndarray, v: np.ndarray) -> np.ndarray:
     return a[:, :, 0] * v[:, 0:1] + a[:, :, 1] * v[:, 1:2] + a[:, :, 2] * v[:, 2:3]
 
 
+def chunk_bounds(n_frames: int, size: int) -> list[tuple[int, int]]:
+    """``[start, stop)`` of chunks of ``size`` frames, a last chunk of one frame joined to
+    the one before it.
+
+    numpy computes some of the kinematics of a one-element array (a one-frame chunk) by
+    another path, which can differ in the last bit; so every frame of a take of more
+    than one frame goes the same way, and the numbers do not depend on the chunk size.
+
+    Parameters
+    ----------
+    n_frames : int
+        Frames in the take.
+    size : int
+        Frames per chunk (at least 1).
+
+    Returns
+    -------
+    list of tuple of int
+        ``(start, stop)`` of each chunk, in order, covering ``range(n_frames)``.
+
+    >>> chunk_bounds(5, 2), chunk_bounds(4, 2), chunk_bounds(0, 2)
+    ([(0, 2), (2, 5)], [(0, 2), (2, 4)], [])
+    """
+    bounds = [*range(0, n_frames, size), n_frames]
+    if len(bounds) > 2 and bounds[-1] - bounds[-2] == 1:
+        del bounds[-2]
+    return [(a, b) for a, b in zip(bounds, bounds[1:], strict=False) if b > a]
+
+
 def forward_kinematics(
     parents: Sequence[int],
     offsets: np.ndarray,
@@ -285,16 +314,23 @@ def quaternions_to_y_up(quats: np.ndarray, up_axis: str) -> np.ndarray:
     quats : np.ndarray
         ``(..., 4)`` global orientations in the file's world; a row with any NaN is missing.
     up_axis : str
-        The file's up axis, ``"Y"`` or ``"Z"`` (either case; anything but Y is taken as Z).
+        The file's up axis, ``"Y"`` or ``"Z"`` (either case).
 
     Returns
     -------
     np.ndarray
         ``(..., 4)`` orientations in the Y-up world, float64, NaN rows where the input
         had a non-finite component; ``quats`` itself (not a copy) when already Y up.
+
+    Raises
+    ------
+    ValueError
+        For an up axis other than Y or Z.
     """
     if up_axis.upper() == "Y":
         return quats
+    if up_axis.upper() != "Z":
+        raise ValueError(f"unknown up axis {up_axis!r}")
     flat = quats.reshape(-1, 4)
     ok = np.all(np.isfinite(flat), axis=1)
     out = np.full_like(flat, np.nan, dtype=np.float64)

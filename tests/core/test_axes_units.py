@@ -205,3 +205,14 @@ def test_fps_overrides_every_format(tmp_path: Path, take_bvh: bytes) -> None:
     csv.write_text(example_sensor_csv(seconds=1.0))
     c = read_motion(csv, fps=60)
     assert c.fps == 60.0 and c.report is not None and c.report.fps == 60.0
+
+
+def test_an_unknown_up_axis_is_refused_for_positions_and_orientations() -> None:
+    from buyofu.kinematics import quaternions_to_y_up, to_y_up
+
+    q = np.array([[0.0, 0.0, 0.0, 1.0]])
+    assert quaternions_to_y_up(q, "y") is q
+    with pytest.raises(ValueError, match="unknown up axis 'X'"):
+        to_y_up(np.zeros((1, 3)), "X")
+    with pytest.raises(ValueError, match="unknown up axis 'X'"):
+        quaternions_to_y_up(q, "X")  # it was turned as if Z were up

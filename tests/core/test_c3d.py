@@ -547,6 +547,7 @@ def test_deeply_nested_map_json_is_refused(tmp_path: Path, nesting: str) -> None
         ({"points": {"root": []}}, "non-empty list"),
         ({"points": {"root": [1, 2]}}, "non-empty list"),
         ({"points": {"root": ["a", "a"]}}, "listed twice"),
+        ({"points": {"root": ["a"], " root ": ["b"]}}, "point 'root' is listed twice"),
         ({"points": {"": ["a"]}}, "point names"),
         ({"points": {"root": ["a"]}, "min_label_share": 2}, "min_label_share"),
     ],

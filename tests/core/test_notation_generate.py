@@ -164,6 +164,19 @@ def test_it_refuses_overlapping_clips_on_a_lane(take):
         )
 
 
+def test_an_output_length_is_honoured_or_refused_by_name(take):
+    pl = [
+        Placement("LG", 0, 60, Clip(take, 0, 60, "a")),
+        Placement("LG", 60, 60, Clip(take, 60, 120, "b")),
+    ]
+    assert generate(pl, FPS, n_frames=90).motion.n_frames == 90  # b is cut
+    for n in (0, -5):  # 0 was taken as "no length given"
+        with pytest.raises(NotationError, match="n_frames must be at least 1"):
+            generate(pl, FPS, n_frames=n)
+    with pytest.raises(NotationError, match="b starts at frame 60, at or after the end"):
+        generate(pl, FPS, n_frames=40)  # it was a numpy shape mismatch
+
+
 def test_two_real_takes_compose_and_the_bvh_reads_back_to_the_same_joints(tmp_path):
     """CMU 86_01 lends the legs, 13_29 the right arm (their skeletons share names, not
     bone lengths: the legs take's offsets are used); the BVH of the result reads back

@@ -281,7 +281,8 @@ def generate(
     blend_s : float
         Seconds over which a join's difference fades (step 6).
     n_frames : int, optional
-        The output length; default the end of the last placement.
+        The output length, at least 1 (clips running past it are cut); default the end of
+        the last placement.
 
     Returns
     -------
@@ -294,7 +295,8 @@ def generate(
     NotationError
         No placement, an unknown part, a negative start or a length below 1, overlapping
         clips on a lane, a clip without joint rotations or outside its capture's frames,
-        or a clip lacking a joint of its part that the base skeleton has.
+        a clip lacking a joint of its part that the base skeleton has, an ``n_frames``
+        below 1 or a clip starting at or after it.
     """
     if not placements:
         raise NotationError("the notation has no placed symbol to generate motion from")
@@ -323,7 +325,15 @@ def generate(
     root = parents.index(-1)
     joint_part = {j: pmap.membership.get(name, "BD") for j, name in enumerate(names)}
     joint_part[root] = "LG"
-    total = n_frames or max(p.start + p.length for p in placements)
+    total = max(p.start + p.length for p in placements) if n_frames is None else n_frames
+    if total < 1:
+        raise NotationError(f"n_frames must be at least 1, got {total}")
+    late = [p for p in placements if p.start >= total]
+    if late:
+        raise NotationError(
+            f"{late[0].clip.label} starts at frame {late[0].start}, at or after the end of the"
+            f" output ({total} frames)"
+        )
     local = np.zeros((total, len(names), 4))
     local[..., 3] = 1.0  # rest pose where no lane says otherwise
     root_pos = np.zeros((total, 3))

@@ -21,7 +21,8 @@ import numpy as np
 
 from buyofu.symbols import PrimitiveShape, distance
 
-# The symbol layer's euclidean distance between normalised shapes; beyond it "unknown"
+# The symbol layer's distance between normalised shapes (``symbols.distance``, its default
+# metric); beyond it "unknown"
 # (chosen on the DFKI takes, docs/scores.md "Transcribe").
 DEFAULT_THRESHOLD = 0.2
 RULES = ("member", "exemplar")

@@ -14,7 +14,6 @@
 from __future__ import annotations
 
 import io
-import itertools
 import mmap
 import os
 import re
@@ -29,6 +28,7 @@ from buyofu.errors import MotionFormatError
 from buyofu.kinematics import (
     Z_UP_TO_Y_UP,
     Z_UP_TO_Y_UP_QUAT,
+    chunk_bounds,
     euler_quaternions_sc,
     quat_apply_jm,
     quat_mul_jm,
@@ -252,7 +252,7 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
         )
     if n_frames <= 0:
         raise MotionFormatError(
-            file, f"line {motion_line - 1}", f"{n_frames} frames; a capture needs at least 2"
+            file, f"line {motion_line - 1}", f"{n_frames} frames; a capture needs at least one"
         )
     if not 1e-6 <= frame_time <= 3600:  # also NaN; up to a million frames per second
         raise MotionFormatError(
@@ -733,15 +733,10 @@ def _parse_bvh(
 
 
 def _chunks(n_frames: int) -> list[tuple[int, int]]:
-    """``[start, stop)`` of the chunks of :data:`CHUNK_FRAMES` frames; a last chunk of one
-    frame is joined to the one before it. numpy computes some of the kinematics of a
-    one-element array (a one-frame chunk) by another path, which can differ in the last
-    bit; so every frame of a take of more than one frame goes the same way, and the
-    numbers do not depend on the chunk size."""
-    bounds = [*range(0, n_frames, CHUNK_FRAMES), n_frames]
-    if len(bounds) > 2 and bounds[-1] - bounds[-2] == 1:
-        del bounds[-2]
-    return list(itertools.pairwise(bounds))
+    """``[start, stop)`` of the chunks of :data:`CHUNK_FRAMES` frames
+    (:func:`buyofu.kinematics.chunk_bounds`: a last chunk of one frame is joined to the
+    one before it, so the numbers do not depend on the chunk size)."""
+    return chunk_bounds(n_frames, CHUNK_FRAMES)
 
 
 def _refuse_overflow(

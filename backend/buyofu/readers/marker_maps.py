@@ -223,6 +223,10 @@ def marker_map_from_dict(
         dup = sorted({x for x in clean if clean.count(x) > 1})
         if dup:
             raise _map_error(map_name, f"point {point!r}", f"label {dup[0]!r} is listed twice")
+        if point.strip() in out:  # " root " and "root" are one point
+            raise _map_error(
+                map_name, f"point {point!r}", f"point {point.strip()!r} is listed twice"
+            )
         out[point.strip()] = clean
     return MarkerMap(
         name=map_name.strip(),

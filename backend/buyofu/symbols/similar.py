@@ -1,12 +1,15 @@
 """The exact distance between primitive shapes, all-pairs matrices and nearest lists.
 
-The default distance (:data:`DEFAULT_METRIC` ``"euclidean"``) is the Euclidean distance
-between the shapes' series, divided by ``sqrt(n_samples)`` (a root-mean-square over the
-samples, in body sizes), over the channels both shapes have (a rotation channel that one
-of them lacks is left out). Because the shapes are already normalised for duration
-(resampled along their arc length), for size and heading, a plain Euclidean distance is
-what the benchmarks found best, and it is what an approximate nearest-neighbour index of
-``PrimitiveShape.vector`` approximates (:func:`rerank` re-ranks its candidates exactly).
+The default distance (:data:`DEFAULT_METRIC` ``"partial"``) starts from the Euclidean
+distance between the shapes' series, divided by ``sqrt(n_samples)`` (a root-mean-square
+over the samples, in body sizes), over the channels both shapes have (a rotation channel
+that one of them lacks is left out), and takes the smaller of that and :data:`PENALTY`
+times the same between one shape's whole and a piece of the other (``PrimitiveShape.windows``:
+a segmenter or an annotator may cut one movement in two). The shapes are already
+normalised for duration (resampled in time, ``shape.PARAMETRISATION``), size and heading.
+``"euclidean"`` is the whole-to-whole distance alone; it is what an approximate
+nearest-neighbour index of ``PrimitiveShape.vector`` approximates (:func:`rerank`
+re-ranks its candidates exactly, with the default distance).
 
 ``"dtw"`` (dynamic time warping from ``dtaidistance``, a Sakoe-Chiba band of a quarter
 of the samples) is kept for the comparison in ``docs/symbols.md``.

@@ -31,7 +31,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from buyofu.kinematics import axis_frame, fixed_axis_matrices, forward_kinematics
+from buyofu.kinematics import (
+    axis_frame,
+    chunk_bounds,
+    fixed_axis_matrices,
+    forward_kinematics,
+)
 from buyofu.readers.acclaim.amc import AmcMotion
 from buyofu.readers.acclaim.asf import ROTATION_DOFS, TRANSLATION_DOFS, AsfSkeleton
 
@@ -134,8 +139,7 @@ def compute_pose(
     n_frames = motion.n_frames
     positions = np.empty((n_frames, n_points, 3))
     rotations = np.empty((n_frames, n_points, 3, 3))
-    for start in range(0, n_frames, CHUNK_FRAMES):
-        stop = min(start + CHUNK_FRAMES, n_frames)
+    for start, stop in chunk_bounds(n_frames, CHUNK_FRAMES):
         f = stop - start
         local = np.empty((f, n_points, 3, 3))
         local[:] = np.eye(3)
