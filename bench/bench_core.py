@@ -40,6 +40,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -232,18 +233,25 @@ def run_process(
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         t0 = time.perf_counter()
         proc = subprocess.Popen(cmd, stdout=out, stderr=err, env=full_env, cwd=ROOT)
-        timed_out = False
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                break
-            if timeout is not None and time.perf_counter() - t0 > timeout:
-                proc.kill()
-                timed_out = True
-                pid, status, usage = os.wait4(proc.pid, 0)
-                break
-            time.sleep(0.002)
+        # A blocking wait, the timeout from a timer thread: polling every few ms woke this
+        # process hundreds of times a second beside the child on two CPUs, and made a
+        # one-second child about 0.03 s slower.
+        killed = threading.Event()
+
+        def kill() -> None:
+            killed.set()
+            proc.kill()
+
+        timer = None if timeout is None else threading.Timer(timeout, kill)
+        if timer is not None:
+            timer.start()
+        try:
+            _, status, usage = os.wait4(proc.pid, 0)
+        finally:
+            if timer is not None:
+                timer.cancel()
         wall = time.perf_counter() - t0
+        timed_out = killed.is_set()
         proc.returncode = os.waitstatus_to_exitcode(status)
         out.seek(0)
         err.seek(0)
@@ -327,16 +335,21 @@ def whole_process(
 
 
 def whole_processes(
-    runs: dict[str, tuple[list[str], int, dict[str, str | None] | None]],
+    runs: dict[str, tuple[list[str], int, dict[str, str | None] | None]], warmup: int = 0
 ) -> dict[str, dict[str, Any]]:
     """:func:`whole_process` of several commands, ``{name: (cmd, reps, env)}``, their runs
     interleaved (one run of each in turn, for as many rounds as each has runs), so a
     machine that gets busier or quieter during the benchmark moves every command's times
-    alike and their ratios stay comparable."""
+    alike and their ratios stay comparable. ``warmup`` untimed runs of each first: on
+    these virtual machines the first second-long run after another program (the peer's
+    20 s, or nothing for a while) is 0.1-0.4 s slower than the next ones."""
     acc: dict[str, dict[str, Any]] = {
         name: {"cmd": cmd, "walls_s": [], "cpus_s": [], "peak_rss_mb": 0.0, "out": ""}
         for name, (cmd, _, _) in runs.items()
     }
+    for _ in range(warmup):
+        for cmd, _, env in runs.values():
+            run_process(cmd, env=env)
     for i in range(max(reps for _, reps, _ in runs.values())):
         for name, (cmd, reps, env) in runs.items():
             if i >= reps:
@@ -635,8 +648,10 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             compile_bytecode(baseline_source(args.baseline) / "backend" / "buyofu")
     for key in [k for k in ("ten", "cmu") if k in paths]:
         path = str(paths[key])
-        # One run of each command in turn (buyofu, buyofu with Arrow on one thread, the
-        # baseline, the peers), so the ratios are of runs under the same load.
+        # One run of each command in turn, so the ratios are of runs under the same load:
+        # buyofu, buyofu with Arrow on one thread and the baseline after a warm-up run of
+        # each, then the peers (a short run right after the peer's 20 s is slower: the
+        # commands of about a second are not interleaved with it).
         # buyofu as a user runs it: numpy's BLAS on one core (ONE_CORE, as everywhere
         # here), but OMP_NUM_THREADS unset, so Arrow's CSV reader has its default pool
         # (every core); the one-thread rows set it to 1.
@@ -652,16 +667,19 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                 reps_fast,
                 {**USER_THREADS, "PYTHONPATH": str(src / "backend")},
             )
-        peers = {"peer": ([*peer_cmd, path], args.naive_reps, None)}
+        peers: dict[str, tuple[list[str], int, dict[str, str | None] | None]] = {
+            "peer": ([*peer_cmd, path], args.naive_reps, None)
+        }
         if not args.skip_early:
             peers["peer_early"] = ([*peer_cmd, path, "--decimate-early"], reps_slow, None)
-        runs.update(peers)
-        log(
-            f"{paths[key].name}, whole processes, interleaved: "
-            + ", ".join(f"{name} x{reps}" for name, (_, reps, _) in runs.items())
-            + " ..."
-        )
-        got = whole_processes(runs)
+        for group in (runs, peers):
+            log(
+                f"{paths[key].name}, whole processes, interleaved: "
+                + ", ".join(f"{name} x{reps}" for name, (_, reps, _) in group.items())
+                + " ..."
+            )
+        got = whole_processes(runs, warmup=1)
+        got.update(whole_processes(peers))
         ours, one = got["buyofu"], got["buyofu_one_thread"]
         doc = json.loads(ours.pop("out"))
         one.pop("out")
@@ -943,9 +961,9 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         "- Whole processes: the wall time of a fresh process from start to exit (interpreter, "
         "imports, reading, the work, writing the JSON to a file), medians of "
         f"{2 if res['quick'] else 5} runs for buyofu, the peer as listed in results.json; "
-        "the runs of buyofu, its variants, the baseline and the peers on a file are "
-        "interleaved (one of each in turn), so a change in the machine's load moves them "
-        "alike. "
+        "the runs of buyofu, its variants and the baseline on a file are interleaved (one "
+        "of each in turn, after one untimed warm-up run of each), then the peers' (also "
+        "interleaved), so a change in the machine's load moves them alike. "
         "`buyofu segment --json FILE` segments all five parts; the peer "
         "(`bench/naive_yukawa.py`, written from the paper alone: its own line-by-line BVH "
         "parser, forward kinematics over every joint with nested lists, the Haar step by "
