@@ -274,13 +274,13 @@ def speed_of(positions: np.ndarray, fps: float) -> np.ndarray:
     Returns
     -------
     np.ndarray
-        ``(n_frames,)`` speed in m/s; 0 for a defined row alone between gaps, and all 0
-        for a take shorter than two frames.
+        ``(n_frames,)`` speed in m/s, NaN where the row is; 0 for a defined row alone
+        between gaps, or alone in a one-frame take.
     """
     n = positions.shape[0]
-    if n < 2:
-        return np.zeros(n)
     ok = np.isfinite(positions @ np.ones(positions.shape[1]))
+    if n < 2:
+        return np.where(ok, 0.0, np.nan)
     if ok.all():
         return np.linalg.norm(np.gradient(positions, axis=0) * fps, axis=1)
     out = np.full(n, np.nan)

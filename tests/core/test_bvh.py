@@ -388,3 +388,13 @@ def test_a_bad_number_in_a_mapped_file_is_located_and_the_map_closed(tmp_path):
     with pytest.raises(MotionFormatError, match="line 26") as info:
         read_bvh(path)
     assert "'x'" in str(info.value)
+
+
+def test_the_skeleton_given_to_points_has_the_motions_snapped_rate():
+    # 'Frame Time: 0.0333333' is 30 fps: the skeleton a caller chooses its joints from
+    # said 30.00003
+    seen = []
+    motion = parse_bvh(
+        SIMPLE.encode(), "a.bvh", units="cm", points=lambda sk: seen.append(sk.fps) or set(sk.names)
+    )
+    assert motion.fps == 30.0 and seen == [30.0]

@@ -129,3 +129,12 @@ def test_a_short_quaternion_gap_is_filled_on_the_great_arc_in_one_hemisphere():
     truth = Rotation.from_quat(q[gap])
     assert (Rotation.from_quat(filled) * truth.inv()).magnitude().max() < 1e-9
     assert b.bridged[gap].all()
+
+
+def test_speed_is_nan_where_a_position_is_missing_even_in_a_one_frame_take():
+    from buyofu.features import speed_of
+
+    assert np.isnan(speed_of(np.full((1, 3), np.nan), 30.0)).all()  # it said 0: a rest
+    assert speed_of(np.zeros((1, 3)), 30.0).tolist() == [0.0]
+    x = np.array([[0.0, 0, 0], [np.nan, 0, 0], [1.0, 0, 0], [2.0, 0, 0]])
+    assert np.isnan(speed_of(x, 30.0)[1]) and speed_of(x, 30.0)[0] == 0.0

@@ -765,12 +765,12 @@ def skeleton(h: BvhHierarchy) -> Motion:
     -------
     Motion
         ``(0, n_joints, 3)`` positions, every joint and End Site in file order; ``fps``
-        is ``1 / Frame Time`` unrounded (not snapped as :func:`parse_bvh` does).
+        is ``1 / Frame Time`` snapped to a whole rate as :func:`parse_bvh` does.
     """
     n = len(h.joints)
     return Motion(
         positions=np.zeros((0, n, 3), dtype=np.float32),
-        fps=1.0 / h.frame_time,
+        fps=_round_fps(1.0 / h.frame_time),
         names=tuple(j.name for j in h.joints),
         parents=tuple(j.parent for j in h.joints),
         is_end_site=np.array([j.end_site for j in h.joints], dtype=bool),
