@@ -227,8 +227,9 @@ def generate(
 
 
 def bvh_text(take: SyntheticTake, decimals: int = 4, scale: float = 1.0) -> bytes:
-    """The take as a BVH file (bytes); ``scale`` multiplies every length (a larger or
-    smaller performer: bone offsets and the root's position).
+    """The take as a BVH file (bytes); ``scale`` multiplies the lengths of a larger or
+    smaller performer: the joints' offsets and the root's position (the End Sites keep
+    their 3 cm, which no segmentation feed uses).
 
     Parameters
     ----------
