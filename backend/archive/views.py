@@ -72,6 +72,17 @@ ERROR = ErrorSerializer
 UUID_PATTERN = "[0-9a-fA-F]{8}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{4}-?[0-9a-fA-F]{12}"
 
 
+def _with_motion(capture: Capture) -> Capture:
+    """The capture, if its positions are stored (an archive may bring a capture
+    without them); otherwise a 404 that says so."""
+    if not capture.motion_file:
+        raise NotFound(
+            f"capture {capture.id} has no stored positions (an archive can bring a capture"
+            f" without them); its original file is at /api/captures/{capture.id}/file/"
+        )
+    return capture
+
+
 def _uuid_or_none(text: str) -> UUID | None:
     """A record id from a query parameter; None (matches nothing) if it is not a UUID."""
     try:
@@ -336,7 +347,10 @@ class CaptureViewSet(
             ids.append(cid)
         n = _pose_count(request)
         captures = visible_captures(request.user).filter(pk__in=ids)
-        resp = Response({"results": {str(c.id): pose_strip(c, n) for c in captures}})
+        # a capture imported without its positions has no strip (absent from the results)
+        resp = Response(
+            {"results": {str(c.id): pose_strip(c, n) for c in captures if c.motion_file}}
+        )
         resp["Cache-Control"] = "private, max-age=3600"
         return resp
 
@@ -355,7 +369,7 @@ class CaptureViewSet(
     )
     @action(detail=True, methods=["get"])
     def poses(self, request: Request, pk: str | None = None, **kwargs: Any) -> Response:
-        capture = self.get_object()
+        capture = _with_motion(self.get_object())
         resp = Response(pose_strip(capture, _pose_count(request)))
         resp["Cache-Control"] = "private, max-age=3600"
         return resp
@@ -440,7 +454,7 @@ class CaptureViewSet(
     )
     @action(detail=True, methods=["get"])
     def motion(self, request: Request, pk: str | None = None, **kwargs: Any) -> HttpResponse:
-        capture = self.get_object()
+        capture = _with_motion(self.get_object())
         resp = FileResponse(capture.motion_file.open("rb"), content_type="application/octet-stream")
         resp["X-Buyofu-Frames"] = str(capture.n_frames)
         resp["X-Buyofu-Points"] = str(capture.n_points)

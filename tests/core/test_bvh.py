@@ -398,3 +398,26 @@ def test_the_skeleton_given_to_points_has_the_motions_snapped_rate():
         SIMPLE.encode(), "a.bvh", units="cm", points=lambda sk: seen.append(sk.fps) or set(sk.names)
     )
     assert motion.fps == 30.0 and seen == [30.0]
+
+
+def test_a_view_of_the_map_still_held_after_the_parse_does_not_fail_the_read(tmp_path, monkeypatch):
+    # Arrow's read-ahead may drop its view of the mapped file a moment after read_csv
+    # returned; closing the map then raised BufferError (a 500 on an upload)
+    import gc
+
+    from buyofu.readers import bvh
+
+    held = []
+    real = bvh._parse_fast
+
+    def keep_a_view(data, *args, **kwargs):
+        held.append(memoryview(data))
+        return real(data, *args, **kwargs)
+
+    monkeypatch.setattr(bvh, "_parse_fast", keep_a_view)
+    path = tmp_path / "a.bvh"
+    path.write_text(SIMPLE)
+    motion = read_bvh(path, units="cm")
+    assert motion.n_frames == 3 and len(held) == 1
+    held.clear()  # the view released: the map goes with it
+    gc.collect()

@@ -167,6 +167,24 @@ def test_pose_strips_of_several_captures_in_one_request(owner, other):
     assert client_for().get("/api/captures/pose-strips/").status_code == 400
 
 
+def test_a_capture_without_stored_positions_has_no_strip_and_a_404_that_says_so(owner):
+    # an archive can bring a capture without its positions: the strips left it out and
+    # its poses and motion answered 500 ("no file associated")
+    with_motion, _ = make_capture(owner, visibility="private", seed=1)
+    bare, _ = make_capture(owner, visibility="private", seed=2)
+    bare.motion_file.name = ""
+    bare.save(update_fields=["motion_file"])
+    c = client_for(owner)
+    url = f"/api/captures/pose-strips/?capture={with_motion.id}&capture={bare.id}"
+    r = c.get(url)
+    assert r.status_code == 200, r.content
+    assert set(r.json()["results"]) == {str(with_motion.id)}
+    for what in ("poses", "motion"):
+        r = c.get(f"/api/captures/{bare.id}/{what}/")
+        assert r.status_code == 404, (what, r.content)
+        assert "has no stored positions" in r.json()["detail"]
+
+
 def test_a_current_run_without_primitives_counts_none_not_an_older_runs(owner):
     from archive.models import RunKind, RunStatus, SegmentationRun
 

@@ -478,10 +478,23 @@ def read_bvh(
         raise MotionFormatError(file, "", f"cannot read file ({exc.strerror})") from None
     if mapped is None:
         return parse_bvh(data, file, units=units, up_axis=up_axis, fps=fps, points=points)
-    with mapped:
+    try:
         return _parse_bvh(
             mapped, file, os.fsdecode(path), units=units, up_axis=up_axis, fps=fps, points=points
         )
+    finally:
+        _close_map(mapped)
+
+
+def _close_map(mapped: mmap.mmap) -> None:
+    """Close the file's map, unless a view of it is still held: Arrow's read-ahead can
+    release its view of the buffer a moment after ``read_csv`` returned (in the web
+    process, 1 read in some 30 then failed with ``BufferError``). The view holds the
+    map, so the map is unmapped, and its file closed, when that view is released."""
+    try:
+        mapped.close()
+    except BufferError:
+        pass
 
 
 def parse_bvh(
