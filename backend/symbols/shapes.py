@@ -79,6 +79,18 @@ def describe_run(run: SegmentationRun, primitives: Iterable[Primitive] | None = 
                 )
             )
     with transaction.atomic():
+        # A curator may split, merge or delete primitives while their shapes are computed:
+        # store only the shapes of primitives that still exist with the span described
+        # (locked, so they cannot go before this commits); the others were changed, and
+        # are described when next needed (ensure_shapes, or a similar-primitives query).
+        described = {p.pk: (p.part, p.start_frame, p.end_frame) for p in todo}
+        now = {
+            pk: (part, start, end)
+            for pk, part, start, end in Primitive.objects.select_for_update()
+            .filter(pk__in=list(described))
+            .values_list("pk", "part", "start_frame", "end_frame")
+        }
+        rows = [r for r in rows if now.get(r.primitive_id) == described[r.primitive_id]]
         Shape.objects.filter(primitive__in=[r.primitive_id for r in rows]).delete()
         Shape.objects.bulk_create(rows, batch_size=1000)
     return len(rows)

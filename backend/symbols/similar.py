@@ -34,6 +34,7 @@ import numpy as np
 from django.db import transaction
 from django.utils import timezone
 
+from archive.errors import Conflict, NotFound
 from archive.listing import visible_captures
 from archive.models import Primitive
 from symbols.models import Shape, SimilarIndex
@@ -218,6 +219,16 @@ def _shape_of(primitive: Primitive) -> Any:
     if primitive.pk not in shapes:  # a manual run, or an older version: describe its run
         describe_run(primitive.run)  # (reading the take is the cost; the rest comes free)
         shapes = load_shapes([primitive.pk])
+    if primitive.pk not in shapes:
+        # changed by a curator while it was described (describe_run stores no stale
+        # shape): describe it as it is now
+        fresh = Primitive.objects.filter(pk=primitive.pk).select_related("run").first()
+        if fresh is None:
+            raise NotFound(f"primitive {primitive.pk} was deleted")
+        describe_run(fresh.run, [fresh])
+        shapes = load_shapes([primitive.pk])
+    if primitive.pk not in shapes:
+        raise Conflict(f"primitive {primitive.pk} is being edited; ask again")
     return shapes[primitive.pk]
 
 

@@ -752,3 +752,23 @@ def test_the_schema_has_every_symbols_endpoint():
         assert methods <= set(paths[path]), (path, set(paths[path]))
         for m in methods:
             assert paths[path][m]["responses"], (path, m)
+
+
+@pytest.mark.django_db(transaction=True)
+def test_shapes_of_primitives_changed_while_they_were_described_are_not_stored(owner):
+    # the e2e suite's worker: a curator split or deleted primitives while describe_run
+    # computed their shapes, and its commit failed on the foreign key
+    from symbols.shapes import describe_run
+
+    capture, run = make_capture(owner, "private", seed=31)
+    run = run_now(run)
+    todo = list(run.primitives.filter(part=PART).order_by("index"))
+    assert len(todo) >= 3
+    Shape.objects.filter(primitive__run=run).delete()
+    gone, moved, kept = todo[0], todo[1], todo[2]
+    Primitive.objects.filter(pk=gone.pk).delete()
+    Primitive.objects.filter(pk=moved.pk).update(end_frame=moved.end_frame - 1)
+    stored = describe_run(run, todo)
+    assert stored == len(todo) - 2
+    have = set(Shape.objects.filter(primitive__run=run).values_list("primitive_id", flat=True))
+    assert kept.pk in have and moved.pk not in have and gone.pk not in have
