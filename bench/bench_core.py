@@ -314,24 +314,7 @@ def whole_process(
 ) -> dict[str, Any]:
     """``reps`` runs of ``cmd`` as whole processes: wall times, their median, peak RSS and
     the last run's output."""
-    walls = []
-    cpus = []
-    rss = 0.0
-    stdout = ""
-    for _ in range(reps):
-        stdout, wall, peak, cpu = run_process(cmd, env=env)
-        walls.append(wall)
-        cpus.append(cpu)
-        rss = max(rss, peak)
-    return {
-        "cmd": cmd,
-        "walls_s": walls,
-        "wall_s": med(walls),
-        "cpus_s": cpus,
-        "cpu_s": med(cpus),
-        "peak_rss_mb": rss,
-        "out": stdout,
-    }
+    return whole_processes({"run": (cmd, reps, env)})["run"]
 
 
 def whole_processes(

@@ -228,9 +228,10 @@ def _keep_freed_memory() -> None:
     it is free, and maps (then unmaps) every block above a threshold that only grows
     once such a block is freed. The kinematics and the segmentation allocate and free
     thousands of arrays of 64 KiB to a few MiB, so the same memory was handed back and
-    faulted in again some 10,000 times (0.03-0.1 s of system time on a 10-minute take). Blocks up to 32 MiB (glibc's largest threshold) now come from the
-    heap, and the heap is trimmed only past 256 MiB free; the process's peak memory does
-    not change. Another C library, or no ``mallopt``: nothing is changed.
+    faulted in again some 10,000 times (0.03-0.1 s of system time on a 10-minute take).
+    Blocks up to 32 MiB (glibc's largest threshold) now come from the heap, and the heap
+    is trimmed only past 256 MiB free; the process's peak memory does not change. Another
+    C library, or no ``mallopt``: nothing is changed.
     """
     if not sys.platform.startswith("linux"):
         return
