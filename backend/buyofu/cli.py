@@ -285,13 +285,31 @@ def _segment(args: argparse.Namespace) -> int:
 
 
 def write_json(doc: Any, out: Any) -> None:
-    """Serialise ``doc`` once, with the C encoder, and write it in one go.
+    """Serialise ``doc`` once, with orjson, and write it in one go: UTF-8, compact (no
+    space after ``,`` and ``:``), a newline at the end.
 
-    ``json.dump`` streams through the pure-Python encoder in thousands of small writes:
-    several times slower on a long take's result.
+    A 10-minute take's result (some 4,500 boundaries, each with its feeds' values) took
+    0.03-0.05 s through ``json.dumps`` and 0.003 s through orjson; ``json.dump`` streams
+    through the pure-Python encoder, several times slower again. A NaN or an infinity
+    (which ``json`` wrote as the invalid ``NaN``) is written as ``null``.
+
+    Parameters
+    ----------
+    doc : Any
+        JSON-able: dicts with str keys, lists, str, int, float, bool, None.
+    out : text stream
+        Where to write, e.g. ``sys.stdout``; its byte buffer when it has one.
     """
-    out.write(json.dumps(doc, ensure_ascii=False))
-    out.write("\n")
+    import orjson
+
+    data = orjson.dumps(doc, option=orjson.OPT_APPEND_NEWLINE)
+    buffer = getattr(out, "buffer", None)
+    if buffer is None:
+        out.write(data.decode("utf-8"))
+        return
+    out.flush()  # whatever was written as text goes first
+    buffer.write(data)
+    buffer.flush()
 
 
 def _marker_map_note(args: argparse.Namespace, motion: Any, result: Any) -> str:

@@ -156,10 +156,10 @@ def test_it_supports_several_roots():
     assert "2 ROOTs" in " ".join(motion.report.assumptions)
 
 
-def _bad(text: str | bytes) -> MotionFormatError:
+def _bad(text: str | bytes, **kwargs) -> MotionFormatError:
     data = text.encode() if isinstance(text, str) else text
     with pytest.raises(MotionFormatError) as info:
-        parse_bvh(data, "bad.bvh")
+        parse_bvh(data, "bad.bvh", **kwargs)
     return info.value
 
 
@@ -263,6 +263,29 @@ def test_a_joint_subset_is_the_named_joints_and_their_ancestors_with_the_same_nu
     np.testing.assert_array_equal(part.positions, full.positions[:, kept])
     np.testing.assert_array_equal(part.orientations, full.orientations[:, kept])
     assert part.report.n_points == full.n_points  # the report describes the whole file
+
+
+def test_a_joint_subset_reads_only_its_channels_as_numbers():
+    # Only the kept joints' channels are converted (Arrow still splits every row into
+    # its fields): a bad number in a channel of a joint not kept goes unseen, one in a
+    # kept joint's channel is named by its place in the whole row, and a row of the
+    # wrong length is refused as in a full read.
+    spine_only = {"Spine"}  # Hips and Spine: channels 1-9 of 15
+    bad_hand = SIMPLE.replace("1 90 0 10 0 0 0 0 30 -20", "1 90 0 10 0 0 0 0 30 oops")
+    with pytest.raises(MotionFormatError):
+        parse_bvh(bad_hand.encode(), "a.bvh", units="cm")
+    part = parse_bvh(bad_hand.encode(), "a.bvh", units="cm", points=lambda sk: spine_only)
+    full = parse_bvh(SIMPLE.encode(), "a.bvh", units="cm")
+    assert part.names == ("Hips", "Spine") and part.report.extra["motion_parser"] == "pyarrow"
+    assert part.report.extra["n_channels"] == 15
+    np.testing.assert_array_equal(part.positions, full.positions[:, :2])
+    np.testing.assert_array_equal(part.orientations, full.orientations[:, :2])
+    bad_spine = SIMPLE.replace("1 90 0 10 0 0 0 0 30", "1 90 0 10 0 0 0 nan 30")
+    err = _bad(bad_spine.encode(), points=lambda sk: spine_only)
+    assert err.where == "line 25" and "value 8 of frame 1 is nan" in err.message
+    short = SIMPLE.replace("1 90 0 10 0 0 0 0 30 -20 0 0 0 0 0", "1 90 0 10 0 0 0 0 30 -20 0 0")
+    err = _bad(short.encode(), points=lambda sk: spine_only)
+    assert err.where == "line 25" and "12 values" in err.message
 
 
 def test_a_subset_naming_no_joint_reads_every_joint():

@@ -281,6 +281,25 @@ def test_segment_json_equals_the_library_on_a_full_read(demo_bvh):
     assert out.stdout == buf.getvalue()
 
 
+def test_write_json_is_compact_utf8_with_null_for_nan(tmp_path):
+    # orjson writes the document: one line, UTF-8 (not \u escapes), NaN and inf as
+    # null (json.dumps wrote the invalid NaN), to a text stream or to its byte buffer
+    # after what was written to it as text
+    import io
+
+    from buyofu.cli import write_json
+
+    doc = {"名前": "舞踊符", "v": [1.5, float("nan"), float("inf"), 2], "n": None}
+    text = io.StringIO()
+    write_json(doc, text)
+    assert text.getvalue() == '{"名前":"舞踊符","v":[1.5,null,null,2],"n":null}\n'
+    raw = io.BytesIO()
+    stream = io.TextIOWrapper(raw, encoding="utf-8")
+    stream.write("first ")
+    write_json(doc, stream)
+    assert raw.getvalue() == ("first " + text.getvalue()).encode("utf-8")
+
+
 def test_segment_in_process_leaves_the_cycle_collector_as_it_was(demo_bvh, capsys):
     # `segment` pauses Python's cycle collector for its one take (cheaper, the same
     # output) and puts it back; the command itself ends with os._exit (run()), so the

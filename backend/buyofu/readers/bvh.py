@@ -265,12 +265,19 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
 
 
 def _parse_motion_block(
-    data: bytes | mmap.mmap, h: BvhHierarchy, file: str, source: str | None = None
+    data: bytes | mmap.mmap,
+    h: BvhHierarchy,
+    file: str,
+    source: str | None = None,
+    columns: list[int] | None = None,
 ) -> tuple[np.ndarray, str]:
     """``(n_channels, n_frames)`` float32, channel-major, from the motion block, and the
     name of the parser that read it (``"pyarrow"`` or ``"loadtxt"``). ``data`` is the
     whole file (bytes or a read-only mmap); ``source``, when given, is the path of the
-    file ``data`` maps.
+    file ``data`` maps. ``columns`` (increasing channel indices), when given: only those
+    channels, in that order, ``(len(columns), n_frames)``; Arrow then splits every row
+    into its fields (a row of the wrong length is still refused) but converts only
+    those to numbers, so a bad number in another channel goes unseen.
 
     The common layout (one space between numbers, nothing else on a line) goes through
     Arrow's CSV reader, which rounds each number straight to float32, on every core
@@ -283,10 +290,12 @@ def _parse_motion_block(
     if n_channels == 0:
         raise MotionFormatError(file, "HIERARCHY", "no joint has CHANNELS")
     parser = "pyarrow"
-    values = _parse_fast(data, h, n_channels, source)
+    values = _parse_fast(data, h, n_channels, source, columns)
     if values is None:
         parser = "loadtxt"
         values = _parse_loadtxt(data[h.motion_offset :], h, n_channels, file)
+        if columns is not None:
+            values = values[columns]
     n_rows = values.shape[1]
     if n_rows < h.n_frames:
         raise MotionFormatError(
@@ -301,16 +310,21 @@ def _parse_motion_block(
     bad = np.zeros((0, 0), dtype=bool) if np.isfinite(total) else ~np.isfinite(values)
     if bad.any():
         row, col = (int(x) for x in np.argwhere(bad.T)[0])
+        channel = col if columns is None else columns[col]
         raise MotionFormatError(
             file,
             f"line {h.motion_line + row}",
-            f"value {col + 1} of frame {row} is {values[col, row]}; expected a finite number",
+            f"value {channel + 1} of frame {row} is {values[col, row]}; expected a finite number",
         )
     return values, parser
 
 
 def _parse_fast(
-    data: bytes | mmap.mmap, h: BvhHierarchy, n_channels: int, source: str | None = None
+    data: bytes | mmap.mmap,
+    h: BvhHierarchy,
+    n_channels: int,
+    source: str | None = None,
+    columns: list[int] | None = None,
 ) -> np.ndarray | None:
     """The fast path (Apache Arrow's CSV reader), or None when the block is not in the
     plain layout or anything in it is unexpected; the caller then reads it with
@@ -331,6 +345,7 @@ def _parse_fast(
     except ImportError:  # pragma: no cover - a dependency; loadtxt still reads the file
         return None
     names = [str(i) for i in range(n_channels)]
+    wanted = names if columns is None else [names[c] for c in columns]
     try:
         table = pa_csv.read_csv(
             pa.BufferReader(pa.py_buffer(data).slice(h.motion_offset)),
@@ -339,7 +354,8 @@ def _parse_fast(
                 delimiter=" ", quote_char=False, double_quote=False, escape_char=False
             ),
             convert_options=pa_csv.ConvertOptions(
-                column_types=dict.fromkeys(names, pa.float32()),
+                column_types=dict.fromkeys(wanted, pa.float32()),
+                include_columns=wanted,
                 strings_can_be_null=False,
                 quoted_strings_can_be_null=False,
             ),
@@ -567,10 +583,41 @@ def _parse_bvh(
     up = "Y" if up_axis is None else parse_up_axis(up_axis, file)
     rate = None if fps is None else check_fps(fps, file)
     h = parse_hierarchy(data, file)
-    values, parser = _parse_motion_block(data, h, file, source)
     joints = h.joints
     n_frames = h.n_frames
     n_joints = len(joints)
+    keep = list(range(n_joints)) if points is None else _kept_joints(h, points)
+    # Column index of every channel.
+    col = 0
+    rot_cols: list[list[int]] = []
+    pos_cols: list[list[int | None]] = []
+    for j in joints:
+        rc: list[int] = []
+        pc: list[int | None] = [None, None, None]
+        for c in j.channels:
+            if c.endswith("rotation"):
+                rc.append(col)
+            else:
+                pc["XYZ".index(c[0])] = col
+            col += 1
+        rot_cols.append(rc)
+        pos_cols.append(pc)
+    n_channels = col
+    # only the kept joints' channels are read as numbers: their rows in ``values``
+    columns: list[int] | None = sorted(
+        c for k in keep for c in [*rot_cols[k], *pos_cols[k]] if c is not None
+    )
+    if not columns or len(columns) == n_channels:
+        columns = None  # every channel (or none: Arrow then reads all)
+    values, parser = _parse_motion_block(data, h, file, source, columns)
+    if columns is not None:
+        row_in = {c: i for i, c in enumerate(columns)}
+        kept = set(keep)
+        rot_cols = [[row_in[c] for c in rc] if k in kept else [] for k, rc in enumerate(rot_cols)]
+        pos_cols = [
+            [None if c is None else row_in[c] for c in pc] if k in kept else [None, None, None]
+            for k, pc in enumerate(pos_cols)
+        ]
     parents = [j.parent for j in joints]
     offsets = np.array([j.offset for j in joints])
     with np.errstate(over="ignore"):  # beyond float32: inf, refused here
@@ -581,7 +628,6 @@ def _parse_bvh(
         raise MotionFormatError(
             file, f"line {j.line}", f"OFFSET of {j.name!r} is beyond the float32 range (3.4e38)"
         )
-    keep = list(range(n_joints)) if points is None else _kept_joints(h, points)
     slot = {k: i for i, k in enumerate(keep)}  # a kept joint's index in the motion
 
     # Units: BVH has none; guess from the rest pose's largest extent, unless given (the
@@ -612,22 +658,6 @@ def _parse_bvh(
     # A Z-up file: its roots are turned into Y up, and every joint rides on them.
     world = Z_UP_TO_Y_UP.astype(np.float32) if up == "Z" else None
     world_q = Z_UP_TO_Y_UP_QUAT.astype(np.float32)[:, None]
-
-    # Column index of every channel.
-    col = 0
-    rot_cols: list[list[int]] = []
-    pos_cols: list[list[int | None]] = []
-    for j in joints:
-        rc: list[int] = []
-        pc: list[int | None] = [None, None, None]
-        for c in j.channels:
-            if c.endswith("rotation"):
-                rc.append(col)
-            else:
-                pc["XYZ".index(c[0])] = col
-            col += 1
-        rot_cols.append(rc)
-        pos_cols.append(pc)
 
     n_kept = len(keep)
     positions = np.empty((n_frames, n_kept, 3), dtype=np.float32)
@@ -721,7 +751,7 @@ def _parse_bvh(
         warnings=warnings,
         extra={
             "roots": roots,
-            "n_channels": int(values.shape[0]),
+            "n_channels": n_channels,
             "motion_parser": parser,
             "frame_time": h.frame_time,
             "distinct_rotation_orders": distinct,
