@@ -288,6 +288,22 @@ def test_a_joint_subset_reads_only_its_channels_as_numbers():
     assert err.where == "line 25" and "12 values" in err.message
 
 
+@pytest.mark.parametrize("seconds", [12, 2048 / 120])  # 2048 frames: rows 8 KiB long, padded
+def test_a_full_read_is_frame_major_and_a_subset_the_same_numbers(seconds):
+    # The kinematics write joint-major buffers: a full read (stored by the service)
+    # is copied frame-major, C-contiguous; a subset read (the CLI's) keeps views
+    from buyofu.synthetic import bvh_text, generate
+
+    text = bvh_text(generate(seconds=seconds, fps=120, seed=1))
+    full = parse_bvh(text, "a.bvh", units="cm")
+    assert full.positions.flags.c_contiguous and full.orientations.flags.c_contiguous
+    part = parse_bvh(text, "a.bvh", units="cm", points=lambda sk: {"rhand", "lfoot"})
+    kept = [full.names.index(n) for n in part.names]
+    assert len(kept) < full.n_points and part.n_frames == full.n_frames == round(seconds * 120)
+    np.testing.assert_array_equal(part.positions, full.positions[:, kept])
+    np.testing.assert_array_equal(part.orientations, full.orientations[:, kept])
+
+
 def test_a_subset_naming_no_joint_reads_every_joint():
     full = parse_bvh(SIMPLE.encode(), "a.bvh", units="cm")
     part = parse_bvh(SIMPLE.encode(), "a.bvh", units="cm", points=lambda sk: {"nothing"})

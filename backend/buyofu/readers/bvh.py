@@ -660,8 +660,15 @@ def _parse_bvh(
     world_q = Z_UP_TO_Y_UP_QUAT.astype(np.float32)[:, None]
 
     n_kept = len(keep)
-    positions = np.empty((n_frames, n_kept, 3), dtype=np.float32)
-    orientations = np.empty((n_frames, n_kept, 4), dtype=np.float32)
+    # Joint-major buffers, (joints, 3 or 4, frames), each chunk computed in place: the
+    # motion's (frames, joints, 3 or 4) arrays are their transposed views (a subset
+    # read, for the segmentation: it takes each point's rows out once; no transposed
+    # copy of the whole take), or a frame-major copy (a full read, which is stored). A
+    # row length that is a multiple of 1 KiB is padded: rows a multiple of 64 KiB apart
+    # fall in the same cache sets (the chunk size's note).
+    stride = n_frames if (n_frames * 4) % 1024 else n_frames + 16
+    pos_all = np.empty((n_kept, 3, stride), dtype=np.float32)[:, :, :n_frames]
+    ori_all = np.empty((n_kept, 4, stride), dtype=np.float32)[:, :, :n_frames]
     # the kept joints' rotation channels, so their half-angle sines and cosines are
     # taken at once
     rot_rows = [c for k in keep for c in rot_cols[k]]
@@ -670,15 +677,14 @@ def _parse_bvh(
     with np.errstate(over="ignore", invalid="ignore"):
         for start, stop in _chunks(n_frames):
             # channel-major float32 (the stored Motion is float32, and float32 kinematics
-            # halve the memory traffic: positions agree with bvhio to ~1e-6 relative),
-            # joint-major buffers transposed into the frame-major Motion once per chunk
+            # halve the memory traffic: positions agree with bvhio to ~1e-6 relative)
             vt = values[:, start:stop]
             f = vt.shape[1]
             half = vt[rot_rows]
             half *= np.float32(np.pi / 360.0)
             sin_half, cos_half = np.sin(half), np.cos(half)
-            pos_jm = np.empty((n_kept, 3, f), dtype=np.float32)
-            ori_jm = np.empty((n_kept, 4, f), dtype=np.float32)
+            pos_jm = pos_all[:, :, start:stop]
+            ori_jm = ori_all[:, :, start:stop]
             local_q = np.empty((4, f), dtype=np.float32)
             for s_k, k in enumerate(keep):
                 j = joints[k]
@@ -721,8 +727,6 @@ def _parse_bvh(
             # stored orientations: w >= 0 (q and -q are the same rotation)
             np.negative(ori_jm, out=ori_jm, where=ori_jm[:, 3:4] < 0)
             # into the frame-major Motion: one transposed copy of the chunk
-            positions[start:stop] = pos_jm.transpose(2, 0, 1)
-            orientations[start:stop] = ori_jm.transpose(2, 0, 1)
 
     orders = {j.name: j.rotation_order for j in joints if j.rotation_order}
     distinct = sorted(set(orders.values()))
@@ -763,6 +767,9 @@ def _parse_bvh(
     metadata: dict[str, Any] = {"format": "bvh"}
     if n_kept < n_joints:
         metadata["kinematics_joints"] = n_kept  # the others were not computed
+    positions, orientations = pos_all.transpose(2, 0, 1), ori_all.transpose(2, 0, 1)
+    if points is None:
+        positions, orientations = np.ascontiguousarray(positions), np.ascontiguousarray(orientations)
     return Motion(
         positions=positions,
         orientations=orientations,
