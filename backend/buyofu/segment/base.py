@@ -344,5 +344,11 @@ def merge_and_finish(
 
 
 def _case_list(bits: int) -> list[int]:
-    """Bits (bit ``c - 1`` for case ``c``) → the sorted list of cases."""
+    """Bits (bit ``c - 1`` for case ``c``) → the sorted list of cases (a new list)."""
+    if bits < len(_CASE_LISTS):
+        return list(_CASE_LISTS[bits])  # thousands of calls on a long take: a lookup
     return [c + 1 for c in range(bits.bit_length()) if bits >> c & 1]
+
+
+# the case lists of every combination of cases 1-5
+_CASE_LISTS = tuple(tuple(c + 1 for c in range(5) if bits >> c & 1) for bits in range(32))
