@@ -296,13 +296,15 @@ def write_json(doc: Any, out: Any) -> None:
     Parameters
     ----------
     doc : Any
-        JSON-able: dicts with str keys, lists, str, int, float, bool, None.
+        JSON-able: dicts with str keys, lists, str, int, float, bool, None, and numpy
+        scalars and arrays.
     out : text stream
         Where to write, e.g. ``sys.stdout``; its byte buffer when it has one.
     """
     import orjson
 
-    data = orjson.dumps(doc, option=orjson.OPT_APPEND_NEWLINE)
+    # numpy scalars as numbers (json took numpy's float64, a subclass of float)
+    data = orjson.dumps(doc, option=orjson.OPT_APPEND_NEWLINE | orjson.OPT_SERIALIZE_NUMPY)
     buffer = getattr(out, "buffer", None)
     if buffer is None:
         out.write(data.decode("utf-8"))

@@ -289,7 +289,7 @@ def test_write_json_is_compact_utf8_with_null_for_nan(tmp_path):
 
     from buyofu.cli import write_json
 
-    doc = {"名前": "舞踊符", "v": [1.5, float("nan"), float("inf"), 2], "n": None}
+    doc = {"名前": "舞踊符", "v": [1.5, float("nan"), float("inf"), np.int64(2)], "n": None}
     text = io.StringIO()
     write_json(doc, text)
     assert text.getvalue() == '{"名前":"舞踊符","v":[1.5,null,null,2],"n":null}\n'
@@ -298,6 +298,9 @@ def test_write_json_is_compact_utf8_with_null_for_nan(tmp_path):
     stream.write("first ")
     write_json(doc, stream)
     assert raw.getvalue() == ("first " + text.getvalue()).encode("utf-8")
+    numbers = io.StringIO()
+    write_json({"f": np.float64(0.25), "a": np.arange(2)}, numbers)
+    assert numbers.getvalue() == '{"f":0.25,"a":[0,1]}\n'
 
 
 def test_segment_in_process_leaves_the_cycle_collector_as_it_was(demo_bvh, capsys):

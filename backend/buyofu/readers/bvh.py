@@ -529,7 +529,10 @@ def parse_bvh(
     needs: only those and their ancestors go through the forward kinematics and are in
     the returned motion (in file order, parents remapped). Their positions and
     orientations are the same numbers as in a full read; the ingest report still
-    describes the whole file. ``buyofu segment`` uses it to skip fingers, toes and End
+    describes the whole file. Only their channels are converted to numbers (every row is
+    still split into its fields and its length checked), so a bad number in a channel
+    of another joint is not seen; and the motion's arrays are views of joint-major
+    buffers, not C-contiguous (a full read's are). ``buyofu segment`` uses it to skip fingers, toes and End
     Sites; the service and the viewer read every joint.
 
     Parameters
@@ -769,7 +772,10 @@ def _parse_bvh(
         metadata["kinematics_joints"] = n_kept  # the others were not computed
     positions, orientations = pos_all.transpose(2, 0, 1), ori_all.transpose(2, 0, 1)
     if points is None:
-        positions, orientations = np.ascontiguousarray(positions), np.ascontiguousarray(orientations)
+        positions, orientations = (
+            np.ascontiguousarray(positions),
+            np.ascontiguousarray(orientations),
+        )
     return Motion(
         positions=positions,
         orientations=orientations,
