@@ -370,6 +370,44 @@ def ensure_synthetic(seconds: int) -> tuple[Path, dict[str, Any]]:
     return path, info
 
 
+def tiled_path(source: Path, seconds: int) -> Path:
+    return OUT / f"{source.stem}_tiled_{seconds}s.bvh"
+
+
+def ensure_tiled(source: Path, seconds: int) -> tuple[Path, dict[str, Any]]:
+    """A real take made ``seconds`` long: its frames played forwards, then backwards,
+    and so on (no jump where the copies meet), the hierarchy, the numbers and their
+    digits as in the file. From CMU 86_01 (4,579 frames at 120 fps, six decimals) ten
+    minutes are 72,000 frames and 68.7 MB: the size of the file issue 9 was measured on.
+    Written to ``bench/out`` (not kept in the repository, like the shared data)."""
+    path = tiled_path(source, seconds)
+    info: dict[str, Any] = {"path": str(path.relative_to(ROOT)), "seconds": seconds, "fps": FPS}
+    if path.exists() and path.stat().st_mtime >= source.stat().st_mtime:
+        info["cached"] = True
+        return path, info
+    data = source.read_bytes()
+    head, sep, rest = data.partition(b"\nMOTION")
+    lines = rest.split(b"\n")  # "", Frames:, Frame Time:, the frames
+    frames = [line.rstrip(b"\r") for line in lines[3:] if line.strip()]
+    fps = round(1.0 / float(lines[2].split(b":", 1)[1]))
+    n = int(seconds * fps)
+    body: list[bytes] = []
+    forwards = True
+    while len(body) < n:
+        body.extend(frames if forwards else frames[::-1])
+        forwards = not forwards
+    text = b"".join(
+        [head, sep, b"\nFrames: %d\n" % n, lines[2].rstrip(b"\r"), b"\n"]
+        + [b"\n".join(body[:n]), b"\n"]
+    )
+    OUT.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".part")
+    tmp.write_bytes(text)
+    tmp.replace(path)
+    info["cached"] = False
+    return path, info
+
+
 def prefix_file(path: Path, n_frames: int) -> Path:
     """The first ``n_frames`` frames of a BVH as their own file (cached beside it)."""
     out = path.with_name(f"{path.stem}.first{n_frames}.bvh")
@@ -603,6 +641,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     if CMU_FILE.exists():
         paths["cmu"] = CMU_FILE
         files["cmu"] = {"path": str(CMU_FILE), "fps": FPS}
+        paths["cmu_ten"], files["cmu_ten"] = ensure_tiled(CMU_FILE, ten_s)
     else:
         log(f"{CMU_FILE} not found: the CMU rows are skipped")
     for key, p in paths.items():
@@ -629,7 +668,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         compile_bytecode(ROOT / "backend" / "buyofu")
         if args.baseline:
             compile_bytecode(baseline_source(args.baseline) / "backend" / "buyofu")
-    for key in [k for k in ("ten", "cmu") if k in paths]:
+    for key in [k for k in ("ten", "cmu_ten", "cmu") if k in paths]:
         path = str(paths[key])
         # One run of each command in turn, so the ratios are of runs under the same load:
         # buyofu, buyofu with Arrow on one thread and the baseline after a warm-up run of
@@ -710,6 +749,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         verdicts["end_to_end_long"] = verdict("end_to_end_s", L["wall_s"])
         verdicts["peak_rss_long"] = verdict("peak_rss_gb", L["peak_rss_mb"] * 2**20 / 1e9)
     verdicts["naive_ten"] = verdict("vs_naive", naive["ten"]["peer"]["ratio"])
+    if "cmu_ten" in naive:
+        verdicts["naive_cmu_ten"] = verdict("vs_naive", naive["cmu_ten"]["peer"]["ratio"])
     if "peer_early" in naive["ten"]:
         verdicts["naive_early_ten"] = verdict("vs_naive", naive["ten"]["peer_early"]["ratio"])
     for name, r in startup.items():
@@ -769,6 +810,11 @@ def table(res: dict[str, Any]) -> str:
     long_name = "1-hour synthetic" if not res["quick"] else "60 s synthetic"
     ten_name = "10-min synthetic" if not res["quick"] else f"{f['ten']['seconds']} s synthetic"
     names = {"cmu": "86_01.bvh", "long": long_name, "ten": ten_name}
+    names["cmu_ten"] = (
+        f"86_01.bvh tiled to {f['ten']['seconds'] // 60} min"
+        if not res["quick"]
+        else f"86_01.bvh tiled to {f['ten']['seconds']} s"
+    )
 
     def frames(key: str) -> str:
         return f"{f[key]['n_frames']:,} fr, {f[key]['bytes'] / 1e6:.1f} MB"
@@ -824,7 +870,7 @@ def table(res: dict[str, Any]) -> str:
     L = pp.get("long")
     if L is not None:
         rows += long_rows(L, names["long"], vd)
-    for key in ("ten", "cmu"):
+    for key in ("ten", "cmu_ten", "cmu"):
         if key not in nv:
             continue
         e = nv[key]
@@ -833,11 +879,14 @@ def table(res: dict[str, Any]) -> str:
             if name not in e:
                 continue
             n = e[name]
-            verdict_cell = (
-                f">= 30x | {vd['naive_ten' if name == 'peer' else 'naive_early_ten']}"
-                if key == "ten"
-                else "- | -"
-            )
+            if key == "ten":
+                verdict_cell = (
+                    f">= 30x | {vd['naive_ten' if name == 'peer' else 'naive_early_ten']}"
+                )
+            elif key == "cmu_ten" and name == "peer":
+                verdict_cell = f">= 30x | {vd['naive_cmu_ten']}"
+            else:
+                verdict_cell = "- | -"
             rows.append(
                 f"| `buyofu segment --json` (5 parts) vs {label} (right hand), whole processes "
                 f"| {names[key]} ({frames(key)}) | {fmt_up(ours['wall_s'], 2)} s "
@@ -873,7 +922,7 @@ def table(res: dict[str, Any]) -> str:
 def agreement_text(res: dict[str, Any]) -> str:
     out = []
     take = f"{res['files']['ten']['seconds']} s take" if res["quick"] else "10-minute take"
-    for key, label in (("ten", f"the {take}"), ("cmu", "86_01.bvh")):
+    for key, label in (("ten", f"the {take}"), ("cmu_ten", "86_01 tiled"), ("cmu", "86_01.bvh")):
         e = res["naive"].get(key)
         if e is None:
             continue
@@ -925,6 +974,13 @@ def fragment(res: dict[str, Any], tab: str) -> str:
         )
         + ".",
     ]
+    if "cmu_ten" in f and "n_frames" in f["cmu_ten"]:
+        lines.append(
+            f"- A real take of the same length: CMU 86_01 played forwards, then backwards, and "
+            f"so on to {f['cmu_ten']['n_frames']:,} frames ({f['cmu_ten']['path']}, "
+            f"{f['cmu_ten']['bytes'] / 1e6:.1f} MB: its six decimals make it larger than the "
+            "synthetic take; the size of the file issue 9 was measured on)."
+        )
     if bv is not None:
         lines += [
             "- Motion-block rate: bytes after the `Frame Time` line / time of the numeric parse "
