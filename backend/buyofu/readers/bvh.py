@@ -532,8 +532,8 @@ def parse_bvh(
     describes the whole file. Only their channels are converted to numbers (every row is
     still split into its fields and its length checked), so a bad number in a channel
     of another joint is not seen; and the motion's arrays are views of joint-major
-    buffers, not C-contiguous (a full read's are). ``buyofu segment`` uses it to skip fingers, toes and End
-    Sites; the service and the viewer read every joint.
+    buffers, not C-contiguous (a full read's are). ``buyofu segment`` uses it to skip
+    fingers, toes and End Sites; the service and the viewer read every joint.
 
     Parameters
     ----------
@@ -663,15 +663,23 @@ def _parse_bvh(
     world_q = Z_UP_TO_Y_UP_QUAT.astype(np.float32)[:, None]
 
     n_kept = len(keep)
-    # Joint-major buffers, (joints, 3 or 4, frames), each chunk computed in place: the
-    # motion's (frames, joints, 3 or 4) arrays are their transposed views (a subset
-    # read, for the segmentation: it takes each point's rows out once; no transposed
-    # copy of the whole take), or a frame-major copy (a full read, which is stored). A
-    # row length that is a multiple of 1 KiB is padded: rows a multiple of 64 KiB apart
-    # fall in the same cache sets (the chunk size's note).
-    stride = n_frames if (n_frames * 4) % 1024 else n_frames + 16
-    pos_all = np.empty((n_kept, 3, stride), dtype=np.float32)[:, :, :n_frames]
-    ori_all = np.empty((n_kept, 4, stride), dtype=np.float32)[:, :, :n_frames]
+    # The kinematics run on joint-major buffers, (joints, 3 or 4, frames). A subset read
+    # (for the segmentation, which takes each point's rows out once) computes every chunk
+    # in place in buffers of the whole take and returns their transposed views: no
+    # transposed copy. A full read (stored by the service) computes each chunk in a
+    # buffer of its own and copies it into the frame-major, C-contiguous motion, so its
+    # peak memory stays one take's arrays and a chunk. In the whole-take buffers a row
+    # length that is a multiple of 1 KiB is padded: rows a multiple of 64 KiB apart fall
+    # in the same cache sets (CHUNK_FRAMES's note).
+    in_place = points is not None
+    if in_place:
+        stride = n_frames if (n_frames * 4) % 1024 else n_frames + 16
+        pos_all = np.empty((n_kept, 3, stride), dtype=np.float32)[:, :, :n_frames]
+        ori_all = np.empty((n_kept, 4, stride), dtype=np.float32)[:, :, :n_frames]
+        positions, orientations = pos_all.transpose(2, 0, 1), ori_all.transpose(2, 0, 1)
+    else:
+        positions = np.empty((n_frames, n_kept, 3), dtype=np.float32)
+        orientations = np.empty((n_frames, n_kept, 4), dtype=np.float32)
     # the kept joints' rotation channels, so their half-angle sines and cosines are
     # taken at once
     rot_rows = [c for k in keep for c in rot_cols[k]]
@@ -686,8 +694,11 @@ def _parse_bvh(
             half = vt[rot_rows]
             half *= np.float32(np.pi / 360.0)
             sin_half, cos_half = np.sin(half), np.cos(half)
-            pos_jm = pos_all[:, :, start:stop]
-            ori_jm = ori_all[:, :, start:stop]
+            if in_place:
+                pos_jm, ori_jm = pos_all[:, :, start:stop], ori_all[:, :, start:stop]
+            else:
+                pos_jm = np.empty((n_kept, 3, f), dtype=np.float32)
+                ori_jm = np.empty((n_kept, 4, f), dtype=np.float32)
             local_q = np.empty((4, f), dtype=np.float32)
             for s_k, k in enumerate(keep):
                 j = joints[k]
@@ -729,7 +740,9 @@ def _parse_bvh(
                 _refuse_overflow(pos_jm, start, h, [joints[k] for k in keep], file)
             # stored orientations: w >= 0 (q and -q are the same rotation)
             np.negative(ori_jm, out=ori_jm, where=ori_jm[:, 3:4] < 0)
-            # into the frame-major Motion: one transposed copy of the chunk
+            if not in_place:  # into the frame-major Motion: one transposed copy
+                positions[start:stop] = pos_jm.transpose(2, 0, 1)
+                orientations[start:stop] = ori_jm.transpose(2, 0, 1)
 
     orders = {j.name: j.rotation_order for j in joints if j.rotation_order}
     distinct = sorted(set(orders.values()))
@@ -770,12 +783,6 @@ def _parse_bvh(
     metadata: dict[str, Any] = {"format": "bvh"}
     if n_kept < n_joints:
         metadata["kinematics_joints"] = n_kept  # the others were not computed
-    positions, orientations = pos_all.transpose(2, 0, 1), ori_all.transpose(2, 0, 1)
-    if points is None:
-        positions, orientations = (
-            np.ascontiguousarray(positions),
-            np.ascontiguousarray(orientations),
-        )
     return Motion(
         positions=positions,
         orientations=orientations,
