@@ -19,6 +19,7 @@ from archive.models import (
     Tag,
 )
 from buyofu.errors import ParameterError
+from buyofu.readers.numbers import FPS_MAX, FPS_MIN
 from buyofu.segment import get_method
 
 
@@ -142,8 +143,8 @@ class UploadSerializer(serializers.ModelSerializer):
 
     fps = serializers.FloatField(
         required=False,
-        min_value=0.001,
-        max_value=1e6,
+        min_value=FPS_MIN,
+        max_value=FPS_MAX,
         help_text=(
             "frames per second, overriding the file's rate; AMC files store none (120 fps"
             " is assumed without it, said in the ingest report)"

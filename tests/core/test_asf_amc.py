@@ -286,6 +286,13 @@ def test_tiny_crlf_tabs_comments_and_bone_order_within_a_frame(tmp_path):
     assert np.allclose(motion.positions, read_tiny(tmp_path).positions)
 
 
+def test_tiny_byte_order_marks_are_read_past(tmp_path):
+    # before, '\ufeff#' and '\ufeff:FULLY-SPECIFIED' were refused as the first token
+    bom = "\ufeff"
+    motion = read_tiny(tmp_path, bom + TINY_ASF, bom + TINY_AMC)
+    assert np.allclose(motion.positions, read_tiny(tmp_path).positions)
+
+
 def test_tiny_root_presets_offset_the_motion(tmp_path):
     asf = TINY_ASF.replace("position 0 0 0", "position 10 0 0")
     motion = read_tiny(tmp_path, asf)

@@ -93,6 +93,47 @@ def test_crlf_tabs_and_scientific_notation_read_the_same():
     np.testing.assert_array_equal(plain.positions, other.positions)
 
 
+@pytest.mark.parametrize("layout", ["plain", "tabs"])
+def test_rows_beyond_the_declared_frames_are_said_in_the_report(layout):
+    # 'Frames: 2' over three rows: the third was dropped without a word before (fewer
+    # rows than declared is an error, more is now a warning naming what was left out)
+    text = SIMPLE.replace("Frames: 3", "Frames: 2")
+    assert text != SIMPLE
+    if layout == "tabs":
+        text = text.replace(" ", "\t")  # not the plain layout: the loadtxt path
+    motion = parse_bvh(text.encode(), "more.bvh", units="cm")
+    assert motion.n_frames == 2
+    assert motion.report is not None and motion.report.extra["motion_parser"] == (
+        "pyarrow" if layout == "plain" else "loadtxt"
+    )
+    said = [w for w in motion.report.warnings if "'Frames:' declares" in w]
+    assert len(said) == 1 and "1 more" in said[0], motion.report.warnings
+    # trailing blank lines are not more frames
+    clean = parse_bvh((SIMPLE + "\n\n  \n").encode(), "blank.bvh", units="cm")
+    assert clean.report is not None
+    assert not [w for w in clean.report.warnings if "'Frames:' declares" in w]
+
+
+def test_a_byte_order_mark_is_read_past():
+    # Windows tools may start a UTF-8 file with a byte order mark (EF BB BF); before, the
+    # first token was '\ufeffHIERARCHY' and the file was refused
+    plain = parse_bvh(SIMPLE.encode(), "a.bvh", units="cm")
+    marked = parse_bvh(b"\xef\xbb\xbf" + SIMPLE.encode(), "b.bvh", units="cm")
+    np.testing.assert_array_equal(plain.positions, marked.positions)
+    assert marked.report is not None and marked.report.n_frames == plain.report.n_frames
+
+
+def test_a_joint_name_used_twice_is_refused_with_both_lines():
+    # the part map finds joints by name: with two 'Spine' joints one of them would be
+    # analysed as the other without a word (a renamed left hand gave the right arm's
+    # boundaries)
+    text = SIMPLE.replace("JOINT RightHand", "JOINT Spine")
+    with pytest.raises(MotionFormatError, match="'Spine' is used twice") as err:
+        parse_bvh(text.encode(), "twice.bvh", units="cm")
+    assert err.value.where.startswith("line ")
+    assert "line " in str(err.value).split(": ", 2)[2]
+
+
 def test_both_motion_parsers_give_the_same_numbers(shared_data):
     from buyofu.readers.bvh import _parse_fast, _parse_loadtxt, parse_hierarchy
 
@@ -100,7 +141,9 @@ def test_both_motion_parsers_give_the_same_numbers(shared_data):
     h = parse_hierarchy(data, "86_01.bvh")
     body = data[h.motion_offset :]
     n_channels = sum(len(j.channels) for j in h.joints)
-    fast = _parse_fast(data, h, n_channels)
+    got = _parse_fast(data, h, n_channels)
+    assert got is not None and got[1] == h.n_frames
+    fast = got[0]
     slow = _parse_loadtxt(body, h, n_channels, "86_01.bvh")
     assert fast is not None and fast.shape == (n_channels, h.n_frames)
     np.testing.assert_array_equal(fast, slow)  # CMU writes 6 decimals: no double-rounding case
@@ -182,7 +225,15 @@ def _bad(text: str | bytes, **kwargs) -> MotionFormatError:
             "unknown channel",
         ),
         (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: 0"), "line", "positive"),
-        (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: 1e-320"), "line", "1e6 fps"),
+        (
+            SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: 1e-320"),
+            "line",
+            "10000 frames per second",
+        ),
+        # a rate the analysis cannot take: 200 frames of an hour each would be resampled
+        # to 21.6 million frames at 30 fps (the reader took 4.3 GB before refusing)
+        (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: 3600"), "line 23", "1 to 10000"),
+        (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: 2"), "line 23", "got 2"),
         (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: nan"), "line", "finite"),
         (SIMPLE.replace("2 90 0 20", "2 90 0 1e39"), "line 26", "finite"),  # beyond float32
         (SIMPLE.replace("2 90 0 20", "2\t90 0 1e39"), "line 26", "finite"),  # the same, loadtxt

@@ -303,6 +303,17 @@ def test_default_map_by_name(tmp_path: Path) -> None:
     assert set(m.names) == {"root", "right_knee", "right_foot", "left_knee", "left_foot"}
 
 
+def test_a_shipped_map_by_name_that_finds_no_label_is_refused(tmp_path: Path) -> None:
+    # before: applied leniently, every part unavailable, exit 0 (--markers plug_in_gait
+    # on the DFKI runs, whose labels are Qualisys names)
+    rng = np.random.default_rng(1)
+    path = write_c3d(tmp_path / "x.c3d", ["a", "b", "c"], rng.normal(size=(4, 3, 3)))
+    with pytest.raises(MotionFormatError, match="none of its labels is in the file") as err:
+        read_c3d(path, markers="plug_in_gait")
+    assert err.value.where == "marker map 'plug_in_gait'"
+    assert "'a', 'b', 'c'" in str(err.value)
+
+
 def test_unmatched_labels_become_points(tmp_path: Path) -> None:
     labels = ["a", "b", "c"]
     path = write_c3d(tmp_path / "x.c3d", labels, np.random.default_rng(1).normal(size=(4, 3, 3)))

@@ -58,6 +58,15 @@ def test_metadata_over_the_limits_is_a_400_naming_the_field_and_nothing_is_kept(
     assert Capture.objects.count() == 0 and SegmentationRun.objects.count() == 0
 
 
+@pytest.mark.parametrize("fps", ["0.5", "10001", "1e9"])
+def test_a_frame_rate_the_analysis_cannot_take_is_a_400_naming_fps(owner, fps):
+    # before: anything from 0.001 to 1e6 was taken, and the worker's resampling grew
+    # with the rate until memory ran out
+    body = assert_error(upload(client_for(owner), fps=fps), 400, "fps")
+    assert ("1.0" if float(fps) < 1 else "10000.0") in body["detail"], body
+    assert Capture.objects.count() == 0 and SegmentationRun.objects.count() == 0
+
+
 def test_a_tag_over_64_characters_is_a_400(owner):
     assert_error(upload(client_for(owner), tags="kata, " + "k" * 65), 400, "tags")
     assert Capture.objects.count() == 0

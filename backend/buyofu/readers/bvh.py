@@ -34,7 +34,14 @@ from buyofu.kinematics import (
     quat_mul_jm,
 )
 from buyofu.motion import IngestReport, Motion
-from buyofu.readers.numbers import check_fps, first_bad_token, parse_number, shown
+from buyofu.readers.numbers import (
+    FPS_MAX,
+    FPS_MIN,
+    check_fps,
+    first_bad_token,
+    parse_number,
+    shown,
+)
 from buyofu.readers.units import guess_units_from_extent, parse_up_axis, scale_for
 
 VALID_CHANNELS = {
@@ -127,7 +134,7 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
     MotionFormatError
         For an empty or binary file, a malformed HIERARCHY (unbalanced braces, bad
         ``OFFSET`` or ``CHANNELS``, no ROOT), a missing ``MOTION``, ``Frames:`` or
-        ``Frame Time:``, a frame count below 1 or a ``Frame Time`` outside 1e-6-3600 s.
+        ``Frame Time:``, a frame count below 1 or a ``Frame Time`` outside 1e-4-1 s.
     """
     m = re.search(rb"^[ \t]*MOTION[ \t]*\r?$", data, flags=re.MULTILINE)
     if not data[:4096].strip() and not data[:].strip():  # the whole file only if its head is blank
@@ -137,7 +144,8 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
         raise MotionFormatError(file, f"byte {nul}", "binary data: not a text file; expected a BVH")
     head_end = m.start() if m else len(data)
     try:
-        head = data[:head_end].decode("utf-8")
+        # utf-8-sig: a byte order mark, as some Windows tools write, is not text
+        head = data[:head_end].decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise MotionFormatError(
             file, f"byte {exc.start}", "not a text file; expected a BVH starting with HIERARCHY"
@@ -149,6 +157,7 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
     joints: list[BvhJoint] = []
     stack: list[int] = []  # open joints
     pending: BvhJoint | None = None
+    named: dict[str, int] = {}  # joint name: its line
     while True:
         if lines.i >= len(lines.lines) or not any(s.strip() for s in lines.lines[lines.i :]):
             break
@@ -160,6 +169,14 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
             if key == "ROOT" and stack:
                 raise MotionFormatError(file, f"line {ln}", "ROOT inside another joint")
             name = " ".join(toks[1:]) or f"joint{len(joints)}"
+            if name in named:
+                raise MotionFormatError(
+                    file,
+                    f"line {ln}",
+                    f"joint name {name!r} is used twice (first at line {named[name]}):"
+                    " joints are told apart by name",
+                )
+            named[name] = ln
             pending = BvhJoint(name, stack[-1] if stack else -1, np.zeros(3), line=ln)
         elif key == "END":
             if not stack:
@@ -254,12 +271,12 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
         raise MotionFormatError(
             file, f"line {motion_line - 1}", f"{n_frames} frames; a capture needs at least one"
         )
-    if not 1e-6 <= frame_time <= 3600:  # also NaN; up to a million frames per second
+    if not 1 / FPS_MAX <= frame_time <= 1 / FPS_MIN:  # also NaN
         raise MotionFormatError(
             file,
             f"line {motion_line}",
-            f"Frame Time must be a positive number of seconds up to 3600 (at most 1e6 fps),"
-            f" got {frame_time}",
+            f"Frame Time must be a positive number of seconds from {1 / FPS_MAX:g} to"
+            f" {1 / FPS_MIN:g} ({FPS_MIN:g} to {FPS_MAX:g} frames per second), got {frame_time}",
         )
     return BvhHierarchy(joints, motion_line + 1, n_frames, frame_time, min(pos, len(data)))
 
@@ -270,9 +287,11 @@ def _parse_motion_block(
     file: str,
     source: str | None = None,
     columns: list[int] | None = None,
-) -> tuple[np.ndarray, str]:
-    """``(n_channels, n_frames)`` float32, channel-major, from the motion block, and the
-    name of the parser that read it (``"pyarrow"`` or ``"loadtxt"``). ``data`` is the
+) -> tuple[np.ndarray, str, str | None]:
+    """``(n_channels, n_frames)`` float32, channel-major, from the motion block, the
+    name of the parser that read it (``"pyarrow"`` or ``"loadtxt"``), and a warning
+    when the file holds more after the frames ``Frames:`` declares (they are not
+    read; None when it holds nothing more). ``data`` is the
     whole file (bytes or a read-only mmap); ``source``, when given, is the path of the
     file ``data`` maps. ``columns`` (increasing channel indices), when given: only those
     channels, in that order, ``(len(columns), n_frames)``; Arrow then splits every row
@@ -290,12 +309,24 @@ def _parse_motion_block(
     if n_channels == 0:
         raise MotionFormatError(file, "HIERARCHY", "no joint has CHANNELS")
     parser = "pyarrow"
-    values = _parse_fast(data, h, n_channels, source, columns)
-    if values is None:
+    fast = _parse_fast(data, h, n_channels, source, columns)
+    if fast is not None:
+        values, rows_in_file = fast
+        extra = rows_in_file - h.n_frames
+        beyond = (
+            f"the file holds {extra} more frame{'s' if extra > 1 else ''} after the"
+            f" {h.n_frames} that 'Frames:'"
+            " declares; they were not read"
+            if extra > 0
+            else None
+        )
+    else:
         parser = "loadtxt"
-        values = _parse_loadtxt(data[h.motion_offset :], h, n_channels, file)
+        body = data[h.motion_offset :]
+        values = _parse_loadtxt(body, h, n_channels, file)
         if columns is not None:
             values = values[columns]
+        beyond = _lines_beyond(body, h) if values.shape[1] >= h.n_frames else None
     n_rows = values.shape[1]
     if n_rows < h.n_frames:
         raise MotionFormatError(
@@ -316,7 +347,31 @@ def _parse_motion_block(
             f"line {h.motion_line + row}",
             f"value {channel + 1} of frame {row} is {values[col, row]}; expected a finite number",
         )
-    return values, parser
+    return values, parser, beyond
+
+
+def _lines_beyond(body: bytes | mmap.mmap, h: BvhHierarchy) -> str | None:
+    """The warning for lines after the declared frames (``loadtxt`` stops reading there):
+    None when only blank lines follow them. Slow path only (a line at a time)."""
+    rows = 0
+    first = None
+    more = 0
+    for k, raw in enumerate(io.BytesIO(body)):
+        if not raw.strip():
+            continue
+        if rows < h.n_frames:
+            rows += 1
+            continue
+        more += 1
+        if first is None:
+            first = h.motion_line + k
+    if not more:
+        return None
+    return (
+        f"the file holds {more} more line{'s' if more > 1 else ''} from line {first} on,"
+        f" after the {h.n_frames}"
+        " frames that 'Frames:' declares; they were not read"
+    )
 
 
 def _parse_fast(
@@ -325,10 +380,10 @@ def _parse_fast(
     n_channels: int,
     source: str | None = None,
     columns: list[int] | None = None,
-) -> np.ndarray | None:
-    """The fast path (Apache Arrow's CSV reader), or None when the block is not in the
-    plain layout or anything in it is unexpected; the caller then reads it with
-    ``loadtxt``.
+) -> tuple[np.ndarray, int] | None:
+    """The fast path (Apache Arrow's CSV reader): the block's first ``n_frames`` rows
+    and how many rows it holds, or None when the block is not in the plain layout or
+    anything in it is unexpected; the caller then reads it with ``loadtxt``.
 
     Arrow reads the motion block in place: a zero-copy view of the bytes or of the
     mapped file from the first frame on (the file is never copied into Python's
@@ -362,7 +417,8 @@ def _parse_fast(
         )
     except (pa.ArrowException, ValueError, OverflowError):
         return None
-    return _channel_major(table, h.n_frames)
+    values = _channel_major(table, h.n_frames)
+    return None if values is None else (values, int(table.num_rows))
 
 
 def _channel_major(table: Any, n_frames: int) -> np.ndarray | None:
@@ -612,7 +668,7 @@ def _parse_bvh(
     )
     if not columns or len(columns) == n_channels:
         columns = None  # every channel (or none: Arrow then reads all)
-    values, parser = _parse_motion_block(data, h, file, source, columns)
+    values, parser, beyond = _parse_motion_block(data, h, file, source, columns)
     if columns is not None:
         row_in = {c: i for i, c in enumerate(columns)}
         kept = set(keep)
@@ -641,7 +697,7 @@ def _parse_bvh(
     extents = np.ptp(rest, axis=0) if n_joints > 1 else np.zeros(3)
     widest = int(np.argmax(extents))
     assumptions: list[str] = []
-    warnings: list[str] = []
+    warnings: list[str] = [] if beyond is None else [beyond]
     if units is None:
         src_units = guess_units_from_extent(float(extents[widest]))
         assumptions.append(

@@ -561,9 +561,20 @@ def _resolve(
             return None, "default", inferred
         return resolve_map(inferred.map, raw.labels, file=file, strict=True), "inferred", inferred
     m = markers if isinstance(markers, MarkerMap) else load_marker_map(markers)
-    # A shipped map asked for by name is applied as leniently as when chosen by default.
+    # A shipped map asked for by name is applied as leniently as when chosen by default,
+    # but it must find some of its markers: a map that gives no point was the wrong one.
     strict = m.source != "default"
-    return resolve_map(m, raw.labels, file=file, strict=strict), "given", None
+    resolved = resolve_map(m, raw.labels, file=file, strict=strict)
+    if not resolved.indices:
+        shown = ", ".join(repr(x) for x in raw.labels[:8])
+        more = f" … ({len(raw.labels)} in all)" if len(raw.labels) > 8 else ""
+        raise MotionFormatError(
+            file,
+            f"marker map {m.name!r}",
+            f"none of its labels is in the file (the file's labels: {shown}{more});"
+            " give the map that fits the file, or none to have one chosen or inferred",
+        )
+    return resolved, "given", None
 
 
 def read_c3d(
@@ -621,6 +632,8 @@ def read_c3d(
     if rate is not None:
         assumptions.append(f"fps {rate:g} given; the file's POINT:RATE says {raw.fps:g}")
         raw.fps = rate
+    else:
+        check_fps(raw.fps, file, "POINT:RATE")
     report_warnings = list(raw.warnings)
     if units is not None:
         src_units = units

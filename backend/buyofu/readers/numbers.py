@@ -155,8 +155,17 @@ def parse_numbers(
     return np.array([parse_number(t, file, line, what) for t in tokens], dtype=np.float64)
 
 
+# The frame rates a capture may have: from 1 fps (slower is not motion capture; the
+# analysis resamples to 30 fps, so a slower take would be interpolated up to 30 times
+# over) to 10,000 fps (above the fastest optical and inertial systems; the anti-alias
+# filter's kernel grows with the rate).
+FPS_MIN = 1.0
+FPS_MAX = 10_000.0
+
+
 def check_fps(fps: float, file: str, where: str = "fps") -> float:
-    """A frame rate given by the caller (``fps=``, ``--fps``): a positive finite number.
+    """A frame rate, given by the caller (``fps=``, ``--fps``) or read from a file: a
+    number from :data:`FPS_MIN` to :data:`FPS_MAX` frames per second.
 
     Parameters
     ----------
@@ -165,7 +174,8 @@ def check_fps(fps: float, file: str, where: str = "fps") -> float:
     file : str
         File name the error message names.
     where : str, optional
-        Place the error message names; default ``"fps"``.
+        Place the error message names (an option, or the file's field, such as
+        ``"POINT:RATE"``); default ``"fps"``.
 
     Returns
     -------
@@ -175,7 +185,8 @@ def check_fps(fps: float, file: str, where: str = "fps") -> float:
     Raises
     ------
     MotionFormatError
-        When ``fps`` is not a number, or is not finite and positive.
+        When ``fps`` is not a number, or is outside the supported range (NaN and the
+        infinities included).
     """
     try:
         value = float(fps)
@@ -183,6 +194,12 @@ def check_fps(fps: float, file: str, where: str = "fps") -> float:
         raise MotionFormatError(file, where, f"fps must be a number, got {fps!r}") from None
     if not (math.isfinite(value) and value > 0):
         raise MotionFormatError(file, where, f"fps must be a positive number, got {fps!r}")
+    if not FPS_MIN <= value <= FPS_MAX:
+        raise MotionFormatError(
+            file,
+            where,
+            f"{value:g} fps is outside the supported {FPS_MIN:g} to {FPS_MAX:g} frames per second",
+        )
     return value
 
 
@@ -207,6 +224,8 @@ def first_bad_token(tokens: Sequence[str | bytes]) -> int | None:
 
 
 __all__ = [
+    "FPS_MAX",
+    "FPS_MIN",
     "check_fps",
     "first_bad_token",
     "is_number",

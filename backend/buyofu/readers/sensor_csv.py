@@ -489,12 +489,13 @@ def read_sensor_csv(
         assumptions.append(f"fps {rate:g} given (overrides the header and the time column)")
     elif "fps" in h.keys:
         fps = _header_float(h, "fps", file)
+        check_fps(fps, file, f"line {h.key_lines['fps']}: fps")
         if fps_time is not None and abs(fps_time - fps) > 0.01 * fps:
             report_warnings.append(
                 f"the time column gives {fps_time:.4g} fps, the header {fps:g}; used the header"
             )
     elif fps_time is not None:
-        fps = fps_time
+        fps = check_fps(fps_time, file, "time column (its median step)")
         assumptions.append(f"fps {fps:.6g} from the time column (median step)")
     else:
         raise _err(

@@ -141,7 +141,7 @@ def read_asf_amc(
             said = "AMC files store no frame rate"
         assumptions.append(f"fps {frame_rate:g} given ({said})")
     elif motion.samples_per_second is not None:
-        frame_rate = motion.samples_per_second
+        frame_rate = check_fps(motion.samples_per_second, amc_file, ":SAMPLES-PER-SECOND")
         fps_source = ":SAMPLES-PER-SECOND"
     else:
         frame_rate = DEFAULT_FPS

@@ -96,7 +96,8 @@ def read_text(path: str | Path, file: str, kind: str) -> str:
     if b"\x00" in data:
         where = "byte " + str(data.index(b"\x00"))
         raise MotionFormatError(file, where, f"not a text file; expected an Acclaim {kind} file")
-    return data.decode("utf-8", errors="replace")
+    # utf-8-sig: a byte order mark, as some Windows tools write, is not text
+    return data.decode("utf-8-sig", errors="replace")
 
 
 def _axis_order(token: str, file: str, line: int, what: str) -> str:
