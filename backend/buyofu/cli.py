@@ -38,9 +38,9 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("segment", help="find primitive boundaries per body part")
-    s.add_argument("file")
+    s.add_argument("file", help="a .bvh, .amc (with --asf), .c3d or sensor .csv file")
     s.add_argument("--asf", help="ASF skeleton for an AMC motion file")
-    s.add_argument("--markers", help="marker map JSON for a C3D file")
+    s.add_argument("--markers", help="marker map JSON (or a shipped map's name) for a C3D file")
     s.add_argument("--part-map", help="JSON part map overriding the automatic joint mapping")
     s.add_argument(
         "--part", action="append", help="HD, BD, RAM, LAM or LG (repeatable; default all)"
@@ -55,7 +55,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--thr-d",
         type=float,
-        help="merge distance in frames at 30 fps (paper: 5, 10, 15); methods with thr_d_s only",
+        help="merge distance in frames at 30 fps, 0 to 300 (paper: 5, 10, 15); methods with"
+        " thr_d_s only",
     )
     s.add_argument(
         "--param",
@@ -69,19 +70,20 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--fps",
         type=float,
-        help="override the frame rate (AMC files store none: 120 fps is assumed without it)",
+        help="override the frame rate, 1 to 10000 (AMC files store none: 120 fps is assumed"
+        " without it)",
     )
     s.add_argument("--json", action="store_true", help="print one JSON document")
     s.add_argument("--curves", action="store_true", help="include the feature curves in the JSON")
 
     i = sub.add_parser("inspect", help="read a capture and print its ingest report")
-    i.add_argument("file")
-    i.add_argument("--asf")
-    i.add_argument("--markers")
-    i.add_argument("--units")
-    i.add_argument("--up")
+    i.add_argument("file", help="a .bvh, .amc (with --asf), .c3d or sensor .csv file")
+    i.add_argument("--asf", help="ASF skeleton for an AMC motion file")
+    i.add_argument("--markers", help="marker map JSON (or a shipped map's name) for a C3D file")
+    i.add_argument("--units", help="override the detected length unit (m, cm, mm, in)")
+    i.add_argument("--up", help="override the up axis (Y or Z)")
     i.add_argument("--fps", type=float, help="override the frame rate (see segment --fps)")
-    i.add_argument("--json", action="store_true")
+    i.add_argument("--json", action="store_true", help="print the report as one JSON document")
 
     e = sub.add_parser(
         "evaluate", help="score results against truth files (the paper's table and P/R/F1)"
@@ -91,13 +93,15 @@ def _parser() -> argparse.ArgumentParser:
         "results", help="a result JSON from 'segment --json', or a folder of <name>.json"
     )
     e.add_argument(
-        "--part", help="part to score (default: RAM if present, else the union of all parts)"
+        "--part",
+        help="part to score (default: RAM when it is the result's only part, else the union"
+        " of every available part; the table says which)",
     )
     e.add_argument(
         "--tolerance",
         type=float,
         action="append",
-        help="tolerance in 30 fps frames (repeatable; default 5, 10, 15)",
+        help="tolerance in 30 fps frames, 0 to 300 (repeatable; default 5, 10, 15)",
     )
     e.add_argument("--json", action="store_true")
 
@@ -186,8 +190,10 @@ def _segment_params(args: argparse.Namespace) -> dict[str, Any]:
                 f"--thr-d: method {args.method} has no merge distance; its parameters are"
                 f" {', '.join(sorted(known))} (give them with --param NAME=VALUE)"
             )
-        if not (math.isfinite(args.thr_d) and args.thr_d >= 0):
-            raise UsageError(f"--thr-d {args.thr_d}: expected frames at 30 fps, a number >= 0")
+        if not (math.isfinite(args.thr_d) and 0 <= args.thr_d <= 300):
+            raise UsageError(
+                f"--thr-d {args.thr_d:g}: expected frames at 30 fps, from 0 to 300 (10 s)"
+            )
         params["thr_d_s"] = args.thr_d / 30.0
     return params
 
@@ -381,6 +387,14 @@ def format_segmentation(result: Any, motion: Any, file: str, width: int = 100) -
             seen.update(cases)
             entries.append(f"{b / result.fps:.3f} s ({b}) " + "+".join(map(case_name, cases)))
         lines += _wrap(entries, width, indent="  ", sep="; ")
+        for note in pr.notes:  # what the JSON's notes say: gaps not bridged, the frame used
+            lines += textwrap.wrap(
+                f"note: {note}",
+                width,
+                initial_indent="  ",
+                subsequent_indent="    ",
+                break_on_hyphens=False,
+            )
     if seen:
         lines += para("cases: " + ", ".join(f"{case_name(c)} = case {c}" for c in sorted(seen)))
     return "\n".join(lines) + "\n"
@@ -447,6 +461,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     from buyofu.evaluation import evaluate_paths, format_table
 
     tolerances = args.tolerance or [5.0, 10.0, 15.0]
+    for tol in tolerances:
+        if not (math.isfinite(tol) and 0 <= tol <= 300):
+            raise UsageError(f"--tolerance {tol:g}: expected frames at 30 fps, from 0 to 300")
     rows = evaluate_paths(
         Path(args.truth), Path(args.results), part=args.part, tolerances=tolerances
     )
@@ -640,6 +657,10 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except BrokenPipeError:
         return 0
+    except OSError as exc:  # e.g. the output on a full disk: its reason, not "internal"
+        where = f"{exc.filename}: " if exc.filename else "writing the output: "
+        print(f"buyofu: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 1
     except Exception as exc:  # the last line of defence: a message, not a traceback
         if os.environ.get("BUYOFU_DEBUG"):
             raise

@@ -21,6 +21,62 @@ from buyofu.metrics import Score, Truth, evenly_spaced, load_truth, pooled, scor
 TOLERANCES = (5.0, 10.0, 15.0)
 
 
+def scored_part(result: dict[str, Any], part: str | None) -> str | None:
+    """The part a result is scored on: ``part`` when given, else ``RAM`` when it is the
+    result's only part, else None (the union of every available part).
+
+    Parameters
+    ----------
+    result : dict
+        A ``buyofu segment --json`` document.
+    part : str, optional
+        The part asked for.
+
+    Returns
+    -------
+    str or None
+        The part code, or None for the union.
+    """
+    if part is not None:
+        return part
+    parts = result.get("parts", {})
+    return "RAM" if parts.get("RAM", {}).get("available") and len(parts) == 1 else None
+
+
+def same_take(result: dict[str, Any], truth: Truth, result_name: str, truth_name: str) -> None:
+    """Refuse to score a result against the truth of another take.
+
+    The two must last as long: the truth's ``n_frames`` at its ``fps`` and the result's
+    at its own, within one frame of the slower rate (a result made with another
+    ``--fps`` than the truth's take lasts longer or shorter, and its frames would be
+    mapped to the wrong times).
+
+    Parameters
+    ----------
+    result : dict
+        A ``buyofu segment --json`` document (its ``fps`` and ``n_frames``).
+    truth : Truth
+        The manual boundaries.
+    result_name, truth_name : str
+        File names for the message.
+
+    Raises
+    ------
+    MotionFormatError
+        When the lengths disagree.
+    """
+    fps, n_frames = float(result["fps"]), int(result["n_frames"])
+    ratio = fps / truth.fps
+    if abs(truth.n_frames * ratio - n_frames) > max(1.0, ratio):
+        raise MotionFormatError(
+            truth_name,
+            "n_frames",
+            f"{truth.n_frames} frames at {truth.fps:g} fps ({truth.n_frames / truth.fps:.2f} s),"
+            f" but the result {result_name} has {n_frames} at {fps:g} fps"
+            f" ({n_frames / fps:.2f} s): not the same take (or not at the same rate)",
+        )
+
+
 def boundaries_for_scoring(result: dict[str, Any], part: str | None) -> list[int]:
     """A result JSON's boundaries for one part, or the union of all available parts.
 
@@ -50,8 +106,7 @@ def boundaries_for_scoring(result: dict[str, Any], part: str | None) -> list[int
     ([10, 25, 40], [10, 25])
     """
     parts = result.get("parts", {})
-    if part is None:
-        part = "RAM" if parts.get("RAM", {}).get("available") and len(parts) == 1 else None
+    part = scored_part(result, part)
     if part is not None:
         pr = parts.get(part)
         if pr is None or not pr.get("available"):
@@ -136,12 +191,14 @@ def evaluate_paths(
     Returns
     -------
     list of dict
-        One row per truth file: ``{"name", "scores": {str(tolerance): Score as dict}}``.
+        One row per truth file: ``{"name", "part", "scores": {str(tolerance): Score as
+        dict}}``; ``part`` is the part scored, None for the union of all parts.
 
     Raises
     ------
     MotionFormatError
-        For a folder without truth files, a missing result, or a malformed file.
+        For a folder without truth files, a missing result, a malformed file, or a
+        result and a truth of different lengths (:func:`same_take`).
     """
     if truth.is_dir():
         truths = sorted(truth.glob("*.truth.json"))
@@ -161,7 +218,8 @@ def evaluate_paths(
             rpath = results
         tr = load_truth(t)
         res = _load_result(rpath)
-        row: dict[str, Any] = {"name": stem, "scores": {}}
+        same_take(res, tr, rpath.name, t.name)
+        row: dict[str, Any] = {"name": stem, "part": scored_part(res, part), "scores": {}}
         for tol in tolerances:
             row["scores"][str(tol)] = score_result(res, tr, part, tol).to_dict()
         rows.append(row)
@@ -183,15 +241,20 @@ def format_table(rows: list[dict[str, Any]], tolerances: Iterable[float]) -> str
     str
     """
     lines = [
-        f"{'recording':24} {'tol':>4} {'N_c':>4} {'N_d':>4} {'C_n%':>6} {'E_n':>5} {'P':>5} {'R':>5} {'F1':>5}"
+        f"{'recording':24} {'part':5} {'tol':>4} {'N_c':>4} {'N_d':>4} {'C_n%':>6} {'E_n':>5}"
+        f" {'P':>5} {'R':>5} {'F1':>5}"
     ]
     for row in rows:
+        part = row.get("part") or "union"
         for tol in tolerances:
             s = row["scores"][str(tol)]
             lines.append(
-                f"{row['name'][:24]:24} {tol:4g} {s['n_c']:4d} {s['n_d']:4d} {s['c_n']:6.1f} {s['e_n']:5.2f}"
-                f" {s['precision']:5.2f} {s['recall']:5.2f} {s['f1']:5.2f}"
+                f"{row['name'][:24]:24} {part:5} {tol:4g} {s['n_c']:4d} {s['n_d']:4d}"
+                f" {s['c_n']:6.1f} {s['e_n']:5.2f} {s['precision']:5.2f} {s['recall']:5.2f}"
+                f" {s['f1']:5.2f}"
             )
+    if any(not row.get("part") for row in rows):
+        lines.append("(union: the boundaries of every available part together)")
     return "\n".join(lines)
 
 

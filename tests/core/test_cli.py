@@ -68,6 +68,16 @@ def test_segment_json_has_the_documented_shape(demo_bvh):
     assert doc["params"]["thr_d_s"] == pytest.approx(1 / 3)
 
 
+@pytest.mark.parametrize("thr", ["-5", "nan", "301", "1e9"])
+def test_a_thr_d_out_of_range_is_named_in_frames(demo_bvh, thr):
+    # before: 1e9 was refused in the method's own unit, "thr_d_s must be between 0 and 10
+    # seconds, got 33333333.3"
+    out = run("segment", str(demo_bvh), f"--thr-d={thr}", "--part", "RAM")
+    assert out.returncode == 2
+    assert "--thr-d" in out.stderr and "from 0 to 300" in out.stderr
+    assert "thr_d_s" not in out.stderr
+
+
 def test_thr_d_is_given_in_frames_at_30_fps(demo_bvh):
     doc = json.loads(
         run("segment", str(demo_bvh), "--json", "--thr-d", "15", "--part", "RAM").stdout
@@ -137,6 +147,19 @@ def test_the_text_shows_every_boundary_with_its_time_and_named_cases(demo_bvh):
             entry = f"{b / doc['fps']:.3f} s ({b}) " + "+".join(names[c] for c in cases)
             assert entry in flat
     assert not re.search(r"\b\d+:\d+\b", text)  # no "frame:cases" digits run together
+
+
+def test_the_text_shows_each_parts_notes_as_the_json_does(demo_bvh):
+    # before: the notes (the body frame used, a gap not bridged) were in the JSON only
+    args = ("segment", str(demo_bvh), "--method", "speedvalley2026")
+    doc = json.loads(run(*args, "--json").stdout)
+    notes = [n for pr in doc["parts"].values() for n in pr.get("notes") or []]
+    assert any(n.startswith("body frame auto") for n in notes)
+    out = run(*args, env={"COLUMNS": "72"})
+    assert out.returncode == 0, out.stderr
+    flat = " ".join(line.strip() for line in out.stdout.splitlines())
+    for n in notes:
+        assert f"note: {n}" in flat
 
 
 def test_method_help_lists_the_choices():
@@ -244,6 +267,82 @@ def test_evaluate_prints_the_paper_table(tmp_path, shared_data):
     # folders: the truth folder against a folder holding one result is an error naming it
     out = run("evaluate", "--truth", str(truth.parent), str(tmp_path))
     assert out.returncode == 2 and "subject1_run1" in out.stderr
+
+
+def test_evaluate_refuses_the_truth_of_another_take_and_says_what_it_scored(tmp_path, shared_data):
+    # before: run 2's result scored against run 1's truth printed believable figures,
+    # exit 0 (722 frames against 738); so did a result made with --fps 30 of a 60 fps
+    # take, its frames mapped to the wrong times
+    truth1 = needs_shared("dfki", "subject1_run1.truth.json")
+    markers = str(shared_data / "dfki" / "markers.json")
+    run2 = run(
+        "segment", str(shared_data / "dfki" / "subject1_run2.c3d"), "--markers", markers, "--json"
+    )
+    other = tmp_path / "subject1_run2.json"
+    other.write_text(run2.stdout)
+    out = run("evaluate", "--truth", str(truth1), str(other))
+    assert out.returncode == 2, out.stdout
+    assert "subject1_run1.truth.json: n_frames" in out.stderr and "not the same take" in out.stderr
+    slow = run(
+        "segment",
+        str(shared_data / "dfki" / "subject1_run1.c3d"),
+        "--markers",
+        markers,
+        "--fps",
+        "30",
+        "--json",
+    )
+    at30 = tmp_path / "at30.json"
+    at30.write_text(slow.stdout)
+    out = run("evaluate", "--truth", str(truth1), str(at30))
+    assert out.returncode == 2 and "at 30 fps" in out.stderr
+    # the same take: scored, and the table names the part (the union by default here)
+    same = run(
+        "segment", str(shared_data / "dfki" / "subject1_run1.c3d"), "--markers", markers, "--json"
+    )
+    good = tmp_path / "subject1_run1.json"
+    good.write_text(same.stdout)
+    out = run("evaluate", "--truth", str(truth1), str(good))
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split("\n")[0].split()[:2] == ["recording", "part"]
+    assert out.stdout.split("\n")[1].split()[:2] == ["subject1_run1", "union"]
+    ram = run("evaluate", "--truth", str(truth1), str(good), "--part", "RAM", "--json")
+    assert json.loads(ram.stdout)[0]["part"] == "RAM"
+
+
+@pytest.mark.parametrize("tol", ["-5", "nan", "inf", "1e9", "301"])
+def test_evaluate_refuses_a_tolerance_that_means_nothing(tmp_path, tol):
+    # before: -5 printed zeros, nan printed nan, 1e9 dropped every detection; exit 0
+    truth = tmp_path / "t.truth.json"
+    truth.write_text(json.dumps({"fps": 30, "n_frames": 100, "boundaries": [50]}))
+    result = tmp_path / "t.json"
+    result.write_text(
+        json.dumps(
+            {"fps": 30, "n_frames": 100, "parts": {"RAM": {"available": True, "boundaries": [50]}}}
+        )
+    )
+    out = run("evaluate", "--truth", str(truth), str(result), f"--tolerance={tol}")
+    assert out.returncode == 2, out.stdout
+    assert "--tolerance" in out.stderr and "from 0 to 300" in out.stderr
+    assert run("evaluate", "--truth", str(truth), str(result), "--tolerance=0").returncode == 0
+
+
+def test_output_to_a_full_disk_is_an_error_naming_the_cause(demo_bvh):
+    # before: "internal error (OSError): [Errno 28] ..."
+    if not Path("/dev/full").exists():
+        pytest.skip("no /dev/full on this system")
+    with open("/dev/full", "w") as full:
+        out = subprocess.run(
+            [sys.executable, "-m", "buyofu.cli", "segment", str(demo_bvh), "--json"],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=dict(os.environ),
+            timeout=120,
+        )
+    assert out.returncode == 1
+    assert "internal error" not in out.stderr and "No space left on device" in out.stderr
+    assert "Traceback" not in out.stderr
 
 
 def test_fps_overrides_the_frame_rate_of_an_amc(tmp_path):
