@@ -465,7 +465,10 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         if not (math.isfinite(tol) and 0 <= tol <= 300):
             raise UsageError(f"--tolerance {tol:g}: expected frames at 30 fps, from 0 to 300")
     rows = evaluate_paths(
-        Path(args.truth), Path(args.results), part=args.part, tolerances=tolerances
+        Path(args.truth),
+        Path(args.results),
+        part=args.part.upper() if args.part else None,
+        tolerances=tolerances,
     )
     if args.json:
         write_json(rows, sys.stdout)
@@ -541,6 +544,7 @@ def cmd_suggest(args: argparse.Namespace) -> int:
     from buyofu.features import PartUnavailable
     from buyofu.symbols import CLUSTER_METHODS, describe, distance_matrix, nearest, suggest
 
+    args.part = args.part.upper()  # as segment --part takes it
     if args.part not in PARTS:
         raise UsageError(f"--part {args.part}: expected one of {', '.join(PARTS)}")
     if args.symbols is not None and args.symbols < 1:

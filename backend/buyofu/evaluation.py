@@ -77,7 +77,9 @@ def same_take(result: dict[str, Any], truth: Truth, result_name: str, truth_name
         )
 
 
-def boundaries_for_scoring(result: dict[str, Any], part: str | None) -> list[int]:
+def boundaries_for_scoring(
+    result: dict[str, Any], part: str | None, name: str = "result"
+) -> list[int]:
     """A result JSON's boundaries for one part, or the union of all available parts.
 
     Parameters
@@ -87,6 +89,8 @@ def boundaries_for_scoring(result: dict[str, Any], part: str | None) -> list[int
     part : str, optional
         The part to score; None: ``RAM`` when it is the result's only part, else the
         union of every available part.
+    name : str, optional
+        The result's file name, for the message.
 
     Returns
     -------
@@ -110,8 +114,12 @@ def boundaries_for_scoring(result: dict[str, Any], part: str | None) -> list[int
     if part is not None:
         pr = parts.get(part)
         if pr is None or not pr.get("available"):
+            have = [p for p, r in parts.items() if r.get("available")]
+            why = "unavailable in" if pr is not None else "not in"
             raise MotionFormatError(
-                "result", f"parts.{part}", "part not in the result or unavailable"
+                name,
+                f"parts.{part}",
+                f"part {part} is {why} the result (available: {', '.join(have) or 'none'})",
             )
         return list(pr["boundaries"])
     out: set[int] = set()
@@ -124,8 +132,16 @@ def boundaries_for_scoring(result: dict[str, Any], part: str | None) -> list[int
 def _load_result(path: Path) -> dict[str, Any]:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MotionFormatError(path.name, "", f"cannot read result: {exc}") from None
+    except FileNotFoundError:
+        raise MotionFormatError(path.name, "", "result file not found") from None
+    except OSError as exc:
+        raise MotionFormatError(
+            path.name, "", f"cannot read the result ({exc.strerror or exc})"
+        ) from None
+    except UnicodeDecodeError as exc:
+        raise MotionFormatError(
+            path.name, f"byte {exc.start}", "not a text file; expected a result JSON"
+        ) from None
     except json.JSONDecodeError as exc:
         raise MotionFormatError(
             path.name, f"line {exc.lineno} column {exc.colno}", f"invalid JSON: {exc.msg}"
@@ -142,7 +158,13 @@ def _load_result(path: Path) -> dict[str, Any]:
     return data
 
 
-def score_result(result: dict[str, Any], truth: Truth, part: str | None, tolerance: float) -> Score:
+def score_result(
+    result: dict[str, Any],
+    truth: Truth,
+    part: str | None,
+    tolerance: float,
+    name: str = "result",
+) -> Score:
     """Score a result JSON against a truth.
 
     Parameters
@@ -155,12 +177,14 @@ def score_result(result: dict[str, Any], truth: Truth, part: str | None, toleran
         As in :func:`boundaries_for_scoring`.
     tolerance : float
         Matching window in 30 fps frames.
+    name : str, optional
+        The result's file name, for messages.
 
     Returns
     -------
     Score
     """
-    det = boundaries_for_scoring(result, part)
+    det = boundaries_for_scoring(result, part, name)
     return score(
         det,
         truth.boundaries,
@@ -221,7 +245,7 @@ def evaluate_paths(
         same_take(res, tr, rpath.name, t.name)
         row: dict[str, Any] = {"name": stem, "part": scored_part(res, part), "scores": {}}
         for tol in tolerances:
-            row["scores"][str(tol)] = score_result(res, tr, part, tol).to_dict()
+            row["scores"][str(tol)] = score_result(res, tr, part, tol, rpath.name).to_dict()
         rows.append(row)
     return rows
 

@@ -306,8 +306,15 @@ def test_evaluate_refuses_the_truth_of_another_take_and_says_what_it_scored(tmp_
     assert out.returncode == 0, out.stderr
     assert out.stdout.split("\n")[0].split()[:2] == ["recording", "part"]
     assert out.stdout.split("\n")[1].split()[:2] == ["subject1_run1", "union"]
-    ram = run("evaluate", "--truth", str(truth1), str(good), "--part", "RAM", "--json")
-    assert json.loads(ram.stdout)[0]["part"] == "RAM"
+    ram = run("evaluate", "--truth", str(truth1), str(good), "--part", "ram", "--json")
+    assert json.loads(ram.stdout)[0]["part"] == "RAM"  # as segment --part, any case
+    # a part the result does not have: the file, the part and what there is
+    out = run("evaluate", "--truth", str(truth1), str(good), "--part", "LG")
+    assert out.returncode == 2
+    assert "subject1_run1.json: parts.LG: part LG is unavailable" in out.stderr
+    assert "available: RAM" in out.stderr
+    out = run("evaluate", "--truth", str(truth1), str(tmp_path / "none.json"))
+    assert out.returncode == 2 and "none.json: result file not found" in out.stderr
 
 
 @pytest.mark.parametrize("tol", ["-5", "nan", "inf", "1e9", "301"])
@@ -446,3 +453,14 @@ def test_the_exit_status_holds_with_a_closed_stream_or_a_full_disk(demo_bvh):
         )
         assert full.returncode != 0
         assert "Traceback" not in full.stderr and full.stderr.startswith("buyofu:")
+
+
+def test_suggest_takes_the_part_in_any_case_as_segment_does(shared_data):
+    # before: segment --part ram was taken and suggest --part ram refused
+    needs_shared("dfki", "subject1_run1.truth.json")
+    files = [str(shared_data / "dfki" / f"subject1_run{k}.c3d") for k in (1, 2)]
+    markers = str(shared_data / "dfki" / "markers.json")
+    args = ("suggest", *files, "--markers", markers, "--boundaries-from", "truth", "--json")
+    out = run(*args, "--part", "ram")
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["part"] == "RAM"
