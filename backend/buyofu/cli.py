@@ -281,7 +281,11 @@ def _segment(args: argparse.Namespace) -> int:
     )
     note = _marker_map_note(args, motion, result)
     if note:
-        print(note, file=sys.stderr)
+        import textwrap
+
+        width = shutil.get_terminal_size((100, 24)).columns
+        wrapped = textwrap.wrap(note, width, subsequent_indent="    ", break_on_hyphens=False)
+        print("\n".join(wrapped), file=sys.stderr)
     if args.json:
         write_json(result.to_dict(curves=args.curves), sys.stdout)
         return 0
@@ -367,9 +371,12 @@ def format_segmentation(result: Any, motion: Any, file: str, width: int = 100) -
     def para(text: str) -> list[str]:
         return textwrap.wrap(text, width, subsequent_indent="    ", break_on_hyphens=False)
 
+    def count(n: int, one: str, many: str = "") -> str:
+        return f"{n} {one if n == 1 else many or one + 's'}"
+
     rep = motion.report
     lines = para(
-        f"{rep.file if rep else file}: {result.n_frames} frames at {result.fps:g} fps"
+        f"{rep.file if rep else file}: {count(result.n_frames, 'frame')} at {result.fps:g} fps"
         f" ({result.n_frames / result.fps:.2f} s), method {result.method}"
     )
     seen: set[int] = set()
@@ -378,9 +385,10 @@ def format_segmentation(result: Any, motion: Any, file: str, width: int = 100) -
             lines += para(f"{part}: unavailable: {pr.reason}")
             continue
         pts = ", ".join(c.point for c in pr.curves)
+        n_b = len(pr.boundaries)
         lines += para(
-            f"{part} ({pts}): {len(pr.boundaries)} boundaries, {len(pr.primitives)} primitives;"
-            " time (frame) cases:"
+            f"{part} ({pts}): {count(n_b, 'boundary', 'boundaries')},"
+            f" {count(len(pr.primitives), 'primitive')}" + ("; time (frame) cases:" if n_b else "")
         )
         entries = []
         for b, cases in zip(pr.boundaries, pr.cases, strict=True):

@@ -181,9 +181,11 @@ def test_a_c3d_no_map_covers_says_which_parts_why_and_to_give_markers(tmp_path):
     labels = ["M01", "M02", "M03", "M04"]
     path = write_c3d(tmp_path / "odd.c3d", labels, 1000 + 50 * rng.normal(size=(60, 4, 3)))
     for args in ([], ["--json"]):
-        out = run("segment", str(path), *args)
+        out = run("segment", str(path), *args, env={"COLUMNS": "80"})
         assert out.returncode == 0, out.stderr
-        note = out.stderr
+        # wrapped to the terminal (it was one line of some 900 characters)
+        assert max(len(line) for line in out.stderr.splitlines()) <= 80
+        note = " ".join(out.stderr.split())
         assert "odd.c3d" in note and "--markers" in note
         assert "parts HD, BD, RAM, LAM, LG are unavailable" in note
         assert "no shipped marker map covers its 4 marker labels (M01" in note
@@ -196,7 +198,7 @@ def test_a_c3d_whose_labels_give_some_parts_says_the_map_was_inferred(shared_dat
     # note says so (not "the shipped marker map 'inferred'") and gives the hint once.
     out = run("segment", str(shared_data / "dfki" / "subject1_run1.c3d"))
     assert out.returncode == 0, out.stderr
-    note = out.stderr
+    note = " ".join(out.stderr.split())
     assert "parts HD, RAM, LAM, LG are unavailable" in note
     assert "the map read from the labels covers only BD" in note
     assert "shipped marker map 'inferred'" not in note
