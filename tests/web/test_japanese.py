@@ -319,6 +319,16 @@ def test_the_api_docs_render_with_the_network_to_outside_addresses_blocked(brows
     operations = page.locator("#swagger-ui .opblock").count()
     assert operations >= 20, operations  # every endpoint is listed, from /api/schema/
     assert page.locator("#swagger-ui .title").first.inner_text().startswith("Buyo-fu Archive API")
+    # Swagger UI's own sections (section.block) lay out as Swagger means them: the lanes'
+    # ".block" rule made them absolute, the schemas floated over the operations and a
+    # panel the size of the window hid the site's header
+    positions = page.evaluate(
+        "() => [...document.querySelectorAll('#swagger-ui section.block')]"
+        ".map((e) => getComputedStyle(e).position)"
+    )
+    assert positions and "absolute" not in positions, positions
+    wide = page.evaluate("() => document.querySelector('#swagger-ui .opblock').offsetWidth")
+    assert wide > 900, wide  # the operations take the page's width (about 490 px before)
     scripts = page.evaluate("() => [...document.scripts].map((s) => s.src).filter(Boolean)")
     assert scripts and all(urlparse(s).hostname == "127.0.0.1" for s in scripts), scripts
     assert outside == [] and errors == [], (outside, errors)
