@@ -35,6 +35,8 @@ def score_run(run: SegmentationRun, against: SegmentationRun, tolerance_s: float
             fps=fps,
             n_frames=run.capture.n_frames,
             tolerance=tol30,
+            # the ends are implicit boundaries for both runs: identical runs score 1
+            manual_at_ends=False,
         )
         d = s.to_dict()
         d["mean_offset_s"] = (

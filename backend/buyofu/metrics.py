@@ -270,6 +270,7 @@ def score(
     n_frames: int,
     tolerance: float = 10.0,
     truth_fps: float | None = None,
+    manual_at_ends: bool = True,
 ) -> Score:
     """Score detected against manual boundaries (the module docstring gives the rules).
 
@@ -287,6 +288,11 @@ def score(
         Matching window in 30 fps frames.
     truth_fps : float, optional
         Frame rate of ``manual`` when it differs.
+    manual_at_ends : bool, optional
+        True (the shared data's convention): only detections within ``tolerance`` of
+        either end are dropped. False: manual boundaries there are dropped too, so two
+        runs with the same boundaries score P = R = F1 = 1 with no offset (comparing two
+        runs of one capture, where either may be the reference).
 
     Returns
     -------
@@ -302,6 +308,8 @@ def score(
     man = np.sort(to_scoring_frames(manual, truth_fps or fps))
     last = (n_frames - 1) * SCORING_FPS / fps
     det = det[(det >= tolerance) & (det <= last - tolerance)]
+    if not manual_at_ends:
+        man = man[(man >= tolerance) & (man <= last - tolerance)]
     n_c, n_d = len(man), len(det)
     if n_c and n_d:
         nearest = np.abs(man[:, None] - det[None, :]).min(axis=1)

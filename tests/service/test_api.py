@@ -465,6 +465,40 @@ def test_manual_runs_and_scores(owner):
     assert Primitive.objects.filter(run_id=mid, part="RAM").count() == 5
 
 
+def test_a_run_scored_against_a_manual_copy_of_itself_is_perfect(owner):
+    # before: a boundary within the tolerance of an end was dropped from the run but kept
+    # in the manual copy, so identical boundaries scored R < 1 (RAM 56 against 55) and
+    # the greedy matching paired shifted boundaries (a mean offset of 0.08 s)
+    capture, run = make_capture(owner, "public")
+    run_now(run)
+    parts = {
+        p: {"boundaries": r["boundaries"]}
+        for p, r in run.result["parts"].items()
+        if r.get("available")
+    }
+    c = client_for(owner)
+    # a boundary near the start, in both: the case that went wrong
+    parts["RAM"]["boundaries"] = sorted({3, *parts["RAM"]["boundaries"]})
+    SegmentationRun.objects.filter(pk=run.pk).update(
+        result={
+            **run.result,
+            "parts": {
+                **run.result["parts"],
+                "RAM": {**run.result["parts"]["RAM"], "boundaries": parts["RAM"]["boundaries"]},
+            },
+        }
+    )
+    manual = c.post(
+        f"/api/captures/{capture.id}/runs/", {"kind": "manual", "parts": parts}, format="json"
+    )
+    assert manual.status_code == 201, manual.content
+    s = c.get(f"/api/runs/{run.id}/score/?against={manual.json()['id']}").json()
+    for part, r in s["parts"].items():
+        assert r["available"], part
+        assert r["precision"] == r["recall"] == r["f1"] == 1.0, (part, r)
+        assert r["mean_offset"] in (0.0, None) and r["n_c"] == r["n_d"], (part, r)
+
+
 def test_a_run_on_a_part_map_naming_a_missing_joint_fails_with_the_reason(owner):
     capture, _ = make_capture(owner)
     r = client_for(owner).post(
