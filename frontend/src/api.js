@@ -283,6 +283,14 @@ export function notationBvhUrl(id) {
   return `/api/notations/${id}/bvh/`;
 }
 
+/** The BVH of a notation's generated motion: {blob, filename}; a refusal is an ApiError. */
+export async function getNotationBvh(id) {
+  const resp = await binaryGet(notationBvhUrl(id));
+  const disposition = resp.headers.get("Content-Disposition") || "";
+  const m = /filename="?([^";]+)"?/.exec(disposition);
+  return { blob: await resp.blob(), filename: m ? m[1] : `notation-${id}.bvh` };
+}
+
 export function transcribeCapture(body) {
   return json("POST", "/api/notations/transcribe/", { json: body });
 }

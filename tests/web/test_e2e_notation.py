@@ -97,6 +97,16 @@ def test_compose_stretch_undo_play_and_export(browser, server, composed, shot):
     refused = page.locator('.n-chip[data-code="dfki-RAM-reach"]')
     assert "refused" in refused.get_attribute("class") and "C3D" in refused.inner_text()
 
+    # Export BVH with nothing placed: said on the page, and no file (before: the browser
+    # saved download.json, the server's refusal)
+    downloads: list = []
+    page.on("download", downloads.append)
+    page.click("#n-bvh")
+    page.wait_for_function("document.getElementById('gen-status').textContent.length > 0")
+    assert "Place a symbol" in page.inner_text("#gen-status")
+    page.wait_for_timeout(500)
+    assert downloads == []
+
     # drag two legs symbols and one of each arm onto their lanes (4 px per frame)
     page.evaluate(
         """() => { window.__ev = []; for (const t of ['dragstart','dragover','drop','dragend']) document.addEventListener(t, (e) => window.__ev.push(t + ':' + [...(e.dataTransfer ? e.dataTransfer.types : [])].join(',')), true); }"""
@@ -179,6 +189,12 @@ def test_compose_stretch_undo_play_and_export(browser, server, composed, shot):
     r = page.request.get(server + href)
     assert r.status == 200 and r.body().startswith(b"HIERARCHY")
     assert "attachment" in r.headers["content-disposition"]
+    with page.expect_download() as got:  # the button itself
+        page.click("#n-bvh")
+    saved = got.value
+    assert saved.suggested_filename.endswith(".bvh"), saved.suggested_filename
+    with open(saved.path(), "rb") as f:
+        assert f.read(9) == b"HIERARCHY"
 
     page.keyboard.press("k")
     page.evaluate("window.buyofu.hub.set('frame', 40)")

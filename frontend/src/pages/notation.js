@@ -182,6 +182,32 @@ async function generateAndPlay(autoplay = true) {
 }
 $("n-generate").addEventListener("click", () => generateAndPlay(true));
 
+/** The BVH download: fetched first, so a refusal (nothing placed) is said on the page
+ * instead of the browser saving the server's JSON message as a file; unsaved edits are
+ * saved first, as for "Generate and play". */
+async function exportBvh(ev) {
+  ev.preventDefault();
+  const status = $("gen-status");
+  if (!history.present.some((i) => i.symbol || i.primitive)) {
+    status.textContent = t("notation.nothingToPlay");
+    return;
+  }
+  try {
+    if (canEdit && dirty()) await save();
+    const { blob, filename } = await api.getNotationBvh(notationId);
+    const a = document.createElement("a");
+    a.href = URL.createObjectURL(blob);
+    a.download = filename;
+    document.body.append(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+    status.textContent = "";
+  } catch (err) {
+    status.textContent = err.message;
+  }
+}
+
 // --- the symbol library ----------------------------------------------------------
 
 function chip(sym) {
@@ -260,6 +286,7 @@ async function main() {
   $("n-meta").textContent = meta.join(" · ");
   const bvh = $("n-bvh");
   bvh.href = api.notationBvhUrl(notationId);
+  bvh.addEventListener("click", exportBvh);
   const items = fromDetail(detail);
   history.reset(items);
   saved = JSON.stringify(toPayload(items));
