@@ -305,15 +305,19 @@ export function createTimelines(root, infoEl, legendEl, hub, actions) {
   // The cursor moves with a transform (compositing only): changing `left` would lay out
   // the whole track, thousands of blocks, on every frame of playback.
   // The comparison of two runs drawn over the lanes: where run B adds, removes or shifts
-  // a boundary of run A (model/diff.js), a coloured mark in the upper half of the lane.
+  // a boundary of run A (model/diff.js), a coloured mark in the upper half of the lane;
+  // only while the lanes show run A or run B (over a third run the marks would mean
+  // nothing there).
   function drawCompare() {
     const cap = hub.state.capture;
     const c = hub.state.compare;
+    const shown = hub.state.run;
+    const related = Boolean(c && shown && (c.a.id === shown.id || c.b.id === shown.id));
     const v = fullView();
     for (const part of PARTS) {
       const L = lanes[part];
       for (const old of L.content.querySelectorAll(".cmp")) old.remove();
-      const d = cap && c && c.diff && c.diff[part];
+      const d = related && cap && c.diff && c.diff[part];
       if (!d) continue;
       const s = (f) => `${(f / cap.fps).toFixed(2)} s`;
       const marks = [

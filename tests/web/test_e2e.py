@@ -224,6 +224,15 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
     assert n_changes >= 2  # one deleted, one added, one dragged
     assert page.locator('.lane[data-part="RAM"] .cmp').count() == n_changes
     assert page.locator('.lane[data-part="RAM"] .cmp.removed').count() == len(diff["removed"])
+    # over the lanes of a third run the marks mean nothing there: none are drawn (before,
+    # the two newest runs were compared over whatever run the lanes showed)
+    page.evaluate(
+        "() => { const h = window.buyofu.hub, c = h.state.compare; window.cmpBefore = c;"
+        " h.set('compare', {...c, a: {...c.a, id: 'run-a'}, b: {...c.b, id: 'run-b'}}); }"
+    )
+    assert page.locator(".lane .cmp").count() == 0
+    page.evaluate("() => window.buyofu.hub.set('compare', window.cmpBefore)")
+    assert page.locator('.lane[data-part="RAM"] .cmp').count() == n_changes
     shot(page, "ui_capture", full_page=True)
 
     # The library finds it; then the language switch (a cookie; URLs unchanged)
