@@ -15,7 +15,7 @@ function entry(n) {
   h.appendChild(a);
   const p = document.createElement("p");
   p.className = "meta";
-  p.textContent = [t("notation.by", { owner: n.owner }), t("notation.items", { n: n.n_items }), n.visibility].join(" · ");
+  p.textContent = [t("notation.by", { owner: n.owner }), t("notation.items", { n: n.n_items }), t(`visibility.${n.visibility}`)].join(" · ");
   li.append(h, p);
   return li;
 }

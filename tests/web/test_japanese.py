@@ -186,10 +186,19 @@ def test_every_page_in_japanese_has_no_untranslated_string(
     ctx.add_cookies([{"name": "django_language", "value": "ja", "url": server}])
     user_words = {"walker"}
     problems: dict[str, list] = {}
+    # a notation, so the library's list of them is walked too (its visibility word was
+    # left in English)
+    r = page.request.post(
+        f"{server}/api/notations/",
+        headers={"X-CSRFToken": csrf(ctx), "Referer": f"{server}/"},
+        data={"title": "試験の譜", "visibility": "internal", "items": []},
+    )
+    assert r.status == 201, r.text()
 
     page.goto(f"{server}/")
     page.wait_for_selector("#cards .card .pose-strip[data-poses]", state="attached")
     page.wait_for_selector("#cards .card dd.primitives[data-count]", state="attached")
+    page.wait_for_selector("#notation-list li[data-notation]", state="attached")
     check_page(page, "library", user_words, problems)
 
     page.goto(f"{server}/upload/")

@@ -60,7 +60,7 @@ function about(sym) {
   $("y-code").textContent = sym.code;
   $("y-title").textContent = symbolTitle(sym, lang);
   document.title = `${sym.code} · ${document.title}`;
-  $("y-meta").textContent = t("symbol.meta", { part: partName(sym.part), n: sym.n_members, owner: sym.owner || "", visibility: sym.visibility });
+  $("y-meta").textContent = t("symbol.meta", { part: partName(sym.part), n: sym.n_members, owner: sym.owner || "", visibility: t(`visibility.${sym.visibility}`) });
   const rows = [
     [t("symbol.code"), sym.code, "mono"],
     [t("symbol.part"), partName(sym.part)],
