@@ -61,12 +61,29 @@ def start_run(
     parts: list[str] | None = None,
     part_map: dict[str, Any] | None = None,
 ) -> SegmentationRun:
-    """A new run with other parameters (or another part map): nothing is overwritten."""
+    """A new run with other parameters (or another part map): nothing is overwritten.
+
+    Each input is checked in turn, so a refusal names its field (``parts``, ``method``,
+    ``params`` or ``part_map``)."""
     try:
         wanted = list(resolve_parts(parts))
-        pm = capture.part_map
-        if part_map is not None:  # shape checked here; joint names by the worker
+    except ParameterError as exc:
+        raise InvalidInput("parts", str(exc)) from None
+    try:
+        m = get_method(method)
+    except ParameterError as exc:
+        raise InvalidInput("method", str(exc)) from None
+    try:
+        m.params_type.from_dict(params)
+    except ParameterError as exc:
+        raise InvalidInput("params", str(exc)) from None
+    pm = capture.part_map
+    if part_map is not None:  # shape checked here; joint names by the worker
+        try:
             pm = PartMap.from_dict(part_map).to_dict()
+        except ParameterError as exc:
+            raise InvalidInput("part_map", str(exc)) from None
+    try:
         with transaction.atomic():
             return queue_auto_run(capture, user, method, params, pm, wanted)
     except ParameterError as exc:

@@ -265,16 +265,22 @@ def test_bad_run_requests_say_what_is_wrong(owner):
     capture, _ = make_capture(owner)
     c = client_for(owner)
     url = f"/api/captures/{capture.id}/runs/"
-    for body, words in [
-        ({"method": "magic"}, "unknown method"),
-        ({"params": {"thr_v": "high"}}, "must be a number"),
-        ({"params": {"nonsense": 1}}, "unknown parameter"),
-        ({"parts": ["ARM"]}, "unknown body part"),
-        ({"kind": "manual", "parts": {"RAM": {"boundaries": [0, 10]}}}, "must lie in"),
-        ({"kind": "manual", "parts": {"XX": {"boundaries": [10]}}}, "unknown body part"),
+    for body, words, field in [
+        ({"method": "magic"}, "unknown method", "method"),
+        ({"params": {"thr_v": "high"}}, "must be a number", "params"),
+        ({"params": {"nonsense": 1}}, "unknown parameter", "params"),
+        ({"params": {"thr_d_s": 1e9}}, "thr_d_s must be between", "params"),
+        ({"parts": ["ARM"]}, "unknown body part", "parts"),
+        ({"part_map": {"roles": 5}}, "a part map is a JSON object", "part_map"),
+        ({"kind": "manual", "parts": {"RAM": {"boundaries": [0, 10]}}}, "must lie in", None),
+        ({"kind": "manual", "parts": {"XX": {"boundaries": [10]}}}, "unknown body part", None),
     ]:
         r = c.post(url, body, format="json")
         assert r.status_code == 400 and words in str(r.json()), (body, r.json())
+        # the one error shape names the field (it was null for the automatic run's)
+        if field is not None:
+            assert r.json()["field"] == field, (body, r.json())
+            assert r.json()["detail"].startswith(f"{field}: "), r.json()
 
 
 def _manual_cases(n: int) -> list[tuple[object, str, str]]:
