@@ -45,6 +45,19 @@ def temp_folder() -> str | None:
     return settings.FILE_UPLOAD_TEMP_DIR or None
 
 
+def _needs_its_skeleton(main_name: str, fmt: str, asf: Any) -> None:
+    """An ASF is a skeleton, not a take; an AMC needs one (ServiceError 400 otherwise)."""
+    if fmt != "asf_amc":
+        return
+    if Path(main_name).suffix.lower() == ".asf":
+        raise ServiceError(
+            f"{main_name}: an ASF file is a skeleton only; upload the AMC motion file, with"
+            " this ASF in the field 'asf'"
+        )
+    if asf is None:
+        raise ServiceError(f"{main_name}: an AMC motion file needs its ASF skeleton (field 'asf')")
+
+
 def _to_temp(fileobj: Any, suffix: str, folder: str) -> Path:
     fileobj.seek(0)
     tmp = tempfile.NamedTemporaryFile(delete=False, suffix=suffix, dir=folder)
@@ -69,8 +82,7 @@ def read_upload(
         fmt = detect_format(main_name)
     except MotionFormatError as exc:
         raise ServiceError(str(exc)) from None
-    if fmt == "asf_amc" and asf is None:
-        raise ServiceError(f"{main_name}: an AMC motion file needs its ASF skeleton (field 'asf')")
+    _needs_its_skeleton(main_name, fmt, asf)
     with tempfile.TemporaryDirectory(prefix="buyofu-") as folder:
         path = _to_temp(main, Path(main_name).suffix.lower(), folder)
         asf_path = _to_temp(asf, ".asf", folder) if asf is not None else None
@@ -131,8 +143,7 @@ def read_for_ingest(
         fmt = detect_format(main_name)
     except MotionFormatError as exc:
         raise ServiceError(str(exc)) from None
-    if fmt == "asf_amc" and asf is None:
-        raise ServiceError(f"{main_name}: an AMC motion file needs its ASF skeleton (field 'asf')")
+    _needs_its_skeleton(main_name, fmt, asf)
     request = {
         "path": str(_path_of(main, Path(main_name).suffix.lower(), folder)),
         "name": main_name,

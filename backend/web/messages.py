@@ -475,6 +475,13 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         _("{1}: an AMC motion file needs its ASF skeleton (field 'asf')"),
     ),
     (
+        r"^(.+): an ASF file is a skeleton only; upload the AMC motion file, with this ASF in"
+        r" the field 'asf'$",
+        _(
+            "{1}: an ASF file is a skeleton only; upload the AMC motion file, with this ASF in the field 'asf'"
+        ),
+    ),
+    (
         r"^(.+): (\d+) bytes is over the limit of (\d+) bytes$",
         _("{1}: {2} bytes is over the limit of {3} bytes"),
     ),

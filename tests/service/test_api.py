@@ -118,6 +118,8 @@ def _bad_inputs() -> list[tuple[str, bytes, str]]:
     return [
         ("empty.bvh", b"", "empty"),
         ("take.txt", b"hello", "unsupported file type"),
+        # a lone skeleton: said so (it was "an AMC motion file needs its ASF skeleton")
+        ("86.asf", b":version 1.10\n", "an ASF file is a skeleton only"),
         ("truncated.bvh", good[: len(good) // 2].rsplit("\n", 1)[0].encode(), "declared"),
         ("garbage.bvh", bytes(range(256)) * 8, "binary"),
         ("zero.bvh", good.replace("Frames: 240", "Frames: 0").encode(), "0 frames"),

@@ -198,8 +198,10 @@ def test_each_server_text_pattern_matches_what_the_server_says_and_fills_its_tem
         "the run has no boundaries for this part",
         "take.bvh: the same bytes were uploaded before as capture 0b7e",
         "13_29.amc: an AMC motion file needs its ASF skeleton (field 'asf')",
+        "86.asf: an ASF file is a skeleton only; upload the AMC motion file, with this ASF in"
+        " the field 'asf'",
         "big.bvh: 20 bytes is over the limit of 10 bytes",
-        "take.txt: unsupported file type '.txt'; expected one of .amc, .bvh",
+        "take.txt: unsupported file type '.txt'; expected one of .amc, .bvh, .c3d, .csv",
     ]
     patterns = [(re.compile(p), str(t)) for p, t in SERVER_TEXTS]
     for text in said:

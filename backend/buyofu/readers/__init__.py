@@ -54,7 +54,7 @@ def detect_format(path: str | Path) -> str:
             str(path),
             "",
             f"unsupported file type {ext or '(no extension)'!r}; expected one of "
-            + ", ".join(sorted(FORMATS)),
+            + ", ".join(sorted(e for e in FORMATS if e != ".asf")),  # an .asf goes with its .amc
         ) from None
 
 
