@@ -108,7 +108,19 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
           margin: { l: g.l, r: g.r, t: 20, b: 24, pad: 0, autoexpand: false },
           xaxis: { range: view, fixedrange: true, automargin: false, ticks: "outside", ticklen: 3 },
           yaxis: { title: { text: "m/s", standoff: 4 }, fixedrange: true, automargin: false },
-          yaxis2: { overlaying: "y", side: "right", fixedrange: true, showgrid: false, showticklabels: false, automargin: false },
+          // the rotation's scale (Qw, no unit), its labels inside the right edge: the margin
+          // is the lanes' (the plots' time axis is theirs), too narrow for them outside
+          yaxis2: {
+            overlaying: "y",
+            side: "right",
+            fixedrange: true,
+            showgrid: false,
+            showticklabels: true,
+            ticklabelposition: "inside",
+            nticks: 3,
+            tickfont: { size: 9, color: "#b3261e" },
+            automargin: false,
+          },
           yaxis3: { overlaying: "y", range: [0, 1], visible: false, fixedrange: true },
           showlegend: false,
           dragmode: false,

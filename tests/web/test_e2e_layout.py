@@ -165,6 +165,11 @@ def test_layout_one_time_axis_ruler_keys_and_figure(browser, server, make_user, 
     page.set_viewport_size({"width": 1440, "height": 900})
     open_capture(page, server, bvh)
     page.wait_for_selector("#plots .plot .scatterlayer path.js-line", state="attached")
+    # the rotation has its scale on the right, as the text says (no tick label before)
+    y2 = page.eval_on_selector_all(
+        "#plots .plot .y2tick text", "els => els.map(e => e.textContent)"
+    )
+    assert len(y2) >= 2, y2
     fps = page.evaluate("window.buyofu.hub.state.capture.fps")
     duration = page.evaluate(
         "(() => { const c = window.buyofu.hub.state.capture; return c.n_frames / c.fps; })()"
