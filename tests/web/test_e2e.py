@@ -295,6 +295,8 @@ def test_a_private_capture_needs_its_owners_login(browser, server, make_user):
     other.goto(f"{server}/captures/{capture_id}/")
     other.wait_for_selector("#c-error:not([hidden])")
     assert "private" in other.inner_text("#c-error")
+    # and nothing else: the empty player, the run form and the lanes were shown below it
+    assert not other.is_visible("#workspace") and not other.is_visible("section.plots")
     other.click("#c-error a")
     other.fill("#id_username", "owner2")
     other.fill("#id_password", "owner2-pass-1")

@@ -245,6 +245,10 @@ async function main() {
   } catch (err) {
     if (err.status === 404) showError(t("capture.notFound"), !document.body.dataset.user);
     else showError(t("capture.loadError", { error: err.message }));
+    // nothing to play, run or correct: only the heading and the message stay
+    for (const el of $("capture").children) {
+      if (el.id !== "c-error" && !el.classList.contains("capture-head")) el.style.display = "none";
+    }
     return;
   }
   showHeading(capture);

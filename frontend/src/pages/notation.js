@@ -271,6 +271,8 @@ async function main() {
   } catch (err) {
     if (err.status === 404) showError(t("notation.notFound"), !document.body.dataset.user);
     else showError(t("notation.loadError", { error: err.message }));
+    // nothing to compose or play: only the message stays
+    for (const el of $("notation").children) if (el.id !== "n-error") el.style.display = "none";
     return;
   }
   canEdit = Boolean(document.body.dataset.user) && document.body.dataset.user === detail.owner;
