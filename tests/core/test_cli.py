@@ -277,33 +277,22 @@ def test_evaluate_refuses_the_truth_of_another_take_and_says_what_it_scored(tmp_
     # take, its frames mapped to the wrong times
     truth1 = needs_shared("dfki", "subject1_run1.truth.json")
     markers = str(shared_data / "dfki" / "markers.json")
-    run2 = run(
-        "segment", str(shared_data / "dfki" / "subject1_run2.c3d"), "--markers", markers, "--json"
-    )
-    other = tmp_path / "subject1_run2.json"
-    other.write_text(run2.stdout)
+
+    def result_of(take: str, name: str, *extra: str) -> Path:
+        c3d = str(shared_data / "dfki" / f"{take}.c3d")
+        path = tmp_path / name
+        path.write_text(run("segment", c3d, "--markers", markers, *extra, "--json").stdout)
+        return path
+
+    other = result_of("subject1_run2", "subject1_run2.json")
     out = run("evaluate", "--truth", str(truth1), str(other))
     assert out.returncode == 2, out.stdout
     assert "subject1_run1.truth.json: n_frames" in out.stderr and "not the same take" in out.stderr
-    slow = run(
-        "segment",
-        str(shared_data / "dfki" / "subject1_run1.c3d"),
-        "--markers",
-        markers,
-        "--fps",
-        "30",
-        "--json",
-    )
-    at30 = tmp_path / "at30.json"
-    at30.write_text(slow.stdout)
+    at30 = result_of("subject1_run1", "at30.json", "--fps", "30")
     out = run("evaluate", "--truth", str(truth1), str(at30))
     assert out.returncode == 2 and "at 30 fps" in out.stderr
     # the same take: scored, and the table names the part (the union by default here)
-    same = run(
-        "segment", str(shared_data / "dfki" / "subject1_run1.c3d"), "--markers", markers, "--json"
-    )
-    good = tmp_path / "subject1_run1.json"
-    good.write_text(same.stdout)
+    good = result_of("subject1_run1", "subject1_run1.json")
     out = run("evaluate", "--truth", str(truth1), str(good))
     assert out.returncode == 0, out.stderr
     assert out.stdout.split("\n")[0].split()[:2] == ["recording", "part"]
