@@ -83,11 +83,8 @@ def start_run(
             pm = PartMap.from_dict(part_map).to_dict()
         except ParameterError as exc:
             raise InvalidInput("part_map", str(exc)) from None
-    try:
-        with transaction.atomic():
-            return queue_auto_run(capture, user, method, params, pm, wanted)
-    except ParameterError as exc:
-        raise ServiceError(str(exc)) from None
+    with transaction.atomic():
+        return queue_auto_run(capture, user, method, params, pm, wanted)
 
 
 def manual_boundaries(code: str, body: Any, n_frames: int) -> list[int]:

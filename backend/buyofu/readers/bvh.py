@@ -313,13 +313,12 @@ def _parse_motion_block(
     if fast is not None:
         values, rows_in_file = fast
         extra = rows_in_file - h.n_frames
-        beyond = (
-            f"the file holds {extra} more frame{'s' if extra > 1 else ''} after the"
-            f" {h.n_frames} that 'Frames:'"
-            " declares; they were not read"
-            if extra > 0
-            else None
-        )
+        beyond = None
+        if extra > 0:
+            beyond = (
+                f"the file holds {extra} more frame{'s' if extra > 1 else ''} after the"
+                f" {h.n_frames} that 'Frames:' declares; they were not read"
+            )
     else:
         parser = "loadtxt"
         body = data[h.motion_offset :]
