@@ -3,16 +3,31 @@ from __future__ import annotations
 from typing import Any
 
 import django_filters
+from django import forms
 from django.db.models import Q
 
 from archive.current import current_run_ids
-from archive.models import Capture, Primitive
+from archive.models import Capture, Primitive, genre_code
+from buyofu.body import PARTS
+from buyofu.readers import FORMATS
+
+PART_CHOICES = [(p, p) for p in PARTS]
+FORMAT_CHOICES = [(f, f) for f in sorted(set(FORMATS.values()))]
+
+
+class GenreField(forms.CharField):
+    """A dotted genre code (``1.6.40``): anything else is refused, so a typo is a 400
+    naming the parameter rather than an empty list."""
+
+    default_validators = [genre_code]
+
+
+class GenreFilter(django_filters.CharFilter):
+    field_class = GenreField
 
 
 class CaptureFilter(django_filters.FilterSet):
-    genre = django_filters.CharFilter(
-        method="filter_genre", help_text="a genre code and everything under it"
-    )
+    genre = GenreFilter(method="filter_genre", help_text="a genre code and everything under it")
     performer = django_filters.CharFilter(method="filter_performer")
     tag = django_filters.CharFilter(field_name="tags__name")
     owner = django_filters.CharFilter(field_name="owner__username")
@@ -21,11 +36,15 @@ class CaptureFilter(django_filters.FilterSet):
     )
     min_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="gte")
     max_duration = django_filters.NumberFilter(field_name="duration_s", lookup_expr="lte")
-    format = django_filters.CharFilter()
+    # not ``format``: that query parameter is DRF's choice of renderer (``?format=json``),
+    # so a filter by that name answered 404 for every value but json
+    file_format = django_filters.ChoiceFilter(
+        field_name="format", choices=FORMAT_CHOICES, help_text="the file's format"
+    )
 
     class Meta:
         model = Capture
-        fields = ["genre", "performer", "tag", "owner", "visibility", "format"]
+        fields = ["genre", "performer", "tag", "owner", "visibility", "file_format"]
 
     def filter_genre(self, qs: Any, name: str, value: str) -> Any:
         return qs.filter(Q(genre=value) | Q(genre__startswith=value + "."))
@@ -39,11 +58,11 @@ class CaptureFilter(django_filters.FilterSet):
 class PrimitiveFilter(django_filters.FilterSet):
     capture = django_filters.UUIDFilter(field_name="capture_id")
     run = django_filters.UUIDFilter(field_name="run_id")
-    part = django_filters.CharFilter()
+    part = django_filters.ChoiceFilter(choices=PART_CHOICES)
     symbol = django_filters.UUIDFilter(
         method="filter_symbol", help_text="members of this symbol (one the reader may see)"
     )
-    genre = django_filters.CharFilter(
+    genre = GenreFilter(
         method="filter_genre", help_text="the capture's genre code and everything under it"
     )
     performer = django_filters.CharFilter(method="filter_performer")

@@ -6,11 +6,13 @@ import it unchanged. Runs are immutable once finished: other parameters make a n
 
 from __future__ import annotations
 
+import re
 import uuid
 
 from django.conf import settings
 from django.core.validators import RegexValidator
 from django.db import models
+from django.utils.translation import gettext_lazy
 
 
 class Visibility(models.TextChoices):
@@ -19,7 +21,10 @@ class Visibility(models.TextChoices):
     PUBLIC = "public", "public"
 
 
-genre_code = RegexValidator(r"^\d+(\.\d+)*$", "a dotted genre code such as 1.6.40")
+GENRE_CODE = re.compile(r"\d+(\.\d+)*")
+genre_code = RegexValidator(
+    rf"^{GENRE_CODE.pattern}$", gettext_lazy("a dotted genre code such as 1.6.40")
+)
 
 
 class Tag(models.Model):

@@ -16,9 +16,10 @@ from rest_framework.views import APIView
 
 from archive.errors import InvalidInput, NotFound
 from archive.listing import visible_captures
-from archive.models import Primitive
+from archive.models import GENRE_CODE, Primitive
 from archive.serializers import ErrorSerializer, PrimitiveSerializer
 from archive.views import UUID_PATTERN, ApiViewSet
+from buyofu.body import PARTS
 from symbols import services, similar, suggestions, working
 from symbols.serializers import (
     ConfirmSerializer,
@@ -87,6 +88,10 @@ class SymbolViewSet(ApiViewSet):
         qs = services.visible_symbols(user).select_related("owner")
         p = request.query_params
         if p.get("part"):
+            if p["part"] not in PARTS:
+                raise InvalidInput(
+                    "part", _("expected one of %(choices)s") % {"choices": ", ".join(PARTS)}
+                )
             qs = qs.filter(part=p["part"])
         if p.get("q"):
             q = p["q"]
@@ -96,6 +101,8 @@ class SymbolViewSet(ApiViewSet):
         member_filter = Q()
         if p.get("genre"):
             g = p["genre"]
+            if not GENRE_CODE.fullmatch(g):
+                raise InvalidInput("genre", _("a dotted genre code such as 1.6.40"))
             member_filter &= Q(members__primitive__capture__genre=g) | Q(
                 members__primitive__capture__genre__startswith=g + "."
             )

@@ -197,6 +197,40 @@ def test_a_filter_that_is_not_a_uuid_is_a_400_naming_it(owner, query):
     assert_error(client_for(owner).get(f"/api/primitives/?{query}"), 400, field)
 
 
+@pytest.mark.parametrize(
+    "url, field, says",
+    [
+        ("/api/primitives/?part=ZZ", "part", "ZZ"),
+        ("/api/primitives/?part=ram", "part", "ram"),
+        ("/api/primitives/?genre=abc", "genre", "genre code"),
+        ("/api/captures/?genre=karate", "genre", "genre code"),
+        ("/api/captures/?genre=1.6.", "genre", "genre code"),
+        ("/api/captures/?file_format=fbx", "file_format", "fbx"),
+        ("/api/symbols/?part=ZZ", "part", "HD, BD, RAM, LAM, LG"),
+        ("/api/symbols/?genre=abc", "genre", "genre code"),
+    ],
+)
+def test_a_filter_value_that_cannot_match_is_a_400_naming_it(owner, url, field, says):
+    # before: 200 and an empty list, as if nothing in the archive matched
+    body = assert_error(client_for(owner).get(url), 400, field)
+    assert says in " ".join(body["errors"][field]), body
+
+
+def test_good_filter_values_still_filter(owner):
+    make_capture(owner, genre="1.6.40", title="Sanchin")
+    c = client_for(owner)
+    for url in [
+        "/api/primitives/?part=RAM",
+        "/api/captures/?genre=1.6",
+        "/api/captures/?file_format=bvh",
+        "/api/symbols/?part=LG&genre=1",
+    ]:
+        assert c.get(url).status_code == 200, url
+    assert [x["title"] for x in c.get("/api/captures/?genre=1.6").json()["results"]] == ["Sanchin"]
+    assert c.get("/api/captures/?file_format=c3d").json()["results"] == []
+    assert len(c.get("/api/captures/?file_format=bvh").json()["results"]) == 1
+
+
 def test_score_against_a_non_uuid_is_a_404(owner):
     capture, run = make_capture(owner)
     r = client_for(owner).get(f"/api/runs/{run.id}/score/?against=null,null")
