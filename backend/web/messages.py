@@ -400,7 +400,11 @@ MESSAGES = {
     "upload.files": _("{n} files chosen"),
     "upload.batchItem": _("{name}: {status}"),
     "upload.batchDone": _("{ok} of {n} uploaded and segmented."),
-    "upload.summary": _("Read: {frames} frames at {fps} fps, {points} points; {notes} notes."),
+    "upload.summary": _(
+        "Read: {frames} frames at {fps} fps, {points} points, numbers in {units}, {up} up."
+    ),
+    "upload.warning": _("warning"),
+    "upload.assumption": _("assumed"),
     # the capture's metadata panel
     "meta.saved": _("Metadata saved."),
     "meta.deleteConfirm": _("Delete this capture, its files and every run? This cannot be undone."),

@@ -47,7 +47,11 @@ def test_several_files_one_upload_then_sort_the_library_and_edit_and_delete_a_ca
     page.wait_for_selector("#upload-form[data-done]", state="attached", timeout=180_000)
     assert page.get_attribute("#upload-form", "data-done") == "succeeded"
     assert page.locator("#batch li[data-status=succeeded]").count() == 2
-    assert "frames" in page.inner_text("#upload-summary")  # the answer's summary
+    # the answer's summary: what was read, then each assumption the reader made
+    summary = page.inner_text("#upload-summary")
+    assert "frames at 30 fps" in summary and "numbers in" in summary and "Y up" in summary
+    notes = page.locator("#upload-notes li.assumption").all_inner_texts()
+    assert any("BVH has no unit" in n for n in notes), notes
 
     # the library: each card with a pose strip and its current run's primitive count
     page.goto(f"{server}/")

@@ -117,6 +117,30 @@ function formFor(f, first) {
 }
 
 /** Upload one take and follow its first run; answers the run's final status. */
+/** What the reader found: frames, rate, points, units and up axis, then each of its
+ * assumptions and warnings (a warning marked as one), so nothing it guessed is hidden. */
+function showSummary(s) {
+  $("upload-summary").textContent = t("upload.summary", {
+    frames: s.n_frames,
+    fps: s.fps,
+    points: s.n_points,
+    units: s.source_units || "?",
+    up: s.up_axis || "?",
+  });
+  const notes = [
+    ...s.warnings.map((text) => ["warning", text]),
+    ...s.assumptions.map((text) => ["assumption", text]),
+  ];
+  $("upload-notes").replaceChildren(
+    ...notes.map(([kind, text]) => {
+      const li = document.createElement("li");
+      li.className = kind;
+      li.textContent = `${t(`upload.${kind}`)}: ${serverText(text)}`;
+      return li;
+    }),
+  );
+}
+
 async function uploadOne(f, first, item) {
   $("upload-progress").value = 0;
   $("run-progress").value = 0;
@@ -125,13 +149,7 @@ async function uploadOne(f, first, item) {
     status.textContent = share < 1 ? t("upload.sending", { pct: Math.round(share * 100) }) : t("upload.reading");
   });
   $("upload-progress").value = 1;
-  const s = body.summary;
-  $("upload-summary").textContent = t("upload.summary", {
-    frames: s.n_frames,
-    fps: s.fps,
-    points: s.n_points,
-    notes: s.assumptions.length + s.warnings.length,
-  });
+  showSummary(body.summary);
   const link = $("capture-link");
   link.href = `/captures/${body.capture.id}/`;
   link.hidden = false;
