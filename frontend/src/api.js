@@ -439,6 +439,11 @@ export function downloadUrl(runId, what, as) {
   return `/api/runs/${runId}/${what}/?as=${as}`;
 }
 
+/** The capture's whole ingest report, as JSON (a link for the page). */
+export function reportUrl(captureId) {
+  return `/api/captures/${captureId}/report/`;
+}
+
 /** The URL of a capture's original file. */
 export function originalFileUrl(captureId) {
   return `/api/captures/${captureId}/file/`;

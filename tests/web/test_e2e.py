@@ -117,6 +117,25 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
     }"""
     )
     assert 0.3 * fps < rate < 1.3 * fps, rate
+
+    # what the reader found, and which joints feed each part (the report was only in the
+    # API before)
+    page.click("#report-panel > summary")
+    found = dict(
+        zip(
+            page.locator("#report-list dt").all_inner_texts(),
+            page.locator("#report-list dd").all_inner_texts(),
+            strict=True,
+        )
+    )
+    assert found["Format"] == "BVH" and found["Units"].startswith("cm") and found["Frames"].endswith("at 60 fps"), found
+    assert found["Up axis"] == "Y (the format's convention)", found
+    feeds = page.locator("#report-parts dd").all_inner_texts()
+    cap = page.request.get(f"{server}/api/captures/{capture_id}/").json()
+    assert cap["part_map"]["roles"]["right_hand"] in feeds, (feeds, cap["part_map"])
+    notes = page.locator("#report-notes li").all_inner_texts()
+    assert any("BVH has no unit" in n for n in notes), notes
+    assert page.get_attribute("#report-json", "href") == f"/api/captures/{capture_id}/report/"
     page.keyboard.press("k")  # pause (the play button keeps focus: K is not a button key)
     page.wait_for_function("window.buyofu.hub.state.playing === false")
     f1 = page.evaluate(STATE, "frame")

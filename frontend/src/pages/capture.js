@@ -5,7 +5,7 @@ import { createHub } from "../hub.js";
 import { decodeMotion } from "../model/motion.js";
 import { defaultRun, isFinished, runLabel } from "../model/runs.js";
 import { formatDuration } from "../model/query.js";
-import { t } from "../i18n.js";
+import { partName, serverText, t } from "../i18n.js";
 import { createPlayer } from "../player.js";
 import { createTimelines } from "../timelines.js";
 import { createPlots } from "../plots.js";
@@ -15,6 +15,7 @@ import { createEditor } from "../editor.js";
 import { createScorePanel } from "../score.js";
 import { mountSimilarPanel } from "../similar.js";
 import { createMetadataPanel } from "../metadata.js";
+import { PART_ORDER, reportRows } from "../model/report.js";
 
 const $ = (id) => document.getElementById(id);
 const root = $("capture");
@@ -180,6 +181,33 @@ const metadata = createMetadataPanel(
   { onSaved: showHeading },
 );
 
+/** The reader's report: what was found in the file and which points feed each part. */
+function showReport(capture) {
+  const { rows, parts, notes } = reportRows(capture.ingest, capture.part_map, t, serverText);
+  const fill = (dl, pairs, label = (x) => x) => {
+    dl.replaceChildren(
+      ...pairs.flatMap(([k, v]) => {
+        const dt = document.createElement("dt");
+        dt.textContent = label(k);
+        const dd = document.createElement("dd");
+        dd.textContent = v;
+        return [dt, dd];
+      }),
+    );
+  };
+  fill($("report-list"), rows);
+  fill($("report-parts"), parts, (k) => (PART_ORDER.includes(k) ? partName(k) : k));
+  $("report-notes").replaceChildren(
+    ...notes.map(([kind, text]) => {
+      const li = document.createElement("li");
+      li.className = kind;
+      li.textContent = `${t(`upload.${kind}`)}: ${text}`;
+      return li;
+    }),
+  );
+  $("report-json").href = api.reportUrl(capture.id);
+}
+
 async function startViewer() {
   try {
     const { createViewer } = await import("../viewer.js");
@@ -253,6 +281,7 @@ async function main() {
   }
   showHeading(capture);
   metadata.show(capture);
+  showReport(capture);
   hub.set("capture", capture);
   hub.set("view", [0, capture.n_frames / capture.fps]);
   fitWorkspace(); // the title and the meta line are in: the workspace starts lower
