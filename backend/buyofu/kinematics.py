@@ -309,6 +309,13 @@ def to_y_up(positions: np.ndarray, up_axis: str) -> np.ndarray:
 def quaternions_to_y_up(quats: np.ndarray, up_axis: str) -> np.ndarray:
     """Express ``(..., 4)`` global orientations (x, y, z, w) in the Y-up world.
 
+    For frames measured in the world (a C3D segment built from its markers, a sensor's
+    own axes): ``G`` becomes ``W G`` (``W`` = :data:`Z_UP_TO_Y_UP`), the frame a Y-up
+    recording of the same markers or sensors gives; its axes keep their meaning (a
+    hand's x axis still points from one marker to the other). A skeleton's joint
+    rotations are another matter: their rest frames are the file's own axes, so the BVH
+    and ASF/AMC readers turn them as ``W G W^T`` (the same take written Y up).
+
     Parameters
     ----------
     quats : np.ndarray

@@ -14,11 +14,12 @@ from scipy.spatial.transform import Rotation
 
 from buyofu.body import PARTS, auto_part_map
 from buyofu.errors import MotionFormatError
-from buyofu.features import prepare_part
+from buyofu.features import heading_change, prepare_part
 from buyofu.kinematics import Z_UP_TO_Y_UP
 from buyofu.readers import read_motion
 from buyofu.readers.acclaim import read_asf_amc
 from buyofu.readers.bvh import parse_bvh
+from buyofu.segment import segment
 from buyofu.synthetic import SKELETON, bvh_text, generate
 
 from .test_asf_amc import TINY_AMC, TINY_ASF, write_pair
@@ -69,9 +70,10 @@ def test_a_z_up_bvh_in_mm_reads_as_its_y_up_original(take_bvh: bytes) -> None:
     np.testing.assert_allclose(turned.positions, original.positions, atol=2e-4)
     q0 = Rotation.from_quat(original.orientations.reshape(-1, 4).astype(np.float64))  # type: ignore[union-attr]
     q1 = Rotation.from_quat(turned.orientations.reshape(-1, 4).astype(np.float64))  # type: ignore[union-attr]
-    # The file's rest frame turned too: each orientation is the original's times W^T.
-    rest = Rotation.from_matrix(Z_UP_TO_Y_UP)
-    assert np.max(((q0 * rest).inv() * q1).magnitude()) < 1e-3
+    # The body's axes are turned with the world (W G W^T): each orientation is the
+    # original's (before, W G: the original's times W^T, and the legs' heading, a twist
+    # about Y, took in the tilt W)
+    assert np.max((q0.inv() * q1).magnitude()) < 1e-3
 
     # Every part's feeds (legs: turned by the waist's heading about the vertical) agree.
     for part in PARTS:
@@ -82,6 +84,33 @@ def test_a_z_up_bvh_in_mm_reads_as_its_y_up_original(take_bvh: bytes) -> None:
             np.testing.assert_allclose(fb.positions, fa.positions, atol=2e-4)
             if fa.rotation is not None:
                 np.testing.assert_allclose(fb.rotation, fa.rotation, atol=1e-3)
+
+
+def test_a_z_up_bvh_with_a_leaning_waist_keeps_the_heading_and_the_legs_boundaries(
+    take_bvh: bytes,
+) -> None:
+    """The waist leans 20 degrees to the side, 25 forward, and turns: its heading (the twist about the
+    vertical the legs are taken in) must be the Y-up original's. Before, the orientations
+    were W G (the world turned, not the body's axes) and the heading took in the tilt."""
+    head, motion = take_bvh.decode("ascii").split("Frame Time:", 1)
+    frame_time_line, body = motion.split("\n", 1)
+    values = np.loadtxt(body.splitlines(), ndmin=2)
+    n = len(values)
+    values[:, 4] += np.linspace(0.0, 120.0, n)  # Yrotation: a turn of 120 degrees
+    values[:, 3] += 20.0  # Zrotation: leaning to the side (the first of Z Y X)
+    values[:, 5] += 25.0  # Xrotation: and forward
+    text = head + "Frame Time:" + frame_time_line + "\n"
+    text += "\n".join(" ".join(f"{x:.6f}" for x in row) for row in values) + "\n"
+    original = parse_bvh(text.encode("ascii"), "y_up.bvh")
+    turned = parse_bvh(z_up_bvh(text.encode("ascii")), "z_up.bvh", up_axis="Z")
+    waist = original.index("root")
+    h0 = heading_change(original.orientations[:, waist].astype(np.float64))
+    h1 = heading_change(turned.orientations[:, waist].astype(np.float64))
+    angle = (Rotation.from_quat(h0).inv() * Rotation.from_quat(h1)).magnitude()
+    assert np.degrees(angle.max()) < 0.05, np.degrees(angle.max())
+    a = segment(original, method="yukawa2004", parts=["LG"])
+    b = segment(turned, method="yukawa2004", parts=["LG"])
+    assert b.parts["LG"].boundaries == a.parts["LG"].boundaries
 
 
 def test_a_z_up_bvh_without_the_override_keeps_its_speeds_and_says_so(take_bvh: bytes) -> None:
@@ -163,8 +192,7 @@ def test_a_z_up_asf_amc_reads_as_its_y_up_original(tmp_path: Path) -> None:
     np.testing.assert_allclose(turned.positions, original.positions, atol=1e-5)
     q0 = Rotation.from_quat(original.orientations.reshape(-1, 4).astype(np.float64))  # type: ignore[union-attr]
     q1 = Rotation.from_quat(turned.orientations.reshape(-1, 4).astype(np.float64))  # type: ignore[union-attr]
-    rest = Rotation.from_matrix(Z_UP_TO_Y_UP)
-    assert np.max(((q0 * rest).inv() * q1).magnitude()) < 1e-5
+    assert np.max((q0.inv() * q1).magnitude()) < 1e-5  # W G W^T: the original's
     # Read as Y up, the Z-up files stand on their side.
     lying = read_asf_amc(*write_pair(tmp_path / "z", z_asf, z_amc))
     np.testing.assert_allclose(lying.positions @ Z_UP_TO_Y_UP.T, original.positions, atol=1e-5)

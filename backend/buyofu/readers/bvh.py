@@ -716,6 +716,7 @@ def _parse_bvh(
     # A Z-up file: its roots are turned into Y up, and every joint rides on them.
     world = Z_UP_TO_Y_UP.astype(np.float32) if up == "Z" else None
     world_q = Z_UP_TO_Y_UP_QUAT.astype(np.float32)[:, None]
+    world_q_inv = world_q * np.array([[-1.0], [-1.0], [-1.0], [1.0]], dtype=np.float32)
 
     n_kept = len(keep)
     # The kinematics run on joint-major buffers, (joints, 3 or 4, frames). A subset read
@@ -790,6 +791,12 @@ def _parse_bvh(
                     rot *= 1.0 / np.sqrt(np.einsum("cf,cf->f", rot, rot))
                 else:
                     ori_jm[s_k] = ori_jm[sp]
+            if world is not None:
+                # W G W^T (kinematics.quaternions_to_y_up): the chain above gave W G, the
+                # world turned; turning each body's own axes too makes the orientations
+                # those of the same take written Y up (a twist about Y is the heading)
+                for s_k in range(n_kept):
+                    ori_jm[s_k] = quat_mul_jm(ori_jm[s_k].copy(), world_q_inv)
             pos_jm *= np.float32(scale)
             if not np.isfinite(pos_jm).all():
                 _refuse_overflow(pos_jm, start, h, [joints[k] for k in keep], file)

@@ -192,7 +192,8 @@ def read_asf_amc(
         _refuse_non_finite((positions * scale).astype(np.float32), motion, tree.names, amc_file)
     if up == "Z":
         positions = to_y_up(positions, up)
-        rotations = np.matmul(Z_UP_TO_Y_UP, rotations)
+        # W G W^T: the body's axes turned with the world (kinematics.quaternions_to_y_up)
+        rotations = Z_UP_TO_Y_UP @ rotations @ Z_UP_TO_Y_UP.T
     quaternions = matrices_to_quaternions(rotations)
     if inserted:
         # Frames at their numbers; the ones the file lacks are missing (NaN), as the C3D
