@@ -37,12 +37,16 @@ def create_capture(
     metadata: dict[str, Any] | None = None,
     tags: list[str] | None = None,
     fps: float | None = None,
+    up_axis: str | None = None,
+    units: str | None = None,
 ) -> tuple[Capture, SegmentationRun]:
     """Read the file at once, keep it byte for byte, and queue the first run (paper defaults).
 
     ``fps`` overrides the take's frame rate (AMC files store none; 120 fps is assumed
-    without it); it is kept in ``ingest["fps_given"]`` so the worker reads the take at
-    the same rate.
+    without it), ``up_axis`` its vertical axis (``"Y"`` or ``"Z"``) and ``units`` the
+    unit of its lengths; each given one is kept in ``ingest`` (``fps_given``,
+    ``up_axis_given``, ``units_given``: :func:`archive.storage.overrides_of`) so the
+    worker, and a new marker map, read the take the same way.
 
     Nothing is stored unless the file reads, and nothing is left half-stored: the files
     are stored first (under names that carry the new capture's id), then the rows are
@@ -63,10 +67,16 @@ def create_capture(
             markers=markers,
             markers_name=markers_name,
             fps=fps,
+            up_axis=up_axis,
+            units=units,
         )
         report = info["ingest"]
         if fps is not None:
             report["fps_given"] = info["fps"]
+        if up_axis is not None:
+            report["up_axis_given"] = up_axis
+        if units is not None:
+            report["units_given"] = units
         capture = Capture(
             id=uuid.uuid4(),
             owner=user,

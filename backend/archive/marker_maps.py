@@ -25,7 +25,7 @@ from archive.errors import Conflict, InvalidInput, ServiceError
 from archive.listing import visible
 from archive.models import Capture, CaptureFile, LabMarkerMap, RunStatus, SegmentationRun
 from archive.runs import queue_auto_run
-from archive.storage import delete_stored, read_upload, sha256_of
+from archive.storage import delete_stored, overrides_of, read_upload, sha256_of
 from buyofu.body import PARTS, auto_part_map
 from buyofu.errors import MotionFormatError
 from buyofu.kinematics import to_y_up
@@ -151,7 +151,15 @@ def apply_marker_map(capture: Capture, user: Any, document: dict[str, Any]) -> S
     fobj, fname = map_file(document)
     main = capture.files.get(role=CaptureFile.Role.MAIN)
     with main.file.open("rb") as m:
-        motion = read_upload(m, main.original_name, None, "", io.BytesIO(fobj.read()), fname)
+        motion = read_upload(
+            m,
+            main.original_name,
+            None,
+            "",
+            io.BytesIO(fobj.read()),
+            fname,
+            **overrides_of(capture),
+        )
     fobj.seek(0)
     busy = capture.runs.filter(status__in=[RunStatus.QUEUED, RunStatus.RUNNING]).first()
     if busy is not None:
@@ -162,6 +170,9 @@ def apply_marker_map(capture: Capture, user: Any, document: dict[str, Any]) -> S
         )
     part_map = auto_part_map(motion)
     report = motion.report.to_dict() if motion.report else {}
+    # what the upload gave stays given (before, a new map dropped a given rate)
+    given = {"fps_given", "up_axis_given", "units_given"}
+    report.update({k: v for k, v in (capture.ingest or {}).items() if k in given})
     old = [f.file.name for f in capture.files.filter(role=CaptureFile.Role.MARKERS)]
     old_motion = capture.motion_file.name if capture.motion_file else ""
     saved: list[str] = []

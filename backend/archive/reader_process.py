@@ -1,7 +1,7 @@
 """Read one upload with the core in a short-lived process of its own (issue 10, item 8).
 
 ``python -m archive.reader_process REQUEST.json`` reads the take the request names
-(``{"path", "name", "asf", "markers", "fps", "motion_out"}``), writes the viewer's
+(``{"path", "name", "asf", "markers", "fps", "up_axis", "units", "motion_out"}``), writes the viewer's
 positions (little-endian float32, frames x points x 3) to ``motion_out`` and prints one
 JSON line: what the capture row needs (``fps``, ``n_frames``, ``skeleton``, ``ingest``,
 ``part_map``, ...), or ``{"error": message}`` for a file the reader refuses.
@@ -72,6 +72,8 @@ def read(request: dict[str, Any]) -> dict[str, Any]:
             asf=request.get("asf") or None,
             markers=markers,
             fps=request.get("fps"),
+            up_axis=request.get("up_axis"),
+            units=request.get("units"),
             name=request["name"],
         )
     except MotionFormatError as exc:

@@ -108,11 +108,24 @@ class CaptureUpdateSerializer(CaptureDetailSerializer):
 
     part_map = serializers.DictField(
         required=False,
-        help_text="a new part map (`{roles: {role: joint}}`): stored, and it starts a new run",
+        allow_null=True,
+        help_text=(
+            "a new part map (`{roles: {role: joint}}`): stored, and it starts a new run;"
+            " null goes back to the automatic map (chosen from the joint or marker names)"
+        ),
     )
 
     class Meta(CaptureDetailSerializer.Meta):
         read_only_fields = [*CaptureSerializer.Meta.read_only_fields, "skeleton", "ingest"]
+
+
+class UpAxisField(serializers.ChoiceField):
+    """``Y`` or ``Z``; ``y``, ``+Z`` and the like as the command line takes them."""
+
+    def to_internal_value(self, data: Any) -> Any:
+        if isinstance(data, str):
+            data = data.strip().lstrip("+").upper()
+        return super().to_internal_value(data)
 
 
 class UploadSerializer(serializers.ModelSerializer):
@@ -151,9 +164,36 @@ class UploadSerializer(serializers.ModelSerializer):
         ),
     )
 
+    up_axis = UpAxisField(
+        required=False,
+        choices=["Y", "Z"],
+        help_text=(
+            "the file's vertical axis, overriding the format's convention or what the file"
+            " says (BVH and ASF/AMC: Y; C3D: from POINT:Y_SCREEN, else Z); turned into Y up"
+        ),
+    )
+    units = serializers.ChoiceField(
+        required=False,
+        choices=["m", "cm", "mm", "in", "ft"],
+        help_text=(
+            "the unit of the file's lengths, overriding the guess (BVH: from the rest"
+            " pose's extent) or what the file says (C3D POINT:UNITS, ASF :units)"
+        ),
+    )
+
     class Meta:
         model = Capture
-        fields = ["file", "asf", "markers", "marker_map", *CAPTURE_METADATA, "tags", "fps"]
+        fields = [
+            "file",
+            "asf",
+            "markers",
+            "marker_map",
+            *CAPTURE_METADATA,
+            "tags",
+            "fps",
+            "up_axis",
+            "units",
+        ]
 
     def validate_tags(self, value: str) -> str:
         limit = Tag._meta.get_field("name").max_length or 64

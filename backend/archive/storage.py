@@ -76,6 +76,8 @@ def read_upload(
     markers: Any = None,
     markers_name: str = "",
     fps: float | None = None,
+    up_axis: str | None = None,
+    units: str | None = None,
 ) -> Motion:
     """Read uploaded file objects with the core; raises ServiceError with the reader's words."""
     try:
@@ -98,7 +100,15 @@ def read_upload(
                     raise ServiceError(f"{mname}: a marker map is UTF-8 JSON text") from None
                 marker_map = parse_marker_map(text, name=mname, stem=Path(mname).stem)
                 markers.seek(0)
-            return read_motion(path, asf=asf_path, markers=marker_map, fps=fps, name=main_name)
+            return read_motion(
+                path,
+                asf=asf_path,
+                markers=marker_map,
+                fps=fps,
+                up_axis=up_axis,
+                units=units,
+                name=main_name,
+            )
         except MotionFormatError as exc:
             raise ServiceError(str(exc)) from None
         except MemoryError:
@@ -130,6 +140,8 @@ def read_for_ingest(
     markers: Any = None,
     markers_name: str = "",
     fps: float | None = None,
+    up_axis: str | None = None,
+    units: str | None = None,
 ) -> tuple[dict[str, Any], Path]:
     """Read an upload for a new capture: what its row stores (``archive.reader_process.
     summary``) and the path of the viewer's positions, written in ``folder``.
@@ -151,6 +163,8 @@ def read_for_ingest(
         "markers": str(_to_temp(markers, ".json", folder)) if markers is not None else None,
         "markers_name": markers_name or "markers.json",
         "fps": fps,
+        "up_axis": up_axis,
+        "units": units,
         "motion_out": str(Path(folder) / "motion.f32"),
     }
     if size <= settings.BUYOFU_UPLOAD_INLINE_READ_BYTES:
@@ -209,9 +223,21 @@ def store_file(name: str, fileobj: Any) -> str:
         ) from None
 
 
+def overrides_of(capture: Capture) -> dict[str, Any]:
+    """What the upload gave in place of the file's own say (``read_upload``'s ``fps``,
+    ``up_axis`` and ``units``; None where nothing was given), so every later read of the
+    capture reads it the same way."""
+    ingest = capture.ingest or {}
+    return {
+        "fps": ingest.get("fps_given"),
+        "up_axis": ingest.get("up_axis_given"),
+        "units": ingest.get("units_given"),
+    }
+
+
 def motion_of(capture: Capture) -> Motion:
-    """Read a stored capture back from its original files (at the rate given on upload,
-    if one was: ``ingest["fps_given"]``)."""
+    """Read a stored capture back from its original files, with what the upload gave
+    (:func:`overrides_of`: the rate, the up axis, the units)."""
     files = {f.role: f for f in capture.files.all()}
     main = files[CaptureFile.Role.MAIN]
     asf = files.get(CaptureFile.Role.ASF)
@@ -227,7 +253,7 @@ def motion_of(capture: Capture) -> Motion:
                 asf.original_name if asf else "",
                 k,
                 mk.original_name if mk else "",
-                fps=(capture.ingest or {}).get("fps_given"),
+                **overrides_of(capture),
             )
         finally:
             if a:

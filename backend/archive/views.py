@@ -273,6 +273,8 @@ class CaptureViewSet(
             markers, _ = upload_map_file(request.user, named)
         tags = [t for t in (data.pop("tags", "") or "").split(",") if t.strip()]
         fps = data.pop("fps", None)
+        up_axis = data.pop("up_axis", None)
+        units = data.pop("units", None)
         capture, run = create_capture(
             request.user,
             main,
@@ -284,6 +286,8 @@ class CaptureViewSet(
             metadata=data,
             tags=tags,
             fps=fps,
+            up_axis=up_axis,
+            units=units,
         )
         capture = self.get_queryset().get(pk=capture.pk)
         body = UploadedCaptureSerializer(capture, context={"request": request}).data
@@ -389,13 +393,14 @@ class CaptureViewSet(
             capture, data=request.data, partial=True, context=self.get_serializer_context()
         )
         ser.is_valid(raise_exception=True)
+        new_map = "part_map" in ser.validated_data
         part_map = ser.validated_data.pop("part_map", None)
         # One transaction: the part map is checked against the skeleton before it is
         # written, and a failure anywhere leaves the capture as it was (no run is queued:
         # the worker is sent its id only when the transaction commits).
         with transaction.atomic():
             new_run = None
-            if part_map is not None:
+            if new_map:
                 try:
                     new_run = change_part_map(capture, request.user, part_map)
                 except ServiceError as exc:

@@ -43,6 +43,7 @@ def test_several_files_one_upload_then_sort_the_library_and_edit_and_delete_a_ca
     page.fill("#m-licence", "CC BY-SA 4.0")
     page.fill("#m-citation", "Test archive, take series A")
     page.select_option("#m-visibility", "public")
+    page.select_option("#units", "cm")  # the upload's overrides reach the reader
     page.click("#send")
     page.wait_for_selector("#upload-form[data-done]", state="attached", timeout=180_000)
     assert page.get_attribute("#upload-form", "data-done") == "succeeded"
@@ -51,7 +52,9 @@ def test_several_files_one_upload_then_sort_the_library_and_edit_and_delete_a_ca
     summary = page.inner_text("#upload-summary")
     assert "frames at 30 fps" in summary and "numbers in" in summary and "Y up" in summary
     notes = page.locator("#upload-notes li.assumption").all_inner_texts()
-    assert any("BVH has no unit" in n for n in notes), notes
+    assert any("which axis is up" in n for n in notes), notes
+    assert not any("BVH has no unit" in n for n in notes), notes  # the unit was given
+    assert "numbers in cm" in summary
 
     # the library: each card with a pose strip and its current run's primitive count
     page.goto(f"{server}/")

@@ -40,7 +40,7 @@ ALLOWED = {
     # the five Buyo-fu part codes, kept untranslated by design
     "HD", "BD", "RAM", "LAM", "LG",
     # units and their symbols
-    "fps", "Hz", "ms", "mm", "cm", "KiB", "MiB", "GiB", "px",
+    "fps", "Hz", "ms", "mm", "cm", "in", "ft", "KiB", "MiB", "GiB", "px",
     # file formats and standards named as such
     "BVH", "C3D", "AMC", "ASF", "CSV", "JSON", "OpenAPI", "UTC", "API", "ID", "REST",
     "WebGL", "Plotly", "ELAN", "EAF", "MPEG", "MPEG-7", "XML", "ZIP", "SHA", "zip", "eaf",
