@@ -22,7 +22,7 @@ from archive.models import (
     SegmentationRun,
 )
 from archive.storage import motion_of
-from buyofu.body import PARTS, PartMap, resolve_parts
+from buyofu.body import PARTS, PartMap, auto_part_map, resolve_parts
 from buyofu.errors import MotionFormatError, ParameterError
 from buyofu.segment import DEFAULT_METHOD, get_method
 from buyofu.segment.result import primitives_from
@@ -78,9 +78,10 @@ def start_run(
     except ParameterError as exc:
         raise InvalidInput("params", str(exc)) from None
     pm = capture.part_map
-    if part_map is not None:  # shape checked here; joint names by the worker
+    if part_map is not None:  # checked here against the stored skeleton's names
         try:
-            pm = PartMap.from_dict(part_map).to_dict()
+            names = (capture.skeleton or {}).get("names")
+            pm = PartMap.from_dict(part_map, names=names).to_dict()
         except ParameterError as exc:
             raise InvalidInput("part_map", str(exc)) from None
     with transaction.atomic():
@@ -181,12 +182,19 @@ def manual_parts_from_truth(capture: Capture, truth: Any, part: str) -> dict[str
     return {part: {"boundaries": bounds}}
 
 
-def change_part_map(capture: Capture, user: Any, part_map: dict[str, Any]) -> SegmentationRun:
-    """A new body-part map is stored on the capture and starts a new run (paper defaults)."""
-    try:
-        pm = PartMap.from_dict(part_map, motion_of(capture)).to_dict()
-    except ParameterError as exc:
-        raise ServiceError(str(exc)) from None
+def change_part_map(
+    capture: Capture, user: Any, part_map: dict[str, Any] | None
+) -> SegmentationRun:
+    """A new body-part map is stored on the capture and starts a new run (paper defaults);
+    None goes back to the automatic map, chosen from the capture's point names."""
+    if part_map is None:
+        pm = auto_part_map(motion_of(capture)).to_dict()
+    else:
+        try:
+            names = (capture.skeleton or {}).get("names") or motion_of(capture).names
+            pm = PartMap.from_dict(part_map, names=names).to_dict()
+        except ParameterError as exc:
+            raise ServiceError(str(exc)) from None
     with transaction.atomic():
         capture.part_map = pm
         capture.save(update_fields=["part_map", "updated_at"])

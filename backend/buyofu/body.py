@@ -15,6 +15,7 @@ mapping from joint names (CMU/ASF, Biovision/Mixamo, H-Anim) done by
 from __future__ import annotations
 
 import re
+from collections.abc import Collection
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -145,16 +146,31 @@ class PartMap:
         }
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any], motion: Motion | None = None) -> PartMap:
+    def from_dict(
+        cls,
+        data: dict[str, Any],
+        motion: Motion | None = None,
+        *,
+        names: Collection[str] | None = None,
+    ) -> PartMap:
         """Build an explicit map (``buyofu segment --part-map MAP.json``).
+
+        The map replaces the automatic one whole: a role it leaves out is not mapped (its
+        part is unavailable; without ``root`` there is no waist, and positions are taken
+        in the world frame, which the result's notes say).
 
         Parameters
         ----------
         data : dict
-            ``{"roles": {role: point}, "membership": {point: part}}``; missing roles make
-            their parts unavailable.
+            ``{"roles": {role: point}, "membership": {point: part}}``; ``roles`` is
+            required (a map without it was taken as an empty map); ``parts`` and
+            ``source``, which :meth:`to_dict` writes, are read past; any other key is
+            refused.
         motion : Motion, optional
             When given, every point named must be one of its joints or markers.
+        names : collection of str, optional
+            The same check against these point names (a stored capture's skeleton),
+            when no motion is given.
 
         Returns
         -------
@@ -166,9 +182,25 @@ class PartMap:
         ParameterError
             For an unknown role or part, or a point the motion does not have.
         """
-        if not isinstance(data, dict) or not isinstance(data.get("roles", {}), dict):
-            raise ParameterError("a part map is a JSON object with a 'roles' object")
-        roles = {str(k): str(v) for k, v in data.get("roles", {}).items()}
+        if not isinstance(data, dict) or not isinstance(data.get("roles"), dict):
+            raise ParameterError(
+                "a part map is a JSON object with a 'roles' object (role → joint or marker),"
+                ' e.g. {"roles": {"root": "hips", "right_hand": "rhand"}}'
+            )
+        unknown = sorted(set(data) - {"roles", "membership", "parts", "source"})
+        if unknown:
+            raise ParameterError(
+                f"part map: unknown key {unknown[0]!r}; a part map has 'roles' (role → joint"
+                " or marker) and optionally 'membership' (point → part)"
+            )
+        if not isinstance(data.get("membership", {}), dict):
+            raise ParameterError("part map: 'membership' is an object (point → part)")
+        bad = [k for k, v in data["roles"].items() if not isinstance(v, str) or not v]
+        if bad:
+            raise ParameterError(
+                f"part map: role {str(bad[0])!r} names no joint or marker (expected a name)"
+            )
+        roles = {str(k): str(v) for k, v in data["roles"].items()}
         membership = {str(k): str(v) for k, v in data.get("membership", {}).items()}
         known = set(ROLE_CANDIDATES) | {WAIST_ROLE}
         for role in roles:
@@ -180,7 +212,9 @@ class PartMap:
             if part not in PARTS:
                 raise ParameterError(f"part map: point {point!r} assigned to unknown part {part!r}")
         if motion is not None:
-            names = set(motion.names)
+            names = motion.names
+        if names is not None:
+            names = set(names)
             for role, point in roles.items():
                 if point not in names:
                     raise ParameterError(

@@ -507,16 +507,52 @@ def test_a_run_scored_against_a_manual_copy_of_itself_is_perfect(owner):
         assert r["mean_offset"] in (0.0, None) and r["n_c"] == r["n_d"], (part, r)
 
 
-def test_a_run_on_a_part_map_naming_a_missing_joint_fails_with_the_reason(owner):
+def test_a_run_on_a_part_map_naming_a_missing_joint_is_a_400_and_queues_nothing(owner):
+    # before: 202, and the run failed in the worker with the reason
     capture, _ = make_capture(owner)
+    runs = SegmentationRun.objects.count()
     r = client_for(owner).post(
         f"/api/captures/{capture.id}/runs/",
         {"part_map": {"roles": {"right_hand": "no_such_joint", "root": "root"}}},
         format="json",
     )
-    assert r.status_code == 202
-    run = run_now(SegmentationRun.objects.get(pk=r.json()["id"]))
-    assert run.status == "failed" and "no_such_joint" in run.error
+    assert r.status_code == 400 and r.json()["field"] == "part_map", r.json()
+    assert "no_such_joint" in r.json()["detail"]
+    assert SegmentationRun.objects.count() == runs
+
+
+@pytest.mark.parametrize(
+    ("part_map", "says"),
+    [
+        ({"right_hand": "rwrist"}, "'roles' object"),  # before: taken as an empty map
+        ({}, "'roles' object"),
+        ({"roles": {"right_hand": "rwrist"}, "role": {}}, "unknown key 'role'"),
+        ({"roles": {"right_hand": None}}, "names no joint"),
+        ({"roles": {"right_hand": "rwrist"}, "membership": []}, "'membership' is an object"),
+    ],
+)
+def test_a_part_map_of_the_wrong_shape_is_a_400_and_keeps_the_map(owner, part_map, says):
+    capture, _ = make_capture(owner)
+    before = Capture.objects.get(pk=capture.pk).part_map
+    r = client_for(owner).patch(
+        f"/api/captures/{capture.id}/", {"part_map": part_map}, format="json"
+    )
+    assert r.status_code == 400 and r.json()["field"] == "part_map", r.json()
+    assert says in r.json()["detail"], r.json()
+    assert Capture.objects.get(pk=capture.pk).part_map == before
+
+
+def test_a_null_part_map_goes_back_to_the_automatic_one(owner):
+    capture, _ = make_capture(owner)
+    auto = Capture.objects.get(pk=capture.pk).part_map
+    c = client_for(owner)
+    own = {"roles": {"root": "root", "right_hand": "rwrist"}}
+    assert c.patch(f"/api/captures/{capture.id}/", {"part_map": own}, format="json").status_code == 200
+    assert Capture.objects.get(pk=capture.pk).part_map["source"] == "explicit"
+    r = c.patch(f"/api/captures/{capture.id}/", {"part_map": None}, format="json")
+    assert r.status_code == 200, r.json()
+    assert r.json()["part_map"]["roles"] == auto["roles"] and "new_run" in r.json()
+    assert Capture.objects.get(pk=capture.pk).part_map["source"] == auto["source"]
 
 
 def test_the_openapi_schema_and_docs_are_served():
