@@ -227,7 +227,16 @@ def to_scoring_frames(boundaries: list[int] | np.ndarray, fps: float) -> np.ndar
 
 
 def match_one_to_one(manual: np.ndarray, detected: np.ndarray, tol: float) -> list[tuple[int, int]]:
-    """Maximum one-to-one matching of sorted 1-D points within ``tol``.
+    """Maximum one-to-one matching of sorted 1-D points within ``tol``, and among the
+    maximum ones the one with the smallest total distance.
+
+    The count is what the greedy sweep finds (on a line it is maximum); the pairs are
+    not its pairs: the sweep takes the first detection inside a manual boundary's window,
+    so a detection 9 frames early was paired before an exact one, and the mean offset
+    leaned early (a -10 frame offset where a detection sat on the boundary). The pairs
+    are chosen by dynamic programming over the two sorted lists, which may be taken not
+    to cross, one independent stretch at a time (a gap wider than ``tol`` between
+    neighbouring points splits them).
 
     Parameters
     ----------
@@ -239,27 +248,60 @@ def match_one_to_one(manual: np.ndarray, detected: np.ndarray, tol: float) -> li
     Returns
     -------
     list of (int, int)
-        Index pairs ``(i, j)``: ``manual[i]`` matched with ``detected[j]``. On a line the
-        greedy sweep gives a maximum matching.
+        Index pairs ``(i, j)``: ``manual[i]`` matched with ``detected[j]``, increasing.
 
     Examples
     --------
     >>> match_one_to_one(np.array([10.0, 20.0]), np.array([11.0, 12.0, 40.0]), 3.0)
     [(0, 0)]
+    >>> match_one_to_one(np.array([100.0]), np.array([90.0, 100.0]), 15.0)
+    [(0, 1)]
+    >>> match_one_to_one(np.array([10.0, 20.0]), np.array([15.0, 25.0]), 5.0)
+    [(0, 0), (1, 1)]
     """
-    pairs = []
-    i = j = 0
-    while i < len(manual) and j < len(detected):
-        d = detected[j] - manual[i]
-        if abs(d) <= tol:
-            pairs.append((i, j))
-            i += 1
-            j += 1
-        elif d < -tol:
-            j += 1
-        else:
-            i += 1
+    manual = np.asarray(manual, dtype=np.float64)
+    detected = np.asarray(detected, dtype=np.float64)
+    pairs: list[tuple[int, int]] = []
+    if not len(manual) or not len(detected):
+        return pairs
+    # independent stretches: sorted together, a gap wider than tol ends one
+    both = np.concatenate([manual, detected])
+    is_manual = np.concatenate([np.ones(len(manual), bool), np.zeros(len(detected), bool)])
+    order = np.argsort(both, kind="stable")
+    cuts = np.flatnonzero(np.diff(both[order]) > tol) + 1
+    for chunk in np.split(order, cuts):
+        mi = np.sort(chunk[is_manual[chunk]])
+        dj = np.sort(chunk[~is_manual[chunk]]) - len(manual)
+        if len(mi) and len(dj):
+            pairs += [(int(mi[a]), int(dj[b])) for a, b in _best_pairs(manual[mi], detected[dj], tol)]
     return pairs
+
+
+def _best_pairs(m: np.ndarray, d: np.ndarray, tol: float) -> list[tuple[int, int]]:
+    """:func:`match_one_to_one` of one stretch: ``g[i, j]``, the best value matching
+    ``m[:i]`` with ``d[:j]`` (a pair is worth ``big`` less its distance, so the count
+    comes first), one row of numpy per manual point; then the pairs, backwards."""
+    n, k = len(m), len(d)
+    big = (min(n, k) + 1) * (tol + 1.0)
+    dist = np.abs(m[:, None] - d[None, :])
+    gain = np.where(dist <= tol, big - dist, -np.inf)
+    g = np.zeros((n + 1, k + 1))
+    for i in range(1, n + 1):
+        row = g[i - 1].copy()
+        np.maximum(row[1:], g[i - 1, :-1] + gain[i - 1], out=row[1:])
+        g[i] = np.maximum.accumulate(row)
+    pairs = []
+    i, j = n, k
+    while i > 0 and j > 0:
+        if g[i, j] == g[i, j - 1]:
+            j -= 1
+        elif g[i, j] == g[i - 1, j]:
+            i -= 1
+        else:
+            pairs.append((i - 1, j - 1))
+            i -= 1
+            j -= 1
+    return pairs[::-1]
 
 
 def score(

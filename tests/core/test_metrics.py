@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from buyofu.errors import MotionFormatError
 from buyofu.metrics import evenly_spaced, load_truth, match_one_to_one, pooled, score
@@ -88,3 +91,38 @@ def test_a_trimmed_recording_keeps_its_truth_in_truth_frames():
     assert cut_rec.truth.boundaries == [160, 560, 960]
     cut_rec, _ = trimmed(rec, motion, 60)  # 240 truth frames: the first boundary goes
     assert cut_rec.truth.boundaries == [360, 760]
+
+
+def test_the_mean_offset_comes_from_the_nearest_pairs_not_the_first_in_the_window():
+    # before: the detection 10 frames early was paired with 100, not the exact one
+    s = score([90, 100, 200], [100, 250], fps=30.0, n_frames=400, tolerance=15.0)
+    assert (s.matched, s.mean_offset) == (1, 0.0)
+    # a chain: taking the first in each window would pair 20 with 14 (-6), 32 with 30
+    s = score([14, 21, 30], [20, 32], fps=30.0, n_frames=400, tolerance=7.0)
+    assert s.matched == 2 and s.mean_offset == pytest.approx(-0.5)  # 21-20, 30-32
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(st.integers(0, 200), max_size=12),
+    st.lists(st.integers(0, 200), max_size=25),
+    st.integers(1, 25),
+)
+def test_matching_is_maximum_and_then_as_near_as_an_assignment_solver_finds(man, det, tol):
+    from scipy.optimize import linear_sum_assignment
+
+    m = np.sort(np.array(man, dtype=float))
+    d = np.sort(np.array(det, dtype=float))
+    pairs = match_one_to_one(m, d, float(tol))
+    assert len({i for i, _ in pairs}) == len({j for _, j in pairs}) == len(pairs)
+    assert all(abs(d[j] - m[i]) <= tol for i, j in pairs)
+    if not len(m) or not len(d):
+        assert pairs == []
+        return
+    dist = np.abs(m[:, None] - d[None, :])
+    big = 1e6
+    cost = np.where(dist <= tol, dist - big, 0.0)  # a pair first, then its distance
+    rows, cols = linear_sum_assignment(cost)
+    best = [(r, c) for r, c in zip(rows, cols, strict=True) if dist[r, c] <= tol]
+    assert len(pairs) == len(best)
+    assert sum(dist[i, j] for i, j in pairs) == pytest.approx(sum(dist[r, c] for r, c in best))
