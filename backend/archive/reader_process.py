@@ -65,7 +65,7 @@ def read(request: dict[str, Any]) -> dict[str, Any]:
             try:
                 text = mpath.read_bytes().decode("utf-8")
             except UnicodeDecodeError:
-                return {"error": f"{mname}: a marker map is UTF-8 JSON text"}
+                return {"error": f"{mname}: a marker map is UTF-8 JSON text", "error_file": mname}
             markers = parse_marker_map(text, name=mname, stem=Path(mname).stem)
         motion = read_motion(
             request["path"],
@@ -77,7 +77,7 @@ def read(request: dict[str, Any]) -> dict[str, Any]:
             name=request["name"],
         )
     except MotionFormatError as exc:
-        return {"error": str(exc)}
+        return {"error": str(exc), "error_file": exc.file}
     except MemoryError:
         return {"error": f"{request['name']}: too large to read"}
     write_positions(motion, Path(request["motion_out"]))

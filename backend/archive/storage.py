@@ -52,10 +52,34 @@ def _needs_its_skeleton(main_name: str, fmt: str, asf: Any) -> None:
     if Path(main_name).suffix.lower() == ".asf":
         raise ServiceError(
             f"{main_name}: an ASF file is a skeleton only; upload the AMC motion file, with"
-            " this ASF in the field 'asf'"
+            " this ASF in the field 'asf'",
+            field="file",
         )
     if asf is None:
-        raise ServiceError(f"{main_name}: an AMC motion file needs its ASF skeleton (field 'asf')")
+        raise ServiceError(
+            f"{main_name}: an AMC motion file needs its ASF skeleton (field 'asf')", field="asf"
+        )
+
+
+def _named_temp(fileobj: Any, name: str, folder: str) -> Path:
+    """A copy of ``fileobj`` under its user's file name (in a folder of its own in
+    ``folder``), so a reader naming it in a message names the user's file: an ASF the
+    reader refused was named by its temporary name (``tmp51kcaa4d.asf: line 17: ...``)."""
+    base = Path(name.replace("\\", "/")).name or "skeleton.asf"
+    path = Path(tempfile.mkdtemp(dir=folder)) / base
+    fileobj.seek(0)
+    with open(path, "wb") as out:
+        for chunk in iter(lambda: fileobj.read(1 << 20), b""):
+            out.write(chunk)
+    fileobj.seek(0)
+    return path
+
+
+def refused(message: str, file: str, names: dict[str, str]) -> ServiceError:
+    """A reader's refusal as a 400 naming the upload field of the file it names
+    (``names``: field → the file name given in it; the main file's is ``file``)."""
+    field = next((f for f, n in names.items() if n and Path(n).name == file), "file")
+    return ServiceError(message, field=field)
 
 
 def _to_temp(fileobj: Any, suffix: str, folder: str) -> Path:
@@ -83,11 +107,11 @@ def read_upload(
     try:
         fmt = detect_format(main_name)
     except MotionFormatError as exc:
-        raise ServiceError(str(exc)) from None
+        raise ServiceError(str(exc), field="file") from None
     _needs_its_skeleton(main_name, fmt, asf)
     with tempfile.TemporaryDirectory(prefix="buyofu-") as folder:
         path = _to_temp(main, Path(main_name).suffix.lower(), folder)
-        asf_path = _to_temp(asf, ".asf", folder) if asf is not None else None
+        asf_path = _named_temp(asf, asf_name, folder) if asf is not None else None
         marker_map = None
         try:
             if markers is not None:
@@ -97,7 +121,9 @@ def read_upload(
                 try:
                     text = raw.decode("utf-8") if isinstance(raw, bytes) else raw
                 except UnicodeDecodeError:
-                    raise ServiceError(f"{mname}: a marker map is UTF-8 JSON text") from None
+                    raise ServiceError(
+                        f"{mname}: a marker map is UTF-8 JSON text", field="markers"
+                    ) from None
                 marker_map = parse_marker_map(text, name=mname, stem=Path(mname).stem)
                 markers.seek(0)
             return read_motion(
@@ -110,9 +136,10 @@ def read_upload(
                 name=main_name,
             )
         except MotionFormatError as exc:
-            raise ServiceError(str(exc)) from None
+            names = {"asf": asf_name, "markers": markers_name or "markers.json", "file": main_name}
+            raise refused(str(exc), exc.file, names) from None
         except MemoryError:
-            raise ServiceError(f"{main_name}: too large to read") from None
+            raise ServiceError(f"{main_name}: too large to read", field="file") from None
 
 
 # One reading process at a time per web process: big uploads wait their turn rather
@@ -154,12 +181,12 @@ def read_for_ingest(
     try:
         fmt = detect_format(main_name)
     except MotionFormatError as exc:
-        raise ServiceError(str(exc)) from None
+        raise ServiceError(str(exc), field="file") from None
     _needs_its_skeleton(main_name, fmt, asf)
     request = {
         "path": str(_path_of(main, Path(main_name).suffix.lower(), folder)),
         "name": main_name,
-        "asf": str(_to_temp(asf, ".asf", folder)) if asf is not None else None,
+        "asf": str(_named_temp(asf, asf_name, folder)) if asf is not None else None,
         "markers": str(_to_temp(markers, ".json", folder)) if markers is not None else None,
         "markers_name": markers_name or "markers.json",
         "fps": fps,
@@ -172,7 +199,8 @@ def read_for_ingest(
     else:
         out = _read_in_child(request, folder)
     if "error" in out:
-        raise ServiceError(out["error"])
+        names = {"asf": asf_name, "markers": request["markers_name"], "file": main_name}
+        raise refused(out["error"], out.get("error_file", main_name), names)
     return out, Path(request["motion_out"])
 
 

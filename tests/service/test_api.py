@@ -547,7 +547,9 @@ def test_a_null_part_map_goes_back_to_the_automatic_one(owner):
     auto = Capture.objects.get(pk=capture.pk).part_map
     c = client_for(owner)
     own = {"roles": {"root": "root", "right_hand": "rwrist"}}
-    assert c.patch(f"/api/captures/{capture.id}/", {"part_map": own}, format="json").status_code == 200
+    assert (
+        c.patch(f"/api/captures/{capture.id}/", {"part_map": own}, format="json").status_code == 200
+    )
     assert Capture.objects.get(pk=capture.pk).part_map["source"] == "explicit"
     r = c.patch(f"/api/captures/{capture.id}/", {"part_map": None}, format="json")
     assert r.status_code == 200, r.json()

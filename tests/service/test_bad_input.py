@@ -367,3 +367,46 @@ def test_an_upload_with_too_many_form_fields_is_a_400(owner, settings):
     fields = {f"x{i}": "1" for i in range(50)}
     assert_error(upload(client_for(owner), **fields), 400)
     assert Capture.objects.count() == 0
+
+
+# --- a refused file names its upload field ------------------------------------------
+
+BAD_ASF = (
+    b":version 1.10\n:name x\n:units\n  mass 1.0\n  length 0.45\n  angle deg\n:root\n"
+    b"  order TX TY TZ RX RY RZ\n  axis XYZ\n  position 0 0 0\n  orientation 0 0 0\n"
+    b":bonedata\n  begin\n    id 1\n    name lhipjoint\n    direction 0 1 0\n    length abc\n"
+)
+
+
+def named(data: bytes, name: str) -> io.BytesIO:
+    f = io.BytesIO(data)
+    f.name = name
+    return f
+
+
+def test_a_refused_file_names_its_field_and_its_own_name(owner, shared_data):
+    c = client_for(owner)
+    amc = (shared_data / "cmu" / "86_01.amc").read_bytes()
+    # a bad skeleton: named as the user named it (before: its temporary file's name) and
+    # the field is asf (before: null)
+    r = c.post(
+        "/api/captures/",
+        {"file": named(amc, "86_01.amc"), "asf": named(BAD_ASF, "bad86.asf")},
+        format="multipart",
+    )
+    body = assert_error(r, 400, "asf")
+    assert body["detail"].startswith("bad86.asf: line 17: length"), body
+    r = c.post("/api/captures/", {"file": named(amc, "86_01.amc")}, format="multipart")
+    assert_error(r, 400, "asf")
+    c3d = (shared_data / "dfki" / "subject1_run2.c3d").read_bytes()
+    r = c.post(
+        "/api/captures/",
+        {"file": named(c3d, "s2.c3d"), "markers": named(b'{"points": 5}', "mymap.json")},
+        format="multipart",
+    )
+    assert assert_error(r, 400, "markers")["detail"].startswith("mymap.json: points")
+    r = c.post("/api/captures/", {"file": named(b"hello world\n", "x.bvh")}, format="multipart")
+    assert (
+        assert_error(r, 400, "file")["detail"] == "x.bvh: line 1: expected HIERARCHY, got 'hello'"
+    )
+    assert Capture.objects.count() == 0

@@ -128,7 +128,11 @@ def test_upload_play_read_lanes_correct_and_score(browser, server, make_user, sh
             strict=True,
         )
     )
-    assert found["Format"] == "BVH" and found["Units"].startswith("cm") and found["Frames"].endswith("at 60 fps"), found
+    assert (
+        found["Format"] == "BVH"
+        and found["Units"].startswith("cm")
+        and found["Frames"].endswith("at 60 fps")
+    ), found
     assert found["Up axis"] == "Y (the format's convention)", found
     feeds = page.locator("#report-parts dd").all_inner_texts()
     cap = page.request.get(f"{server}/api/captures/{capture_id}/").json()
