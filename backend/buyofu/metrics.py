@@ -273,7 +273,9 @@ def match_one_to_one(manual: np.ndarray, detected: np.ndarray, tol: float) -> li
         mi = np.sort(chunk[is_manual[chunk]])
         dj = np.sort(chunk[~is_manual[chunk]]) - len(manual)
         if len(mi) and len(dj):
-            pairs += [(int(mi[a]), int(dj[b])) for a, b in _best_pairs(manual[mi], detected[dj], tol)]
+            pairs += [
+                (int(mi[a]), int(dj[b])) for a, b in _best_pairs(manual[mi], detected[dj], tol)
+            ]
     return pairs
 
 
