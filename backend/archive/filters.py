@@ -5,6 +5,8 @@ from typing import Any
 import django_filters
 from django import forms
 from django.db.models import Q
+from rest_framework.exceptions import ValidationError
+from rest_framework.filters import OrderingFilter
 
 from archive.current import current_run_ids
 from archive.models import Capture, Primitive, genre_code
@@ -24,6 +26,30 @@ class GenreField(forms.CharField):
 
 class GenreFilter(django_filters.CharFilter):
     field_class = GenreField
+
+
+class StrictOrderingFilter(OrderingFilter):
+    """DRF's ordering, with an unknown field a 400 naming ``ordering`` and the fields it
+    takes (DRF drops it, and the list came back in its default order without a word)."""
+
+    def get_ordering(self, request: Any, queryset: Any, view: Any) -> Any:
+        raw = request.query_params.get(self.ordering_param)
+        if raw:
+            terms = [t.strip() for t in raw.split(",") if t.strip()]
+            valid = {
+                name for name, _ in self.get_valid_fields(queryset, view, {"request": request})
+            }
+            bad = [t for t in terms if t.lstrip("-") not in valid]
+            if bad:
+                raise ValidationError(
+                    {
+                        self.ordering_param: [
+                            f"unknown field {bad[0]!r}; expected one of"
+                            f" {', '.join(sorted(valid))} (a leading - for descending)"
+                        ]
+                    }
+                )
+        return super().get_ordering(request, queryset, view)
 
 
 class CaptureFilter(django_filters.FilterSet):
@@ -66,7 +92,8 @@ class PrimitiveFilter(django_filters.FilterSet):
         method="filter_genre", help_text="the capture's genre code and everything under it"
     )
     performer = django_filters.CharFilter(method="filter_performer")
-    current = django_filters.BooleanFilter(
+    current = django_filters.ChoiceFilter(
+        choices=[("true", "true"), ("false", "false")],
         method="filter_current",
         help_text=(
             "true: only each capture's current run (its newest succeeded automatic run,"
@@ -119,8 +146,9 @@ class PrimitiveFilter(django_filters.FilterSet):
             | Q(capture__performer_romanized__icontains=value)
         )
 
-    def filter_current(self, qs: Any, name: str, value: bool | None) -> Any:
-        if not value:
+    def filter_current(self, qs: Any, name: str, value: str) -> Any:
+        # true or false only: "maybe" was read as false, every run's primitives
+        if value != "true":
             return qs
         return qs.filter(run_id__in=current_run_ids(Capture.objects.all()))
 

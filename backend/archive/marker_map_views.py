@@ -14,11 +14,12 @@ from drf_spectacular.types import OpenApiTypes
 from drf_spectacular.utils import OpenApiResponse, extend_schema, inline_serializer
 from rest_framework import permissions, serializers, status, viewsets
 from rest_framework.decorators import action
+from rest_framework.exceptions import PermissionDenied
 from rest_framework.request import Request
 from rest_framework.response import Response
 from rest_framework.views import APIView
 
-from archive.errors import InvalidInput, NotFound
+from archive.errors import InvalidInput
 from archive.listing import visible_captures
 from archive.marker_maps import (
     apply_marker_map,
@@ -181,6 +182,7 @@ class CaptureMarkerMapView(APIView):
                 },
             ),
             400: OpenApiResponse(ERROR, description="the map or a label in it does not fit"),
+            403: OpenApiResponse(ERROR, description="the capture is not the user's"),
             404: ERROR,
             409: ERROR,
         },
@@ -193,7 +195,8 @@ class CaptureMarkerMapView(APIView):
     def post(self, request: Request, pk: str) -> Response:
         capture = get_object_or_404(visible_captures(request.user), pk=pk)
         if not (request.user.is_staff or capture.owner_id == request.user.id):
-            raise NotFound(f"capture {pk}: only its owner can change its marker map")
+            # a capture the user may see but not change: 403, as every other write
+            raise PermissionDenied(f"capture {pk}: only its owner can change its marker map")
         data = request.data
         document: Any = data.get("marker_map")
         if data.get("marker_map_id"):

@@ -113,7 +113,7 @@ def test_a_deeply_nested_marker_map_is_a_400(owner, shared_data):
         r = client_for(owner).post(
             "/api/captures/", {"file": f, "markers": markers}, format="multipart"
         )
-    body = assert_error(r, 400)
+    body = assert_error(r, 400, field="markers")
     assert "markers.json" in body["detail"] and "nests too deeply" in body["detail"]
     assert Capture.objects.count() == 0
 
@@ -208,6 +208,13 @@ def test_a_filter_that_is_not_a_uuid_is_a_400_naming_it(owner, query):
         ("/api/captures/?file_format=fbx", "file_format", "fbx"),
         ("/api/symbols/?part=ZZ", "part", "HD, BD, RAM, LAM, LG"),
         ("/api/symbols/?genre=abc", "genre", "genre code"),
+        ("/api/primitives/?current=maybe", "current", "maybe"),  # was read as false
+        ("/api/captures/?ordering=nope", "ordering", "'nope'"),  # was the default order
+        ("/api/captures/?ordering=title,-nope", "ordering", "'-nope'"),
+        ("/api/primitives/?ordering=capture", "ordering", "start_s"),
+        ("/api/captures/?page_size=abc", "page_size", "whole number"),  # was ignored
+        ("/api/primitives/?page_size=0", "page_size", "whole number"),
+        ("/api/captures/?page_size=-1", "page_size", "whole number"),
     ],
 )
 def test_a_filter_value_that_cannot_match_is_a_400_naming_it(owner, url, field, says):
@@ -224,6 +231,10 @@ def test_good_filter_values_still_filter(owner):
         "/api/captures/?genre=1.6",
         "/api/captures/?file_format=bvh",
         "/api/symbols/?part=LG&genre=1",
+        "/api/primitives/?current=true",
+        "/api/primitives/?current=false&ordering=-duration_s",
+        "/api/captures/?ordering=-title,duration_s",
+        "/api/captures/?page_size=500",  # over 200: cut to 200, as before
     ]:
         assert c.get(url).status_code == 200, url
     assert [x["title"] for x in c.get("/api/captures/?genre=1.6").json()["results"]] == ["Sanchin"]

@@ -187,6 +187,10 @@ def test_a_new_map_for_a_capture_starts_a_run_and_can_be_kept_as_a_named_map(
     assert r.status_code == 409 and r.json()["run"] == queued["id"]  # not while a run waits
     c.post(f"/api/runs/{queued['id']}/cancel/")
     assert client_for(other).post(url, {"marker_map": DFKI_MAP}, format="json").status_code == 404
+    # seen but not owned: 403 as every other write (it was a 404 with a permission message)
+    Capture.objects.filter(pk=cid).update(visibility="internal")
+    r = client_for(other).post(url, {"marker_map": DFKI_MAP}, format="json")
+    assert r.status_code == 403 and "only its owner" in r.json()["detail"], r.json()
     r = c.post(url, {"marker_map": DFKI_MAP, "save_as": {"name": "lab dfki"}}, format="json")
     assert r.status_code == 202, r.json()
     out = r.json()
