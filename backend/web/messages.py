@@ -1233,6 +1233,12 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         ),
     ),
     (
+        rf"^no frame rate: add a '# fps: 30' line before the header row, or a 'time' column \(the header's {_QUOTED} is not known; did you mean 'fps'\?\)$",
+        _(
+            "no frame rate: add a '# fps: 30' line before the header row, or a 'time' column (the header's {1} is not known; did you mean 'fps'?)"
+        ),
+    ),
+    (
         rf"^header key {_QUOTED} is not known; did you mean {_QUOTED}\?$",
         _("header key {1} is not known; did you mean {2}?"),
     ),

@@ -282,6 +282,29 @@ def test_unknown_key_close_to_a_known_one_warns(tmp_path: Path) -> None:
     assert m.report.source_units == "m"
 
 
+@pytest.mark.parametrize(
+    ("key", "meant"),
+    [("fsp", "fps"), ("FPS ", None), ("uints", "units"), ("eular_order", "euler_order")],
+)
+def test_a_slipped_header_key_warns_with_the_key_meant(
+    tmp_path: Path, key: str, meant: str | None
+) -> None:
+    # "fsp" (two letters swapped) scored 0.67 by difflib and gave no warning at all
+    m = read_sensor_csv(write(tmp_path, f"# {key}: 30\nframe,a.x,a.y,a.z\n1,2,3,4\n"), fps=30)
+    assert m.report is not None
+    said = [w for w in m.report.warnings if "is not known" in w]
+    if meant is None:  # the key itself, in any case and with spaces: no warning
+        assert said == []
+    else:
+        assert said == [f"header key {key!r} is not known; did you mean {meant!r}?"], said
+
+
+def test_a_slipped_fps_line_is_named_when_there_is_no_rate(tmp_path: Path) -> None:
+    bad = write(tmp_path, "# fsp: 30\nframe,a.x,a.y,a.z\n1,2,3,4\n")
+    with pytest.raises(MotionFormatError, match=r"no frame rate.*'fsp' is not known; did you"):
+        read_sensor_csv(bad)
+
+
 def test_many_rows_are_parsed_vectorised(tmp_path: Path) -> None:
     n = 20_000
     rng = np.random.default_rng(0)

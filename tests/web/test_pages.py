@@ -312,6 +312,7 @@ READERS_SAID = [
     "unnamed.csv: line 3, column 5: a value under an unnamed column",
     "nofps.csv: line 1: no frame rate: add a '# fps: 30' line before the header row, or a 'time' column",
     "nofps2.csv: line 1: no frame rate: add a '# fps: 30' line before the header row, or a 'time' column with at least two rows",
+    "fsp.csv: line 2: no frame rate: add a '# fps: 30' line before the header row, or a 'time' column (the header's 'fsp' is not known; did you mean 'fps'?)",
     "fpsword.csv: line 1: fps: expected a number, got 'fast'",
     "fpsneg.csv: line 1: fps: expected a positive number, got '-3'",
     "twice.csv: line 2: header key 'fps' given twice",

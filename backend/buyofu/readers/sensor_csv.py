@@ -282,6 +282,18 @@ def _parse_body(data: bytes, h: _Header, file: str) -> np.ndarray:
     return values
 
 
+def _close_header_key(key: str) -> str | None:
+    """The known header key ``key`` is a slip of: two neighbouring letters swapped (``fsp``,
+    which difflib scores 0.67 against ``fps``) or close by difflib (``unit``, ``eular_order``)."""
+    for known in HEADER_KEYS:
+        if len(key) == len(known) and sorted(key) == sorted(known):
+            diff = [i for i in range(len(key)) if key[i] != known[i]]
+            if len(diff) == 2 and diff[1] == diff[0] + 1:
+                return known
+    close = difflib.get_close_matches(key, HEADER_KEYS, n=1, cutoff=0.75)
+    return close[0] if close else None
+
+
 def _header_float(h: _Header, key: str, file: str) -> float:
     text = h.keys[key]
     try:
@@ -369,9 +381,9 @@ def read_sensor_csv(
     assumptions: list[str] = []
     report_warnings: list[str] = []
     for key in h.other:
-        close = difflib.get_close_matches(key.lower(), HEADER_KEYS, n=1, cutoff=0.75)
+        close = _close_header_key(key.lower())
         if close:
-            report_warnings.append(f"header key {key!r} is not known; did you mean {close[0]!r}?")
+            report_warnings.append(f"header key {key!r} is not known; did you mean {close!r}?")
 
     # Units, angles, rotation order, up axis.
     if units is not None:
@@ -502,7 +514,12 @@ def read_sensor_csv(
             file,
             h.header_line,
             "no frame rate: add a '# fps: 30' line before the header row, or a 'time' column"
-            + (" with at least two rows" if time_col is not None else ""),
+            + (" with at least two rows" if time_col is not None else "")
+            + "".join(
+                f" (the header's {k!r} is not known; did you mean 'fps'?)"
+                for k in h.other
+                if _close_header_key(k.lower()) == "fps"
+            ),
         )
 
     # Sensors.
