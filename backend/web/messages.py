@@ -60,6 +60,7 @@ MESSAGES = {
     "capture.signIn": _("Sign in"),
     "capture.loadError": _("Could not load the capture: {error}"),
     "lane.unavailable": _("not available: {reason}"),
+    "run.notes": _("Notes on this run ({n}): gaps, pieces, the body frame"),
     "lane.block": _("{part} primitive {index}: {start} – {end} s ({duration} s)"),
     "lane.tick": _("boundary at {time} s (frame {frame}); {cases}"),
     "lane.filled": _("in a short gap of missing samples that was filled in: less certain"),
@@ -498,6 +499,73 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
     (r"^no valid sample$", _("no valid sample")),
     (r"^fewer than 2 frames$", _("fewer than 2 frames")),
     (r"^the run has no boundaries for this part$", _("the run has no boundaries for this part")),
+    # the notes of a part's result (buyofu.features, buyofu.segment): gaps, pieces, frames
+    (r"^position$", _("position")),
+    (r"^orientation$", _("orientation")),
+    (
+        r"^(.+?): (\d+) gap\(s\) in its (position|orientation) of at most (\S+) s bridged"
+        r" \(boundaries there are listed in filled_boundaries\)$",
+        _(
+            "{1}: {2} gap(s) in its {3} of at most {4} s bridged (boundaries there are listed in filled_boundaries)"
+        ),
+    ),
+    (
+        r"^(.+?): (position|orientation) missing at the start (\S+) s \((\S+) to (\S+) s\):"
+        r" not bridged, no boundary there$",
+        _("{1}: {2} missing at the start for {3} s ({4} to {5} s): not bridged, no boundary there"),
+    ),
+    (
+        r"^(.+?): (position|orientation) missing at the end (\S+) s \((\S+) to (\S+) s\):"
+        r" not bridged, no boundary there$",
+        _("{1}: {2} missing at the end for {3} s ({4} to {5} s): not bridged, no boundary there"),
+    ),
+    (
+        r"^(.+?): (position|orientation) missing for (\S+) s \((\S+) to (\S+) s\):"
+        r" not bridged, no boundary there$",
+        _("{1}: {2} missing for {3} s ({4} to {5} s): not bridged, no boundary there"),
+    ),
+    (
+        r"^the waist has no orientation: positions are relative to the waist origin only$",
+        _("the waist has no orientation: positions are relative to the waist origin only"),
+    ),
+    (
+        r"^no waist point: positions are taken in the world frame$",
+        _("no waist point: positions are taken in the world frame"),
+    ),
+    (
+        r"^(.+) has no orientation: no rotation feature \(case 4\)$",
+        _("{1} has no orientation: no rotation feature (case 4)"),
+    ),
+    (
+        r"^(\d+) stretch\(es\) between long gaps shorter than (\S+) s not segmented$",
+        _("{1} stretch(es) between long gaps shorter than {2} s not segmented"),
+    ),
+    (
+        r"^segmented in (\d+) piece\(s\) between gaps longer than max_gap_s; thresholds shown"
+        r" are the longest piece's$",
+        _(
+            "segmented in {1} piece(s) between gaps longer than max_gap_s; thresholds shown are the longest piece's"
+        ),
+    ),
+    (
+        r"^the take is (\S+) s long, under (\S+) s: too short for the method to find more than"
+        r" a few boundaries, if any$",
+        _(
+            "the take is {1} s long, under {2} s: too short for the method to find more than a few boundaries, if any"
+        ),
+    ),
+    (
+        r"^body frame auto: no waist point, world frame$",
+        _("body frame auto: no waist point, world frame"),
+    ),
+    (
+        r"^body frame auto: waist_origin \(the waist travels (\S+) m > (\S+) m\)$",
+        _("body frame auto: waist_origin (the waist travels {1} m > {2} m)"),
+    ),
+    (
+        r"^body frame auto: world \(the waist stays within (\S+) m\)$",
+        _("body frame auto: world (the waist stays within {1} m)"),
+    ),
     (
         r"^marker map '(.+)' has no (.+) point \(or none of its markers is in the file\); .*$",
         _(

@@ -1,6 +1,6 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { reportRows, rotationOrders } from "../src/model/report.js";
+import { reportRows, rotationOrders, runNotes } from "../src/model/report.js";
 
 // the message lookup as the page has it: the key with its values, so the test sees both
 const t = (key, vars = {}) => (Object.keys(vars).length ? `${key}${JSON.stringify(vars)}` : key);
@@ -85,4 +85,23 @@ test("a C3D report without rotations or units still reads", () => {
   assert.ok(!("report.rotations" in byLabel) && !("report.units" in byLabel));
   assert.deepEqual(parts, []);
   assert.deepEqual(notes, []);
+});
+
+test("a run's notes are listed per part in part order, each through the server-text lookup", () => {
+  const result = {
+    parts: {
+      LG: { available: true, notes: ["the take is 0.10 s long, under 0.5 s: too short"] },
+      HD: { available: false, reason: "no head point", notes: [] },
+      RAM: { available: true, notes: ["rhand: 2 gap(s) in its position of at most 0.5 s bridged", "segmented in 2 piece(s)"] },
+      LAM: { available: true },
+    },
+  };
+  const upper = (s) => s.toUpperCase();
+  assert.deepEqual(runNotes(result, upper), [
+    ["RAM", "RHAND: 2 GAP(S) IN ITS POSITION OF AT MOST 0.5 S BRIDGED"],
+    ["RAM", "SEGMENTED IN 2 PIECE(S)"],
+    ["LG", "THE TAKE IS 0.10 S LONG, UNDER 0.5 S: TOO SHORT"],
+  ]);
+  assert.deepEqual(runNotes(null), []);
+  assert.deepEqual(runNotes({ boundaries: {} }), []); // a manual run has no parts' notes
 });

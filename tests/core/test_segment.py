@@ -408,3 +408,14 @@ def test_procedure_2_on_python_floats_is_the_scan_on_numpy_scalars(seed):
                 rotation_extrema(x, thr).tolist()
                 == _rotation_extrema_numpy_scalars(x, thr).tolist()
             )
+
+
+@pytest.mark.parametrize("method", ["yukawa2004", "speedvalley2026"])
+def test_a_take_under_half_a_second_says_so_beside_its_boundaries(method):
+    # a 0.2 s take came back "0 boundaries, 1 primitive" with nothing to say why
+    short = segment(to_motion(generate(seconds=0.2, fps=60, seed=3)), method=method)
+    for part in ("RAM", "LG"):
+        notes = short.parts[part].notes
+        assert any("the take is 0.20 s long, under 0.5 s: too short" in n for n in notes), notes
+    long = segment(to_motion(generate(seconds=2, fps=60, seed=3)), method=method)
+    assert not any("too short" in n for pr in long.parts.values() for n in pr.notes)

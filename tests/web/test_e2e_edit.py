@@ -330,3 +330,54 @@ def test_runs_are_named_shown_with_their_parameters_and_compared_in_seconds(
     runs_shots(page, shot, "ja")
     assert errors == []
     ctx.close()
+
+
+def test_a_runs_notes_are_listed_under_the_lanes_in_both_languages(
+    browser, server, make_user, tmp_path
+):
+    """A part's notes (gaps bridged or not, pieces, the body frame, a take too short) were
+    in the run's JSON and the CLI only; the capture page lists them under the lanes."""
+    make_user("noter", "noter-pass-1")
+    ctx = browser.new_context(viewport={"width": 1440, "height": 900})
+    page = ctx.new_page()
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    sign_in(page, server, "noter", "noter-pass-1", "/upload/")
+    take = tmp_path / "short_take.bvh"
+    take.write_bytes(bvh_text(generate(seconds=0.2, fps=60, seed=3)))
+    page.set_input_files("#file", str(take))
+    page.fill("#m-title", "E2E short take")
+    page.select_option("#m-visibility", "internal")
+    page.click("#send")
+    page.wait_for_selector("#upload-form[data-done]", state="attached", timeout=90_000)
+    assert page.get_attribute("#upload-form", "data-done") == "succeeded"
+    href = page.get_attribute("#capture-link", "href")
+    page.goto(server + href)
+    wait_ready(page)
+    page.wait_for_selector("#run-notes-panel:not([hidden])")
+    page.click("#run-notes-summary")  # folded: the lanes stay where they were
+    run_id = page.evaluate("window.buyofu.hub.state.run.id")
+    parts = page.request.get(f"{server}/api/runs/{run_id}/").json()["result"]["parts"]
+    expected = [
+        f"{part}: {note}"
+        for part in ("HD", "BD", "RAM", "LAM", "LG")
+        for note in parts.get(part, {}).get("notes", [])
+    ]
+    shown = page.locator("#run-notes li").all_inner_texts()
+    assert len(shown) == len(expected) >= 5, (shown, expected)
+    heads = [(s.split(" ", 1)[0], e.split(":", 1)[0]) for s, e in zip(shown, expected, strict=True)]
+    assert all(a == b for a, b in heads), (heads, shown)
+    assert all("under 0.5 s: too short" in s for s in shown), shown
+    assert f"({len(expected)})" in page.inner_text("#run-notes-summary")
+    page.goto(server + "/")
+    page.select_option("#lang-select", "ja")
+    page.click("form.lang button[type=submit]")
+    page.wait_for_selector("html[lang=ja]")
+    page.goto(server + href)
+    wait_ready(page)
+    page.wait_for_selector("#run-notes-panel:not([hidden])")
+    page.click("#run-notes-summary")
+    shown = page.locator("#run-notes li").all_inner_texts()
+    assert all("0.5 秒未満です" in s for s in shown), shown
+    assert "この実行の注記" in page.inner_text("#run-notes-summary")
+    assert not errors, errors

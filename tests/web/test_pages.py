@@ -187,6 +187,20 @@ def test_the_api_docs_page_loads_swagger_ui_from_our_static_files():
 
 
 SERVER_SAID = [  # texts the core, the API and the page send, as they send them
+    # the notes of a part's result (the capture page lists them under the lanes)
+    "RFIN: 3 gap(s) in its position of at most 0.5 s bridged (boundaries there are listed in filled_boundaries)",
+    "root: orientation missing at the start 1.2 s (0.000 to 1.200 s): not bridged, no boundary there",
+    "LFIN: position missing at the end 0.8 s (9.000 to 9.800 s): not bridged, no boundary there",
+    "LFIN: position missing for 2.5 s (3.000 to 5.500 s): not bridged, no boundary there",
+    "the waist has no orientation: positions are relative to the waist origin only",
+    "no waist point: positions are taken in the world frame",
+    "RFIN has no orientation: no rotation feature (case 4)",
+    "2 stretch(es) between long gaps shorter than 0.5 s not segmented",
+    "segmented in 3 piece(s) between gaps longer than max_gap_s; thresholds shown are the longest piece's",
+    "the take is 0.10 s long, under 0.5 s: too short for the method to find more than a few boundaries, if any",
+    "body frame auto: no waist point, world frame",
+    "body frame auto: waist_origin (the waist travels 1.52 m > 0.5 m)",
+    "body frame auto: world (the waist stays within 0.21 m)",
     "no joint or marker is mapped to head",
     "no joint or marker is mapped to right_foot or left_foot: marker map 'x' has no"
     " right_foot or left_foot point (or none of its markers is in the file); name it",
@@ -526,6 +540,12 @@ def test_a_readers_text_is_japanese_to_its_message_and_the_frames_catch_only_rea
         )
         assert ja("BVH does not say which axis is up; Y up (the BVH convention)") == (
             "BVH は上方向の軸を示していません。Y を上方向としました（BVH の慣例）"
+        )
+        # a part's note, its word for what is missing translated in turn
+        assert ja(
+            "LFIN: position missing for 2.5 s (3.000 to 5.500 s): not bridged, no boundary there"
+        ) == (
+            "LFIN：位置が 2.5 秒（3.000〜5.500 秒）欠けています。補間せず、そこには境界を置きません"
         )
         # a message no pattern knows: the frame in Japanese, the message as it came
         assert ja("x.bvh: line 3: something new") == "x.bvh の 3 行目：something new"

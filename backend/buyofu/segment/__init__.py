@@ -315,10 +315,19 @@ def segment(
         bridged = np.logical_or.reduce([f.bridged_mask() for f in feeds])
         filled_b = [b for b, k in zip(boundaries, at, strict=True) if bridged[k]]
         values = _boundary_values(res, boundaries, sources, at, fps)
+        short = (
+            {
+                f"the take is {motion.n_frames / fps:.2f} s long, under {MIN_PIECE_S} s:"
+                " too short for the method to find more than a few boundaries, if any"
+            }
+            if motion.n_frames < MIN_PIECE_S * fps
+            else set()
+        )
         notes = sorted(
             {n for f in feeds for n in f.notes}
             | set(piece_notes)
             | ({frame_note} if frame_note else set())
+            | short
         )
         out[part] = PartResult(
             part,

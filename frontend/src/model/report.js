@@ -78,3 +78,20 @@ export function reportRows(ingest, partMap, t, text = (s) => s) {
   ];
   return { rows, parts, notes };
 }
+
+/**
+ * A run's notes per part, `[[part, text]...]` in part order: what the method says of
+ * each part (gaps bridged or not, pieces between long gaps, the body frame used, a take
+ * too short for boundaries), as the run's JSON has them in `result.parts[part].notes`.
+ * A part it could not segment says why on its lane, not here.
+ */
+export function runNotes(result, text = (s) => s) {
+  const out = [];
+  const parts = result?.parts || {};
+  for (const part of PART_ORDER) {
+    const pr = parts[part];
+    if (!pr) continue;
+    for (const note of pr.notes || []) out.push([part, text(note)]);
+  }
+  return out;
+}

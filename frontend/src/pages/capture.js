@@ -15,7 +15,7 @@ import { createEditor } from "../editor.js";
 import { createScorePanel } from "../score.js";
 import { mountSimilarPanel } from "../similar.js";
 import { createMetadataPanel } from "../metadata.js";
-import { PART_ORDER, reportRows } from "../model/report.js";
+import { PART_ORDER, reportRows, runNotes } from "../model/report.js";
 
 const $ = (id) => document.getElementById(id);
 const root = $("capture");
@@ -56,6 +56,7 @@ async function showRun(id) {
   const run = await api.getRun(id);
   hub.set("run", run);
   $("lanes-run").textContent = `— ${runLabel(run)}`;
+  showRunNotes(run);
   if (run.kind === "auto" && run.status === "succeeded") {
     try {
       hub.set("curves", (await api.getCurves(id)).parts);
@@ -66,6 +67,20 @@ async function showRun(id) {
   } else {
     hub.set("curves", null);
   }
+}
+
+/** The shown run's notes per part, under the lanes' heading (none: hidden). */
+function showRunNotes(run) {
+  const notes = runNotes(run && run.result, serverText);
+  $("run-notes-panel").hidden = notes.length === 0;
+  $("run-notes-summary").textContent = t("run.notes", { n: notes.length });
+  $("run-notes").replaceChildren(
+    ...notes.map(([part, text]) => {
+      const li = document.createElement("li");
+      li.textContent = `${partName(part)}: ${text}`;
+      return li;
+    }),
+  );
 }
 
 async function reloadRuns() {
