@@ -65,7 +65,7 @@ def _parser() -> argparse.ArgumentParser:
         metavar="NAME=VALUE",
         help="any method parameter (times in seconds)",
     )
-    s.add_argument("--units", help="override the detected length unit (m, cm, mm, in)")
+    s.add_argument("--units", help="override the detected length unit (m, cm, mm, in, ft)")
     s.add_argument("--up", help="override the up axis (Y or Z)")
     s.add_argument(
         "--fps",
@@ -74,13 +74,15 @@ def _parser() -> argparse.ArgumentParser:
         " without it)",
     )
     s.add_argument("--json", action="store_true", help="print one JSON document")
-    s.add_argument("--curves", action="store_true", help="include the feature curves in the JSON")
+    s.add_argument(
+        "--curves", action="store_true", help="include the feature curves in the JSON (with --json)"
+    )
 
     i = sub.add_parser("inspect", help="read a capture and print its ingest report")
     i.add_argument("file", help="a .bvh, .amc (with --asf), .c3d or sensor .csv file")
     i.add_argument("--asf", help="ASF skeleton for an AMC motion file")
     i.add_argument("--markers", help="marker map JSON (or a shipped map's name) for a C3D file")
-    i.add_argument("--units", help="override the detected length unit (m, cm, mm, in)")
+    i.add_argument("--units", help="override the detected length unit (m, cm, mm, in, ft)")
     i.add_argument("--up", help="override the up axis (Y or Z)")
     i.add_argument("--fps", type=float, help="override the frame rate (see segment --fps)")
     i.add_argument("--json", action="store_true", help="print the report as one JSON document")
@@ -658,7 +660,10 @@ COMMANDS = {
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "curves", False) and not args.json:  # it was ignored without a word
+        parser.error("--curves adds the curves to the JSON document: give --json too")
     try:
         return COMMANDS[args.command](args)
     except (MotionFormatError, ParameterError, UsageError) as exc:

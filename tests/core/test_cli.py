@@ -168,6 +168,23 @@ def test_method_help_lists_the_choices():
     assert "{yukawa2004,speedvalley2026}" in out.stdout.replace("\n", "").replace(" ", "")
 
 
+def test_curves_without_json_is_an_error_not_ignored(demo_bvh):
+    out = run("segment", str(demo_bvh), "--curves")  # it printed the table, no curves
+    assert out.returncode == 2 and out.stdout == ""
+    assert "--curves adds the curves to the JSON document: give --json too" in out.stderr
+    assert run("segment", str(demo_bvh), "--curves", "--json").returncode == 0
+
+
+def test_the_units_help_lists_every_unit_the_readers_take():
+    from buyofu.readers.units import scale_for
+
+    out = " ".join(run("segment", "--help").stdout.split())  # as one line, however wrapped
+    listed = out.split("override the detected length unit (", 1)[1].split(")", 1)[0]
+    units = [u.strip() for u in listed.replace(" ", "").split(",")]
+    assert units == ["m", "cm", "mm", "in", "ft"], units  # ft was taken but not listed
+    assert all(scale_for(u, "x") > 0 for u in units)
+
+
 def test_an_option_the_method_does_not_take_is_named_as_typed(demo_bvh):
     out = run("segment", str(demo_bvh), "--method", "speedvalley2026", "--thr-d", "10")
     assert out.returncode == 2
