@@ -774,8 +774,18 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         _("joint name {1} is used twice (first at line {2}): joints are told apart by name"),
     ),
     (
-        r"^HIERARCHY ends with an unclosed joint$",
-        _("HIERARCHY ends with an unclosed joint"),
+        r"^HIERARCHY ends with (\d+) joint\(s\) not closed: a '\}' is missing in the End Site of"
+        r" ('.+') \(opened at line (\d+)\)$",
+        _(
+            "HIERARCHY ends with {1} joint(s) not closed: a '}' is missing in the End Site of {2} (opened at line {3})"
+        ),
+    ),
+    (
+        r"^HIERARCHY ends with (\d+) joint\(s\) not closed: a '\}' is missing in joint ('.+')"
+        r" \(opened at line (\d+)\)$",
+        _(
+            "HIERARCHY ends with {1} joint(s) not closed: a '}' is missing in joint {2} (opened at line {3})"
+        ),
     ),
     (
         r"^unbalanced '\}'$",

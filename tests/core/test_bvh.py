@@ -237,7 +237,20 @@ def _bad(text: str | bytes, **kwargs) -> MotionFormatError:
         (SIMPLE.replace("Frame Time: 0.0333333", "Frame Time: nan"), "line", "finite"),
         (SIMPLE.replace("2 90 0 20", "2 90 0 1e39"), "line 26", "finite"),  # beyond float32
         (SIMPLE.replace("2 90 0 20", "2\t90 0 1e39"), "line 26", "finite"),  # the same, loadtxt
-        (SIMPLE.rsplit("}", 1)[0].replace("MOTION", ""), "line", "unclosed"),
+        # which joint is open, and where it opened (it said "an unclosed joint")
+        (
+            SIMPLE.rsplit("}", 1)[0].replace("MOTION", ""),
+            "line",
+            "1 joint(s) not closed: a '}' is missing in joint 'Hips' (opened at line 2)",
+        ),
+        (
+            SIMPLE.replace(
+                "        OFFSET -5 0 0\n      }\n    }\n  }\n}", "        OFFSET -5 0 0\n"
+            ),
+            "line",
+            "4 joint(s) not closed: a '}' is missing in the End Site of 'RightHand' (opened at"
+            " line 14)",
+        ),
         # found by fuzzing: numbers finite as read, beyond float32 as a position
         (
             SIMPLE.replace("OFFSET 0 10 0", "OFFSET 0 1e308 0"),

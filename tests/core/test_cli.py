@@ -232,6 +232,18 @@ def test_a_missing_part_is_an_error_only_when_asked_for(tmp_path, shared_data):
     assert out.returncode == 2 and "LAM" in out.stderr
 
 
+@pytest.mark.parametrize("name", ["takes", "takes.bvh"])
+def test_a_folder_is_named_as_a_folder(tmp_path, name):
+    folder = tmp_path / name  # it said "unsupported file type '(no extension)'"
+    folder.mkdir()
+    for command in ("segment", "inspect"):
+        out = run(command, str(folder))
+        assert out.returncode == 2, out.stderr
+        assert out.stderr.strip() == (
+            f"buyofu: error: {name}: is a folder; expected a capture file (.amc, .bvh, .c3d, .csv)"
+        )
+
+
 @pytest.mark.parametrize(
     ("name", "content", "words"),
     [

@@ -113,6 +113,14 @@ def read_motion(
         For an unsupported extension, an option given for the wrong format, an AMC without
         ``asf``, an ASF given as ``path``, or bad input found by the reader.
     """
+    if name is None and Path(path).is_dir():  # it said "unsupported file type '(no extension)'"
+        raise MotionFormatError(
+            Path(path).name or str(path),
+            "",
+            "is a folder; expected a capture file ("
+            + ", ".join(sorted(e for e in FORMATS if e != ".asf"))
+            + ")",
+        )
     fmt = detect_format(name or path)
     display = name or Path(path).name
     if markers is not None and fmt != "c3d":

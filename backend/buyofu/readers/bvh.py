@@ -227,7 +227,20 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
         else:
             raise MotionFormatError(file, f"line {ln}", f"unexpected {toks[0][:40]!r} in HIERARCHY")
     if stack:
-        raise MotionFormatError(file, f"line {lines.i}", "HIERARCHY ends with an unclosed joint")
+        # the open joint that holds the missing '}' (a '}' lost inside it closed a child
+        # in its place, so the innermost still open is as near as the file lets one say)
+        inner = joints[stack[-1]]
+        what = (
+            f"the End Site of {joints[inner.parent].name!r}"
+            if inner.end_site
+            else f"joint {inner.name!r}"
+        )
+        raise MotionFormatError(
+            file,
+            f"line {lines.i}",
+            f"HIERARCHY ends with {len(stack)} joint(s) not closed: a '}}' is missing"
+            f" in {what} (opened at line {inner.line})",
+        )
     if not joints:
         raise MotionFormatError(file, "line 1", "HIERARCHY has no ROOT")
     if m is None:
