@@ -141,7 +141,10 @@ def exception_handler(exc: Exception, context: dict[str, Any]) -> Response | Non
     if isinstance(exc, ServiceError):
         extra = dict(exc.extra)
         field = extra.pop("field", None)
-        errors = {field: [getattr(exc, "expected", exc.message)]} if field else None
+        said = getattr(exc, "expected", exc.message)
+        if field and said.startswith(f"{field}: "):  # the field once: "name: name: ..." was shown
+            said = said[len(field) + 2 :]
+        errors = {field: [said]} if field else None
         return Response(error_body(exc.message, field, errors, **extra), status=exc.status)
     if isinstance(exc, DjangoValidationError):  # a model's full_clean, as a 400
         detail = exc.message_dict if hasattr(exc, "error_dict") else exc.messages

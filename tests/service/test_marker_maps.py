@@ -111,6 +111,10 @@ def test_a_bad_named_map_names_the_field_and_a_second_one_by_that_name_is_409(ow
     assert post_map(c).status_code == 201
     r = post_map(c)
     assert r.status_code == 409 and r.json()["field"] == "name"
+    # the field named once in each: the page showed errors.name as "name: name: you ..."
+    said = r.json()["errors"]["name"]
+    assert said == [f"you already have a marker map named {DFKI_MAP['name']!r}"], said
+    assert r.json()["detail"] == f"name: {said[0]}"
     assert LabMarkerMap.objects.count() == 1
 
 
