@@ -499,6 +499,46 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
     (r"^no valid sample$", _("no valid sample")),
     (r"^fewer than 2 frames$", _("fewer than 2 frames")),
     (r"^the run has no boundaries for this part$", _("the run has no boundaries for this part")),
+    # how an inferred marker map read each label (buyofu.readers.marker_inference)
+    (
+        r"^named for no body part \(a prop or an unknown marker\)$",
+        _("named for no body part (a prop or an unknown marker)"),
+    ),
+    (
+        r"^on a limb segment \(('.+')\) that no part point uses$",
+        _("on a limb segment ({1}) that no part point uses"),
+    ),
+    (
+        r"^(\w+) marker: the label gives no side; a side is never guessed$",
+        _("{1} marker: the label gives no side; a side is never guessed"),
+    ),
+    (
+        r"^(\w+) marker: ('.+') names a position on the ('.+') markers \(another of them has a"
+        r" position word and no side\), not a side; a side is never guessed$",
+        _(
+            "{1} marker: {2} names a position on the {3} markers (another of them has a position word and no side), not a side; a side is never guessed"
+        ),
+    ),
+    (
+        r"^body word ('.+') \((\w+); no side needed\)$",
+        _("body word {1} ({2}; no side needed)"),
+    ),
+    (
+        r"^body word ('.+') \((\w+)\), side ('.+') \((left|right)\); the hand point joins the"
+        r" wrist and hand markers$",
+        _("body word {1} ({2}), side {3} ({4}); the hand point joins the wrist and hand markers"),
+    ),
+    (
+        r"^body word ('.+') \((\w+)\), side ('.+') \((left|right)\); no hand markers, so the"
+        r" hand is the wrist$",
+        _("body word {1} ({2}), side {3} ({4}); no hand markers, so the hand is the wrist"),
+    ),
+    (
+        r"^body word ('.+') \((\w+)\), side ('.+') \((left|right)\)$",
+        _("body word {1} ({2}), side {3} ({4})"),
+    ),
+    (r"^left$", _("left")),
+    (r"^right$", _("right")),
     # the notes of a part's result (buyofu.features, buyofu.segment): gaps, pieces, frames
     (r"^position$", _("position")),
     (r"^orientation$", _("orientation")),

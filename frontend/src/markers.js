@@ -11,7 +11,7 @@ import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 import { bounds } from "./model/motion.js";
 import { MAP_ROLES, mapDocument, partCoverage, roleOf, rolePoints, toggleMarker } from "./model/markers.js";
-import { t, partName } from "./i18n.js";
+import { t, partName, serverText } from "./i18n.js";
 
 const ROLE_COLOURS = {
   head: 0x7b3fa0,
@@ -288,13 +288,13 @@ export function createMarkerPanel(els, hub, actions) {
     list.className = "assignments mono";
     for (const a of inf.assignments || []) {
       const li = document.createElement("li");
-      li.textContent = `${a.marker} → ${roleName(a.role)} (${a.rule})`;
+      li.textContent = `${a.marker} → ${roleName(a.role)} (${serverText(a.rule)})`;
       list.appendChild(li);
     }
     for (const u of inf.unused || []) {
       const li = document.createElement("li");
       li.className = "unused";
-      li.textContent = `${u.marker}: ${t("markers.unused")} (${u.reason})`;
+      li.textContent = `${u.marker}: ${t("markers.unused")} (${serverText(u.reason)})`;
       list.appendChild(li);
     }
     els.inferred.appendChild(list);

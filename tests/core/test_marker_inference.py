@@ -284,6 +284,11 @@ def test_a_vicon_style_53_marker_set_is_inferred_on_all_parts() -> None:
     inf = infer_marker_map(CMU_53)
     assert inf.unavailable_parts == {}
     assert inf.map.points["root"] == ("LFWT", "RFWT", "LBWT", "RBWT")
+    # each marker is assigned or unused, once: C7 feeds the chest and the neck (the report
+    # said "44 of 53 markers assigned, 10 unused" from the assignments)
+    assert inf.map.points["chest"].count("C7") == inf.map.points["neck"].count("C7") == 1
+    assert len(inf.assigned_markers) + len(inf.unused) == len(CMU_53)
+    assert sorted([*inf.assigned_markers, *inf.unused]) == sorted(CMU_53)
     assert inf.map.points["right_hand"] == ("RIWR", "ROWR", "RIHAND", "ROHAND")
     assert inf.map.points["left_foot"] == ("LANK", "LHEL", "LMT1", "LMT5", "LTOE")
     assert set(inf.unused) == {"LUPA", "LIEL", "LFRM", "RUPA", "RIEL", "RFRM"} | {

@@ -174,5 +174,18 @@ def test_a_well_named_marker_set_is_segmented_on_all_parts_with_its_assignment_s
     page.eval_on_selector("#markers-panel", "e => e.scrollIntoView({block: 'start'})")
     page.wait_for_timeout(300)
     shot(page, "ui_markers_inferred", full_page=False)
+    # in Japanese the rules and the reasons too (they stayed in English)
+    page.goto(server + "/")
+    page.select_option("#lang-select", "ja")
+    page.click("form.lang button[type=submit]")
+    page.wait_for_selector("html[lang=ja]")
+    page.goto(f"{server}{href}")
+    wait_ready(page)
+    page.wait_for_function("window.buyofu.hub.state.markers !== null")
+    lines = page.locator("#marker-inferred li").all_text_contents()
+    fan = next(x for x in lines if x.startswith("Fan-Tip"))
+    assert "どの身体部位の名前でもありません" in fan, fan
+    ulna = next(x for x in lines if x.startswith("Ulna-R"))
+    assert "身体の語 'ulna'" in ulna and "手首を手とします" in ulna, ulna
     assert errors == []
     ctx.close()

@@ -187,6 +187,15 @@ def test_the_api_docs_page_loads_swagger_ui_from_our_static_files():
 
 
 SERVER_SAID = [  # texts the core, the API and the page send, as they send them
+    # how an inferred marker map read each label (the capture page's marker panel)
+    "named for no body part (a prop or an unknown marker)",
+    "on a limb segment ('upa') that no part point uses",
+    "wrist marker: the label gives no side; a side is never guessed",
+    "ankle marker: 'f' names a position on the 'ankle' markers (another of them has a position word and no side), not a side; a side is never guessed",
+    "body word 'head' (head; no side needed)",
+    "body word 'wrist' (wrist), side 'R' (right); the hand point joins the wrist and hand markers",
+    "body word 'radius' (wrist), side 'L' (left); no hand markers, so the hand is the wrist",
+    "body word 'toe' (foot), side 'R' (right)",
     # the notes of a part's result (the capture page lists them under the lanes)
     "RFIN: 3 gap(s) in its position of at most 0.5 s bridged (boundaries there are listed in filled_boundaries)",
     "root: orientation missing at the start 1.2 s (0.000 to 1.200 s): not bridged, no boundary there",
@@ -292,7 +301,7 @@ READERS_SAID = [
     "POINT:Y_SCREEN is '-X'; only +Y and +Z are supported",
     "units 'cm' given; the file's POINT:UNITS says 'mm'",
     "no body-part marker map matched the labels and no label names a body part; every marker is its own point (give a marker map to get body points)",
-    "no shipped marker map fits; the map was inferred from the labels (20 of 19 markers assigned, 0 unused)",
+    "no shipped marker map fits; the map was inferred from the labels (18 of 19 markers assigned, 1 unused)",
     "marker 35: label 'LTOE' repeats; named 'LTOE#2'",
     "frames where some markers of a point are missing use the others, offset as at the nearest frame with all of them",
     "map_bad.json: line 1 column 3: invalid JSON in marker map: Expecting property name enclosed in double quotes",

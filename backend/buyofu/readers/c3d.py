@@ -685,7 +685,7 @@ def read_c3d(
             )
         if inferred is not None:
             map_info["inference"] = inferred.to_dict()
-            n_used = len(inferred.assignments)
+            n_used = len(inferred.assigned_markers)  # a marker of two points counts once
             assumptions.append(
                 f"no shipped marker map fits; the map was inferred from the labels ({n_used}"
                 f" of {len(raw.labels)} markers assigned, {len(inferred.unused)} unused)"

@@ -400,6 +400,12 @@ class InferredMap:
     unused: dict[str, str] = field(default_factory=dict)  # marker -> why
     unavailable_parts: dict[str, str] = field(default_factory=dict)  # part code -> why
 
+    @property
+    def assigned_markers(self) -> list[str]:
+        """The markers assigned to a point, each once (``C7`` feeds both the chest and the
+        neck: two assignments, one marker), in assignment order."""
+        return list(dict.fromkeys(a.marker for a in self.assignments))
+
     def to_dict(self) -> dict[str, Any]:
         """How the labels were read, as JSON-ready data (the report's ``inference``).
 
