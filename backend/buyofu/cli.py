@@ -96,7 +96,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     e.add_argument(
         "--part",
-        help="part to score (default: RAM when it is the result's only part, else the union"
+        help="part to score (default: the result's only available part, else the union"
         " of every available part; the table says which)",
     )
     e.add_argument(
@@ -474,16 +474,27 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     for tol in tolerances:
         if not (math.isfinite(tol) and 0 <= tol <= 300):
             raise UsageError(f"--tolerance {tol:g}: expected frames at 30 fps, from 0 to 300")
+    missing: list[str] = []
     rows = evaluate_paths(
         Path(args.truth),
         Path(args.results),
         part=args.part.upper() if args.part else None,
         tolerances=tolerances,
+        missing=missing,
     )
     if args.json:
         write_json(rows, sys.stdout)
     else:
         print(format_table(rows, tolerances))
+    if missing:  # scored what has a result; the rest named, not an error
+        shown = ", ".join(missing[:5]) + (
+            f" and {len(missing) - 5} more" if len(missing) > 5 else ""
+        )
+        print(
+            f"buyofu: note: {len(missing)} of {len(missing) + len(rows)} truth files have no"
+            f" result and were not scored: {shown}",
+            file=sys.stderr,
+        )
     return 0
 
 

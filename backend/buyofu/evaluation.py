@@ -22,8 +22,9 @@ TOLERANCES = (5.0, 10.0, 15.0)
 
 
 def scored_part(result: dict[str, Any], part: str | None) -> str | None:
-    """The part a result is scored on: ``part`` when given, else ``RAM`` when it is the
-    result's only part, else None (the union of every available part).
+    """The part a result is scored on: ``part`` when given, else the result's only
+    available part (a DFKI result with the right-arm map has RAM and four unavailable
+    parts), else None (the union of every available part).
 
     Parameters
     ----------
@@ -40,7 +41,8 @@ def scored_part(result: dict[str, Any], part: str | None) -> str | None:
     if part is not None:
         return part
     parts = result.get("parts", {})
-    return "RAM" if parts.get("RAM", {}).get("available") and len(parts) == 1 else None
+    available = [p for p, pr in parts.items() if isinstance(pr, dict) and pr.get("available")]
+    return available[0] if len(available) == 1 else None
 
 
 def same_take(result: dict[str, Any], truth: Truth, result_name: str, truth_name: str) -> None:
@@ -196,7 +198,12 @@ def score_result(
 
 
 def evaluate_paths(
-    truth: Path, results: Path, *, part: str | None, tolerances: Iterable[float]
+    truth: Path,
+    results: Path,
+    *,
+    part: str | None,
+    tolerances: Iterable[float],
+    missing: list[str] | None = None,
 ) -> list[dict[str, Any]]:
     """Pair truth files with result files (by name stem) and score every pair.
 
@@ -211,6 +218,10 @@ def evaluate_paths(
         As in :func:`boundaries_for_scoring`.
     tolerances : iterable of float
         Matching windows in 30 fps frames.
+    missing : list, optional
+        With a results folder: a truth file without its result is appended here (its
+        name) and not scored, instead of being an error; a folder holding none of them
+        is still one.
 
     Returns
     -------
@@ -231,13 +242,17 @@ def evaluate_paths(
     else:
         truths = [truth]
     rows = []
+    skipped: list[str] = []
     for t in truths:
         stem = t.name[: -len(".truth.json")] if t.name.endswith(".truth.json") else t.stem
         if results.is_dir():
             candidates = [results / f"{stem}.json", results / f"{stem}.result.json"]
             rpath = next((c for c in candidates if c.exists()), None)
             if rpath is None:
-                raise MotionFormatError(str(results), "", f"no result {stem}.json for {t.name}")
+                if missing is None:
+                    raise MotionFormatError(str(results), "", f"no result {stem}.json for {t.name}")
+                skipped.append(t.name)
+                continue
         else:
             rpath = results
         tr = load_truth(t)
@@ -247,6 +262,15 @@ def evaluate_paths(
         for tol in tolerances:
             row["scores"][str(tol)] = score_result(res, tr, part, tol, rpath.name).to_dict()
         rows.append(row)
+    if missing is not None:
+        if not rows:
+            raise MotionFormatError(
+                str(results),
+                "",
+                f"no result for any of the {len(truths)} truth files (expected"
+                f" <name>.json or <name>.result.json, such as {skipped[0][: -len('.truth.json')]}.json)",
+            )
+        missing.extend(skipped)
     return rows
 
 

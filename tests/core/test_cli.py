@@ -295,9 +295,22 @@ def test_evaluate_prints_the_paper_table(tmp_path, shared_data):
     out = run("evaluate", "--truth", str(truth), str(result), "--part", "RAM")
     assert out.returncode == 0, out.stderr
     assert "N_c" in out.stdout and "F1" in out.stdout
-    # folders: the truth folder against a folder holding one result is an error naming it
+    # folders: the truth folder against a folder holding one result scores that one and
+    # names the truth files without a result (it was an error naming the first of them)
     out = run("evaluate", "--truth", str(truth.parent), str(tmp_path))
-    assert out.returncode == 2 and "subject1_run1" in out.stderr
+    assert out.returncode == 0, out.stderr
+    assert [line.split()[0] for line in out.stdout.splitlines()[1:4]] == ["subject1_run2"] * 3
+    n = len(list(truth.parent.glob("*.truth.json")))
+    assert out.stderr.startswith(
+        f"buyofu: note: {n - 1} of {n} truth files have no result and were not scored:"
+        " subject1_run1.truth.json, subject1_run3.truth.json"
+    ), out.stderr
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    out = run("evaluate", "--truth", str(truth.parent), str(empty))
+    assert out.returncode == 2
+    assert f"no result for any of the {n} truth files" in out.stderr
+    assert "such as subject1_run1.json" in out.stderr
 
 
 def test_evaluate_refuses_the_truth_of_another_take_and_says_what_it_scored(tmp_path, shared_data):
@@ -320,12 +333,14 @@ def test_evaluate_refuses_the_truth_of_another_take_and_says_what_it_scored(tmp_
     at30 = result_of("subject1_run1", "at30.json", "--fps", "30")
     out = run("evaluate", "--truth", str(truth1), str(at30))
     assert out.returncode == 2 and "at 30 fps" in out.stderr
-    # the same take: scored, and the table names the part (the union by default here)
+    # the same take: scored, and the table names the part: the result's only available
+    # one (it said "union" for the right-arm map's result, RAM and four unavailable parts)
     good = result_of("subject1_run1", "subject1_run1.json")
     out = run("evaluate", "--truth", str(truth1), str(good))
     assert out.returncode == 0, out.stderr
     assert out.stdout.split("\n")[0].split()[:2] == ["recording", "part"]
-    assert out.stdout.split("\n")[1].split()[:2] == ["subject1_run1", "union"]
+    assert out.stdout.split("\n")[1].split()[:2] == ["subject1_run1", "RAM"]
+    assert "(union:" not in out.stdout
     ram = run("evaluate", "--truth", str(truth1), str(good), "--part", "ram", "--json")
     assert json.loads(ram.stdout)[0]["part"] == "RAM"  # as segment --part, any case
     # a part the result does not have: the file, the part and what there is
