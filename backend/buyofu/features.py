@@ -89,6 +89,12 @@ class PartUnavailable(Exception):
 
 
 MAX_GAP_S = 0.2
+# A one-frame jump out and back faster than this (m/s) is a glitch of the capture (a
+# marker swapped or misread for a frame), not movement: a hand or foot tops out at 10-20
+# m/s in a strike or a kick, and turns round only by slowing down. The shared takes' fastest
+# frame-to-frame point speed is 7.9 m/s (CMU 86_01); none has such a frame.
+SPIKE_SPEED = 25.0
+SPIKE_MIN_JUMP = 0.05  # metres: at very high rates a 25 m/s frame is within the jitter
 
 
 @dataclass
@@ -97,7 +103,8 @@ class Bridged:
 
     ``values``: ``(n_frames, k)``, NaN where ``defined`` is False; ``bridged``: the rows
     filled; ``missing_share``: the share of rows missing in the file; ``long_gaps``:
-    ``[start, end)`` rows of the gaps left undefined (longer than the limit, or at an end).
+    ``[start, end)`` rows of the gaps left undefined (longer than the limit, or at an end);
+    ``spikes``: the rows taken out as one-frame spikes (:func:`spike_rows`) and bridged.
     """
 
     values: np.ndarray
@@ -105,6 +112,44 @@ class Bridged:
     bridged: np.ndarray
     missing_share: float
     long_gaps: list[tuple[int, int]]
+    spikes: tuple[int, ...] = ()
+
+
+def spike_rows(x: np.ndarray, fps: float) -> np.ndarray:
+    """The rows of ``(n_frames, 3)`` positions (metres) that are one-frame spikes: the
+    point lies farther from the midpoint of its two neighbours than it could go and come
+    back in one frame at ``SPIKE_SPEED`` (and by more than ``SPIKE_MIN_JUMP``), and
+    farther than the neighbours lie from each other, so it went out and came back.
+
+    Parameters
+    ----------
+    x : np.ndarray
+        ``(n_frames, 3)`` positions in metres; NaN rows are never spikes, nor their
+        neighbours.
+    fps : float
+        Their rate, frames per second.
+
+    Returns
+    -------
+    np.ndarray
+        Sorted row indices (int), none at the first or last row.
+
+    >>> x = np.zeros((5, 3)); x[:, 0] = [0.0, 0.01, 1.0, 0.03, 0.04]
+    >>> spike_rows(x, 120.0).tolist(), spike_rows(x[[0, 1, 3, 4]], 120.0).tolist()
+    ([2], [])
+    """
+    x = np.asarray(x, dtype=np.float64)
+    if x.shape[0] < 3:
+        return np.zeros(0, dtype=np.intp)
+    a, b, c = x[:-2], x[1:-1], x[2:]
+    off = b - 0.5 * (a + c)  # from the neighbours' midpoint
+    across = c - a
+    d_off = np.einsum("ij,ij->i", off, off)  # squared
+    d_across = np.einsum("ij,ij->i", across, across)
+    limit = max(SPIKE_SPEED / fps, SPIKE_MIN_JUMP) ** 2
+    with np.errstate(invalid="ignore"):
+        hit = (d_off > limit) & (d_off > d_across)
+    return np.flatnonzero(hit) + 1
 
 
 def defined_runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -470,7 +515,18 @@ BODY_FRAMES = ("waist_origin", "waist", "waist_heading", "world")
 
 def _gap_notes(name: str, what: str, b: Bridged, fps: float, max_gap: float) -> list[str]:
     notes = []
-    n_short = len(defined_runs(b.bridged))
+    if b.spikes:
+        at = ", ".join(f"{r / fps:.2f}" for r in b.spikes[:5])
+        more = f" and {len(b.spikes) - 5} more" if len(b.spikes) > 5 else ""
+        notes.append(
+            f"{name}: {len(b.spikes)} one-frame spike(s) in its {what} (out and back faster"
+            f" than {SPIKE_SPEED:g} m/s) taken out and bridged, at {at}{more} s"
+        )
+    gaps = b.bridged
+    if b.spikes:  # said above; a gap of the file's own is counted below
+        gaps = gaps.copy()
+        gaps[list(b.spikes)] = False
+    n_short = len(defined_runs(gaps))
     if n_short:
         notes.append(
             f"{name}: {n_short} gap(s) in its {what} of at most {max_gap / fps:.3g} s bridged"
@@ -566,7 +622,17 @@ def prepare_part(
     def position_pair(index: int) -> tuple[Bridged, Bridged]:
         key = ("position", index)
         if key not in memo:
-            native = fill_missing(motion.positions[:, index, :], max_gap)
+            raw = motion.positions[:, index, :]
+            spikes = spike_rows(raw, src_fps)
+            if spikes.size:  # taken out and bridged as a gap of one frame
+                share = float(np.mean(~np.isfinite(raw @ np.ones(raw.shape[1]))))
+                raw = raw.copy()
+                raw[spikes] = np.nan
+                native = fill_missing(raw, max_gap)
+                native.missing_share = share  # what the file misses, not the spikes
+                native.spikes = tuple(spikes.tolist())
+            else:
+                native = fill_missing(raw, max_gap)
             memo[key] = (native, at_rate(native, False))
         return memo[key]
 

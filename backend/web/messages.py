@@ -565,6 +565,13 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         _("{1}: {2} missing for {3} s ({4} to {5} s): not bridged, no boundary there"),
     ),
     (
+        r"^(.+?): (\d+) one-frame spike\(s\) in its (position|orientation) \(out and back faster"
+        r" than (\S+) m/s\) taken out and bridged, at (.+?) s$",
+        _(
+            "{1}: {2} one-frame spike(s) in its {3} (out and back faster than {4} m/s) taken out and bridged, at {5} s"
+        ),
+    ),
+    (
         r"^the waist has no orientation: positions are relative to the waist origin only$",
         _("the waist has no orientation: positions are relative to the waist origin only"),
     ),

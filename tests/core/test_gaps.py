@@ -138,3 +138,42 @@ def test_speed_is_nan_where_a_position_is_missing_even_in_a_one_frame_take():
     assert speed_of(np.zeros((1, 3)), 30.0).tolist() == [0.0]
     x = np.array([[0.0, 0, 0], [np.nan, 0, 0], [1.0, 0, 0], [2.0, 0, 0]])
     assert np.isnan(speed_of(x, 30.0)[1]) and speed_of(x, 30.0)[0] == 0.0
+
+
+@pytest.mark.parametrize("method", ["yukawa2004", "speedvalley2026"])
+def test_one_frame_spikes_are_taken_out_bridged_and_said(method):
+    # A marker misread for one frame (3 m up, 1 m aside) moved yukawa2004's boundaries all
+    # along the take (its thresholds are shares of the speed's range) and gave
+    # speedvalley2026 two more, without a word.
+    clean = to_motion(generate(seconds=20, fps=120, seed=1))
+    spiky = to_motion(generate(seconds=20, fps=120, seed=1))
+    j = spiky.index("rhand")
+    spiky.positions[1200, j, 1] += 3.0
+    spiky.positions[1500, j, 0] -= 1.0
+    a, b = segment(clean, method=method), segment(spiky, method=method)
+    assert b.parts["RAM"].boundaries == a.parts["RAM"].boundaries
+    assert (
+        "rhand: 2 one-frame spike(s) in its position (out and back faster than 25 m/s)"
+        " taken out and bridged, at 10.00, 12.50 s"
+    ) in b.parts["RAM"].notes
+    assert not any("gap(s)" in n for n in b.parts["RAM"].notes)  # not counted as the file's
+    assert not any("spike" in n for n in a.parts["RAM"].notes)
+    pm = auto_part_map(spiky)
+    (feed,) = prepare_part(spiky, pm, "RAM")
+    assert feed.missing_share == 0.0  # the file misses nothing
+
+
+def test_fast_movement_is_not_a_spike():
+    from buyofu.features import spike_rows
+
+    t = np.arange(240) / 120.0
+    x = np.zeros((240, 3))
+    x[:, 0] = 15.0 * t  # 15 m/s one way: fast, but not out and back
+    x[120:, 0] = x[119, 0] - 15.0 * (t[120:] - t[119])  # a reversal that slows to turn
+    x[:, 0] = np.convolve(np.pad(x[:, 0], 3, mode="edge"), np.ones(7) / 7, "valid")
+    assert spike_rows(x, 120.0).tolist() == []
+    x[60, 2] = np.nan  # missing rows are never spikes, nor their neighbours
+    assert spike_rows(x, 120.0).tolist() == []
+    x[100, 1] += 0.3  # 0.3 m away for one frame at 120 fps: 36 m/s out and back
+    assert spike_rows(x, 120.0).tolist() == [100]
+    assert spike_rows(x[::4], 30.0).tolist() == []  # at 30 fps, 0.3 m a frame is 9 m/s

@@ -403,7 +403,13 @@ class InferredMap:
     @property
     def assigned_markers(self) -> list[str]:
         """The markers assigned to a point, each once (``C7`` feeds both the chest and the
-        neck: two assignments, one marker), in assignment order."""
+        neck: two assignments, one marker).
+
+        Returns
+        -------
+        list of str
+            Marker labels in assignment order.
+        """
         return list(dict.fromkeys(a.marker for a in self.assignments))
 
     def to_dict(self) -> dict[str, Any]:
