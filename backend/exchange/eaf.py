@@ -16,7 +16,7 @@ imports as a manual run of the capture (``exchange.importer.import_eaf``).
 from __future__ import annotations
 
 import tempfile
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 from lxml import etree
@@ -77,9 +77,30 @@ def _safe_xml(data: bytes, name: str) -> None:
         raise InvalidInput("file", f"{name}: not an ELAN file (no ANNOTATION_DOCUMENT)")
 
 
-def boundaries_from_eaf(data: bytes, name: str, fps: float, n_frames: int) -> dict[str, Any]:
+def linked_media_warnings(eaf: Any, name: str, take_name: str) -> list[str]:
+    """What says an ELAN file may be of another take: it links media files, none of them
+    named as the capture's file (``take_name``). An ELAN file that links nothing, or this
+    take among others, says nothing."""
+    linked = [
+        PurePosixPath(str(m.get("RELATIVE_MEDIA_URL") or m.get("MEDIA_URL") or "")).name
+        for m in getattr(eaf, "media_descriptors", [])
+    ]
+    linked = [n.removeprefix("file:") for n in linked if n]
+    if not linked or PurePosixPath(take_name).name in linked:
+        return []
+    return [
+        f"{name}: the ELAN file links the media {linked[0]!r}, not this capture's file"
+        f" {PurePosixPath(take_name).name!r}: it may be of another take"
+    ]
+
+
+def boundaries_from_eaf(
+    data: bytes, name: str, fps: float, n_frames: int, take_name: str = ""
+) -> tuple[dict[str, Any], list[str]]:
     """The part tiers of an ELAN file as a manual run's ``parts`` (``{part:
-    {"boundaries": [...]}}``); raises InvalidInput naming the file and the tier."""
+    {"boundaries": [...]}}``), and warnings (:func:`linked_media_warnings`, for the
+    capture's file ``take_name``: a file renamed on the way is not refused); raises
+    InvalidInput naming the file and the tier."""
     import pympi
 
     if len(data) > MAX_EAF_BYTES:
@@ -111,4 +132,4 @@ def boundaries_from_eaf(data: bytes, name: str, fps: float, n_frames: int) -> di
                 if 1 <= frame <= n_frames - 1:
                     edges.add(frame)
         parts[tier] = {"boundaries": sorted(edges)}
-    return parts
+    return parts, (linked_media_warnings(eaf, name, take_name) if take_name else [])

@@ -579,9 +579,16 @@ def _write_notations(
     NotationItem.objects.bulk_create(rows, batch_size=2000)
 
 
-def import_eaf(user: Any, capture: Capture, data: bytes, name: str) -> SegmentationRun:
-    """An ELAN file (as exported, then corrected in ELAN) as a manual run of ``capture``."""
-    parts = boundaries_from_eaf(data, name, capture.fps, capture.n_frames)
+def import_eaf(
+    user: Any, capture: Capture, data: bytes, name: str, warnings: list[str] | None = None
+) -> SegmentationRun:
+    """An ELAN file (as exported, then corrected in ELAN) as a manual run of ``capture``;
+    what suggests it is of another take (the media it links) goes into ``warnings``."""
+    parts, said = boundaries_from_eaf(
+        data, name, capture.fps, capture.n_frames, take_name=capture.original_name
+    )
+    if warnings is not None:
+        warnings.extend(said)
     return create_manual_run(capture, user, parts, source=f"ELAN {Path(name).name}"[:255])
 
 
@@ -656,14 +663,18 @@ def run_import(import_id: str, worker: str) -> None:
                 raise ServiceError("the capture of this ELAN file was deleted")
             step(0.3)
             with transaction.atomic():
-                run = import_eaf(job.owner, job.capture, local.read_bytes(), job.original_name)
+                warned: list[str] = []
+                run = import_eaf(
+                    job.owner, job.capture, local.read_bytes(), job.original_name, warned
+                )
                 done = jobs.finish(
                     Import,
                     import_id,
                     worker,
                     captures=[str(job.capture_id)],
                     summary={"added": {"runs": 1}, "run": str(run.id),
-                             "message": f"added manual run {run.id} of capture {job.capture_id}"},
+                             "message": f"added manual run {run.id} of capture {job.capture_id}",
+                             "warnings": warned},
                     timings={"total_s": time.perf_counter() - t0},
                 )  # fmt: skip
                 if not done:

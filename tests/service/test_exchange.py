@@ -8,6 +8,7 @@ import hashlib
 import io
 import json
 import os
+import re
 import stat
 import subprocess
 import sys
@@ -305,11 +306,34 @@ def test_an_eaf_corrected_in_elan_imports_as_a_manual_run(world, owner, tmp_path
         eaf.add_annotation("RAM", s, e, "")
     pympi.Elan.to_eaf(str(tmp_path / "fixed.eaf"), eaf)
     before = SegmentationRun.objects.count()
-    run = import_eaf(owner, a, (tmp_path / "fixed.eaf").read_bytes(), "fixed.eaf")
+    warned: list[str] = []
+    run = import_eaf(owner, a, (tmp_path / "fixed.eaf").read_bytes(), "fixed.eaf", warned)
     assert SegmentationRun.objects.count() == before + 1
     assert run.kind == "manual" and run.source == "ELAN fixed.eaf"
     assert run.result["parts"]["RAM"]["boundaries"] == [round(a.fps), round(2.5 * a.fps)]
     assert list(run.result["parts"]) == ["RAM"]
+    assert warned == []  # it links this take's file
+
+
+def test_an_eaf_of_another_take_imports_with_a_warning_naming_both_files(world, owner, tmp_path):
+    # an ELAN file exported for take B and imported onto take A said nothing
+    a, b = world["a"], world["b"]
+    assert a.original_name != b.original_name
+    with zipfile.ZipFile(export(owner, [a], tmp_path)) as zf:
+        data = zf.read(f"captures/{a.id}/take21.eaf")
+    linked = data.replace(
+        a.original_name.encode(), b"other_take.bvh"
+    )  # as if exported from another take
+    warned: list[str] = []
+    import_eaf(owner, a, linked, "b.eaf", warned)
+    assert warned == [
+        f"b.eaf: the ELAN file links the media 'other_take.bvh', not this capture's file"
+        f" {a.original_name!r}: it may be of another take"
+    ]
+    nolink = re.sub(rb"<MEDIA_DESCRIPTOR[^>]*/>", b"", data)
+    warned = []
+    import_eaf(owner, a, nolink, "c.eaf", warned)
+    assert warned == []  # nothing linked: nothing to say
 
 
 def test_an_eaf_with_entities_is_refused(world, owner):

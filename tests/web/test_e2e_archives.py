@@ -84,7 +84,42 @@ def test_export_download_and_import_on_the_archives_page(
         page.text_content("#import-status")
         == "Done: nothing added, every record of the archive is here already."
     )
-    assert page.locator("#jobs li").count() == 2
+    # an ELAN file of another take (its media link says so) imports onto this one, warned
+    other = tmp_path / "other.eaf"
+    other.write_bytes(eaf.read_bytes().replace(b"fuji.bvh", b"another_take.bvh"))
+    page.set_input_files("#import-file", str(other))
+    page.select_option("#import-capture", cid)
+    page.click("#import-send")
+    page.wait_for_function(
+        "() => document.getElementById('import-status').textContent.includes('manual run')",
+        timeout=60_000,
+    )
+    page.wait_for_selector("#import-warnings:not([hidden])")
+    assert page.locator("#import-warnings li").all_inner_texts() == [
+        "other.eaf: the ELAN file links the media 'another_take.bvh', not this capture's file"
+        " 'fuji.bvh': it may be of another take"
+    ]
+    page.wait_for_function("() => document.querySelectorAll('#jobs li').length === 3")
+    listed = [x for x in page.locator("#jobs li").all_inner_texts() if "other.eaf" in x]
+    assert len(listed) == 1 and "⚠ other.eaf: the ELAN file links" in listed[0], listed
+    for w, h in SIZES:
+        page.set_viewport_size({"width": w, "height": h})
+        page.locator("#import-warnings").scroll_into_view_if_needed()
+        shot(page, f"ui_archives_import_warning_{w}_en", full_page=False)
+    ctx.add_cookies([{"name": "django_language", "value": "ja", "url": server}])
+    page.reload()
+    page.wait_for_selector("html[lang=ja]", state="attached")
+    page.set_input_files("#import-file", str(other))
+    page.select_option("#import-capture", cid)
+    page.click("#import-send")
+    page.wait_for_selector("#import-warnings:not([hidden])", timeout=60_000)
+    said = page.locator("#import-warnings li").inner_text()
+    assert "別のテイクのものかもしれません" in said and "another_take.bvh" in said, said
+    for w, h in SIZES:
+        page.set_viewport_size({"width": w, "height": h})
+        page.locator("#import-warnings").scroll_into_view_if_needed()
+        shot(page, f"ui_archives_import_warning_{w}_ja", full_page=False)
+    ctx.add_cookies([{"name": "django_language", "value": "en", "url": server}])
     assert not errors, errors
 
     for lang in ("en", "ja"):

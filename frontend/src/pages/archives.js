@@ -4,7 +4,7 @@
 import * as api from "../api.js";
 import { importFields, importProblem, importSummary, jobRows, progressMessage } from "../model/archives.js";
 import { formatBytes } from "../model/query.js";
-import { t } from "../i18n.js";
+import { serverText, t } from "../i18n.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -62,6 +62,7 @@ async function showJobs() {
     else if (kind === "import" && job.status === "succeeded") {
       const [key, vars] = importSummary(job.summary);
       li.textContent += ` — ${t(key, vars)}`;
+      for (const w of job.summary.warnings || []) li.textContent += ` ⚠ ${serverText(w)}`;
     }
     if (href) {
       const a = document.createElement("a");
@@ -121,11 +122,27 @@ $("export-form").addEventListener("submit", async (ev) => {
   }
 });
 
+/** What the import warns of (an ELAN file that links another take's media), listed. */
+function showImportWarnings(summary) {
+  const warnings = (summary && summary.warnings) || [];
+  const ul = $("import-warnings");
+  ul.hidden = warnings.length === 0;
+  ul.replaceChildren(
+    ...warnings.map((w) => {
+      const li = document.createElement("li");
+      li.className = "warning";
+      li.textContent = serverText(w);
+      return li;
+    }),
+  );
+}
+
 $("import-form").addEventListener("submit", async (ev) => {
   ev.preventDefault();
   const status = $("import-status");
   const error = $("import-error");
   error.textContent = "";
+  showImportWarnings(null);
   const file = $("import-file").files[0] || null;
   const capture = $("import-capture").value;
   const problem = importProblem(file ? file.name : "", capture);
@@ -153,6 +170,7 @@ $("import-form").addEventListener("submit", async (ev) => {
       $("import-progress").value = 1;
       const [key, vars] = importSummary(job.summary);
       status.textContent = t(key, vars);
+      showImportWarnings(job.summary);
     } else {
       status.textContent = "";
       line(error, progressMessage("import", job));
