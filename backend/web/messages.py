@@ -60,7 +60,7 @@ MESSAGES = {
     "capture.signIn": _("Sign in"),
     "capture.loadError": _("Could not load the capture: {error}"),
     "lane.unavailable": _("not available: {reason}"),
-    "run.notes": _("Notes on this run ({n}): gaps, pieces, the body frame"),
+    "run.notes": _("Notes on this run ({n}): parts not available, gaps, pieces, the body frame"),
     "lane.block": _("{part} primitive {index}: {start} – {end} s ({duration} s)"),
     "lane.tick": _("boundary at {time} s (frame {frame}); {cases}"),
     "lane.filled": _("in a short gap of missing samples that was filled in: less certain"),
@@ -499,6 +499,13 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
     (r"^no valid sample$", _("no valid sample")),
     (r"^fewer than 2 frames$", _("fewer than 2 frames")),
     (r"^the run has no boundaries for this part$", _("the run has no boundaries for this part")),
+    (
+        r"^(.+): the ELAN file links the media ('.+'), not this capture's file ('.+'): it may"
+        r" be of another take$",
+        _(
+            "{1}: the ELAN file links the media {2}, not this capture's file {3}: it may be of another take"
+        ),
+    ),
     # how an inferred marker map read each label (buyofu.readers.marker_inference)
     (
         r"^named for no body part \(a prop or an unknown marker\)$",

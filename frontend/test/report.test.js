@@ -87,20 +87,23 @@ test("a C3D report without rotations or units still reads", () => {
   assert.deepEqual(notes, []);
 });
 
-test("a run's notes are listed per part in part order, each through the server-text lookup", () => {
+test("a run's notes are listed in part order, once for the parts that share one", () => {
   const result = {
     parts: {
       LG: { available: true, notes: ["the take is 0.10 s long, under 0.5 s: too short"] },
       HD: { available: false, reason: "no head point", notes: [] },
-      RAM: { available: true, notes: ["rhand: 2 gap(s) in its position of at most 0.5 s bridged", "segmented in 2 piece(s)"] },
+      RAM: {
+        available: true,
+        notes: ["rhand: 2 gap(s) in its position of at most 0.5 s bridged", "the take is 0.10 s long, under 0.5 s: too short"],
+      },
       LAM: { available: true },
     },
   };
   const upper = (s) => s.toUpperCase();
-  assert.deepEqual(runNotes(result, upper), [
-    ["RAM", "RHAND: 2 GAP(S) IN ITS POSITION OF AT MOST 0.5 S BRIDGED"],
-    ["RAM", "SEGMENTED IN 2 PIECE(S)"],
-    ["LG", "THE TAKE IS 0.10 S LONG, UNDER 0.5 S: TOO SHORT"],
+  assert.deepEqual(runNotes(result, upper, (r) => `n/a: ${r}`), [
+    [["HD"], "n/a: NO HEAD POINT"], // the lane cuts it to its width; here it is whole
+    [["RAM"], "RHAND: 2 GAP(S) IN ITS POSITION OF AT MOST 0.5 S BRIDGED"],
+    [["RAM", "LG"], "THE TAKE IS 0.10 S LONG, UNDER 0.5 S: TOO SHORT"],
   ]);
   assert.deepEqual(runNotes(null), []);
   assert.deepEqual(runNotes({ boundaries: {} }), []); // a manual run has no parts' notes

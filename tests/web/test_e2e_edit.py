@@ -332,8 +332,16 @@ def test_runs_are_named_shown_with_their_parameters_and_compared_in_seconds(
     ctx.close()
 
 
+def notes_shots(page, shot, lang: str) -> None:
+    for w, h in SIZES:
+        page.set_viewport_size({"width": w, "height": h})
+        page.eval_on_selector("#lanes-h", "e => e.scrollIntoView({block: 'start'})")
+        page.wait_for_timeout(300)
+        shot(page, f"ui_capture_run_notes_{w}_{lang}", full_page=False)
+
+
 def test_a_runs_notes_are_listed_under_the_lanes_in_both_languages(
-    browser, server, make_user, tmp_path
+    browser, server, make_user, shot, tmp_path
 ):
     """A part's notes (gaps bridged or not, pieces, the body frame, a take too short) were
     in the run's JSON and the CLI only; the capture page lists them under the lanes."""
@@ -358,17 +366,20 @@ def test_a_runs_notes_are_listed_under_the_lanes_in_both_languages(
     page.click("#run-notes-summary")  # folded: the lanes stay where they were
     run_id = page.evaluate("window.buyofu.hub.state.run.id")
     parts = page.request.get(f"{server}/api/runs/{run_id}/").json()["result"]["parts"]
-    expected = [
-        f"{part}: {note}"
-        for part in ("HD", "BD", "RAM", "LAM", "LG")
-        for note in parts.get(part, {}).get("notes", [])
-    ]
+    said = {n for pr in parts.values() for n in pr.get("notes", [])}
+    assert any("under 0.5 s: too short" in n for n in said), said
     shown = page.locator("#run-notes li").all_inner_texts()
-    assert len(shown) == len(expected) >= 5, (shown, expected)
-    heads = [(s.split(" ", 1)[0], e.split(":", 1)[0]) for s, e in zip(shown, expected, strict=True)]
-    assert all(a == b for a, b in heads), (heads, shown)
-    assert all("under 0.5 s: too short" in s for s in shown), shown
-    assert f"({len(expected)})" in page.inner_text("#run-notes-summary")
+    # one line per text, with the parts that share it (the same note five times before)
+    assert len(shown) == len(said), (shown, said)
+    short = next(x for x in shown if "under 0.5 s: too short" in x)
+    sharing = [
+        p
+        for p in ("HD", "BD", "RAM", "LAM", "LG")
+        if any("too short" in n for n in parts[p]["notes"])
+    ]
+    assert short.startswith(", ".join(sharing) + ": the take is 0.20 s long"), short
+    assert f"({len(said)})" in page.inner_text("#run-notes-summary")
+    notes_shots(page, shot, "en")
     page.goto(server + "/")
     page.select_option("#lang-select", "ja")
     page.click("form.lang button[type=submit]")
@@ -380,4 +391,5 @@ def test_a_runs_notes_are_listed_under_the_lanes_in_both_languages(
     shown = page.locator("#run-notes li").all_inner_texts()
     assert all("0.5 秒未満です" in s for s in shown), shown
     assert "この実行の注記" in page.inner_text("#run-notes-summary")
+    notes_shots(page, shot, "ja")
     assert not errors, errors

@@ -80,18 +80,26 @@ export function reportRows(ingest, partMap, t, text = (s) => s) {
 }
 
 /**
- * A run's notes per part, `[[part, text]...]` in part order: what the method says of
- * each part (gaps bridged or not, pieces between long gaps, the body frame used, a take
- * too short for boundaries), as the run's JSON has them in `result.parts[part].notes`.
- * A part it could not segment says why on its lane, not here.
+ * A run's notes, `[[parts, text]...]`: for a part the method could not segment, why
+ * (`result.parts[part].reason`, through `unavailable`: the lane shows it too, cut to the
+ * lane's width), then what the method says of each part (gaps bridged or not, pieces
+ * between long gaps, the body frame used, a take too short for boundaries), as the run's
+ * JSON has them in `result.parts[part].notes`. A text several parts share is listed once
+ * with all of them (`parts` in part order), where it first comes.
  */
-export function runNotes(result, text = (s) => s) {
-  const out = [];
+export function runNotes(result, text = (s) => s, unavailable = (reason) => reason) {
+  const byText = new Map();
   const parts = result?.parts || {};
+  const add = (part, said) => {
+    if (!byText.has(said)) byText.set(said, []);
+    const list = byText.get(said);
+    if (!list.includes(part)) list.push(part);
+  };
   for (const part of PART_ORDER) {
     const pr = parts[part];
     if (!pr) continue;
-    for (const note of pr.notes || []) out.push([part, text(note)]);
+    if (pr.available === false && pr.reason) add(part, unavailable(text(pr.reason)));
+    for (const note of pr.notes || []) add(part, text(note));
   }
-  return out;
+  return [...byText].map(([said, list]) => [list, said]);
 }

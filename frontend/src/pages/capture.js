@@ -71,13 +71,14 @@ async function showRun(id) {
 
 /** The shown run's notes per part, under the lanes' heading (none: hidden). */
 function showRunNotes(run) {
-  const notes = runNotes(run && run.result, serverText);
+  const notes = runNotes(run && run.result, serverText, (reason) => t("lane.unavailable", { reason }));
   $("run-notes-panel").hidden = notes.length === 0;
   $("run-notes-summary").textContent = t("run.notes", { n: notes.length });
   $("run-notes").replaceChildren(
-    ...notes.map(([part, text]) => {
+    ...notes.map(([parts, text]) => {
       const li = document.createElement("li");
-      li.textContent = `${partName(part)}: ${text}`;
+      const who = parts.length === 1 ? partName(parts[0]) : parts.join(", ");
+      li.textContent = `${who}: ${text}`;
       return li;
     }),
   );
