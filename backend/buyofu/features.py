@@ -516,11 +516,10 @@ BODY_FRAMES = ("waist_origin", "waist", "waist_heading", "world")
 def _gap_notes(name: str, what: str, b: Bridged, fps: float, max_gap: float) -> list[str]:
     notes = []
     if b.spikes:
-        at = ", ".join(f"{r / fps:.2f}" for r in b.spikes[:5])
-        more = f" and {len(b.spikes) - 5} more" if len(b.spikes) > 5 else ""
+        at = ", ".join([f"{r / fps:.2f}" for r in b.spikes[:5]] + ["…"] * (len(b.spikes) > 5))
         notes.append(
             f"{name}: {len(b.spikes)} one-frame spike(s) in its {what} (out and back faster"
-            f" than {SPIKE_SPEED:g} m/s) taken out and bridged, at {at}{more} s"
+            f" than {SPIKE_SPEED:g} m/s) taken out and bridged, at {at} s"
         )
     gaps = b.bridged
     if b.spikes:  # said above; a gap of the file's own is counted below

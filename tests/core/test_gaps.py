@@ -161,6 +161,13 @@ def test_one_frame_spikes_are_taken_out_bridged_and_said(method):
     pm = auto_part_map(spiky)
     (feed,) = prepare_part(spiky, pm, "RAM")
     assert feed.missing_share == 0.0  # the file misses nothing
+    for k in range(7):  # more than five: the first five times, then an ellipsis
+        spiky.positions[200 + 100 * k, j, 2] += 1.0
+    (feed,) = prepare_part(spiky, pm, "RAM")
+    assert (
+        "rhand: 9 one-frame spike(s) in its position (out and back faster than 25 m/s) taken"
+        " out and bridged, at 1.67, 2.50, 3.33, 4.17, 5.00, … s"
+    ) in feed.notes
 
 
 def test_fast_movement_is_not_a_spike():

@@ -33,6 +33,16 @@ def upload_take(page, server: str, tmp_path, title: str) -> str:
     return page.get_attribute("#capture-link", "href")
 
 
+def reopen_in_japanese(page, server: str, href: str) -> None:
+    """Choose Japanese in the language menu (as a visitor does), then open ``href`` again."""
+    page.goto(server + "/")
+    page.select_option("#lang-select", "ja")
+    page.click("form.lang button[type=submit]")
+    page.wait_for_selector("html[lang=ja]")
+    page.goto(server + href)
+    wait_ready(page)
+
+
 def set_frame(page, frame: int) -> None:
     page.evaluate(
         "(f) => { const s = document.getElementById('scrub'); s.value = String(f);"
@@ -311,12 +321,7 @@ def test_runs_are_named_shown_with_their_parameters_and_compared_in_seconds(
     page.locator('#compare-out details[data-part="RAM"] summary').click()
     page.locator("#score-out .score-legend summary").click()
     runs_shots(page, shot, "en")
-    page.goto(server + "/")
-    page.select_option("#lang-select", "ja")
-    page.click("form.lang button[type=submit]")
-    page.wait_for_selector("html[lang=ja]")
-    page.goto(server + href)
-    wait_ready(page)
+    reopen_in_japanese(page, server, href)
     page.wait_for_selector("#edit-draft:not([hidden])")
     assert "復元しました" in page.inner_text("#edit-draft")
     page.wait_for_selector('#score-out th[data-key="f1"] abbr')
@@ -380,12 +385,7 @@ def test_a_runs_notes_are_listed_under_the_lanes_in_both_languages(
     assert short.startswith(", ".join(sharing) + ": the take is 0.20 s long"), short
     assert f"({len(said)})" in page.inner_text("#run-notes-summary")
     notes_shots(page, shot, "en")
-    page.goto(server + "/")
-    page.select_option("#lang-select", "ja")
-    page.click("form.lang button[type=submit]")
-    page.wait_for_selector("html[lang=ja]")
-    page.goto(server + href)
-    wait_ready(page)
+    reopen_in_japanese(page, server, href)
     page.wait_for_selector("#run-notes-panel:not([hidden])")
     page.click("#run-notes-summary")
     shown = page.locator("#run-notes li").all_inner_texts()
