@@ -205,6 +205,16 @@ def test_compose_stretch_undo_play_and_export(browser, server, composed, shot):
     page.set_viewport_size({"width": 1280, "height": 720})
     page.wait_for_timeout(300)
     shot(page, "ui_notation_1280")
+    # the time slider is one control high, the player's controls right above it (it was
+    # stretched to 8rem in the player's flex column: a blank band above and below it)
+    gap = page.evaluate(
+        """() => {
+      const s = document.getElementById('scrub').getBoundingClientRect();
+      const c = document.querySelector('.player .controls').getBoundingClientRect();
+      return {height: s.height, gap: s.top - c.bottom};
+    }"""
+    )
+    assert gap["height"] < 40 and gap["gap"] < 20, gap
     assert not errors, errors
 
     # Japanese: every string of the page in Japanese
