@@ -256,6 +256,12 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
     page.goto(f"{server}/symbols/{keep}/")
     page.wait_for_selector("#symbol[data-ready=true]", state="attached", timeout=30_000)
     assert "招き手" in page.inner_text("#y-about")
+    # headed by its title; the long code on the line under it (it led the heading)
+    sym = api(page, server, f"/api/symbols/{keep}/")[1]
+    assert page.inner_text("h1") in (sym["title_en"], sym["title_ja"]) and sym["code"] not in (
+        page.inner_text("h1")
+    )
+    assert page.inner_text("#y-code") == f"{sym['code']} ·"
     kinds = page.locator("#y-history tr").evaluate_all("rs => rs.map(r => r.dataset.kind)")
     for kind in ("confirmed", "renamed", "merged", "split"):
         assert kind in kinds, kinds

@@ -57,9 +57,12 @@ $("y-toggle").addEventListener("click", () => {
 });
 
 function about(sym) {
-  $("y-code").textContent = sym.code;
-  $("y-title").textContent = symbolTitle(sym, lang);
-  document.title = `${sym.code} · ${document.title}`;
+  // the title is the heading; the code (long: genre-who-when-what-show-times) under it,
+  // once (a symbol without a title is headed by its code)
+  const title = symbolTitle(sym, lang);
+  $("y-title").textContent = title;
+  $("y-code").textContent = title === sym.code ? "" : `${sym.code} ·`;
+  document.title = `${title} · ${document.title}`;
   $("y-meta").textContent = t("symbol.meta", { part: partName(sym.part), n: sym.n_members, owner: sym.owner || "", visibility: t(`visibility.${sym.visibility}`) });
   const rows = [
     [t("symbol.code"), sym.code, "mono"],
