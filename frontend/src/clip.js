@@ -22,7 +22,7 @@
 import * as THREE from "three";
 import * as api from "./api.js";
 import { bonePairs, decodeMotion, fillFrame } from "./model/motion.js";
-import { clipRange, loopFrame, partPoints, rangeBounds, sequenceAt } from "./model/clip.js";
+import { clipCamera, clipRange, loopFrame, partPoints, rangeBounds, sequenceAt } from "./model/clip.js";
 import { t } from "./i18n.js";
 
 const BACKGROUND = 0xf7f5f0;
@@ -75,10 +75,9 @@ function makeView(take, primitive) {
   grid.position.set(box.center[0], box.min[1], box.center[2]);
   scene.add(grid);
   const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 200);
-  const reach = Math.max(box.size, 0.4);
-  const cy = (box.min[1] + box.max[1]) / 2;
-  camera.position.set(box.center[0] + reach * 0.35, cy + reach * 0.35, box.center[2] + reach * 2.1);
-  camera.lookAt(box.center[0], cy, box.center[2]);
+  const view = clipCamera(box);
+  camera.position.set(...view.position);
+  camera.lookAt(...view.target);
 
   function setFrame(frame) {
     const f = Math.max(start, Math.min(end - 1, frame));

@@ -1,6 +1,6 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { clipRange, loopFrame, partPoints, rangeBounds, sequenceAt, sequenceDuration } from "../src/model/clip.js";
+import { clipCamera, clipRange, loopFrame, partPoints, rangeBounds, sequenceAt, sequenceDuration } from "../src/model/clip.js";
 
 test("a looped clip stays inside its range and wraps at its end", () => {
   // 30 fps, frames [10, 40): 30 frames, one second
@@ -69,4 +69,20 @@ test("a primitive's part points come from the capture's part map; ranges are cla
   assert.deepEqual(clipRange({ start_frame: 10, end_frame: 20 }, 100), { start: 10, end: 20 });
   assert.deepEqual(clipRange({ start_frame: 95, end_frame: 120 }, 100), { start: 95, end: 100 });
   assert.deepEqual(clipRange({ start_frame: 5, end_frame: 5 }, 100), { start: 5, end: 6 });
+});
+
+test("the clip camera looks across the movement, from the side of the shorter extent", () => {
+  // an arm reaching 0.6 m along z (toward the old camera, which saw it as a dot)
+  const reach = { min: [0, 1, 0], max: [0.1, 1.2, 0.6], center: [0.05, 1.1, 0.3], size: 0.6 };
+  const a = clipCamera(reach);
+  assert.deepEqual(a.target, [0.05, 1.1, 0.3]);
+  assert.ok(a.position[0] - 0.05 > 1.2, a.position); // from the side (x), 2.1 × 0.6 away
+  assert.ok(Math.abs(a.position[2] - 0.3) < 0.25, a.position);
+  // a dancer travelling 3 m along x: from the front (z), far enough for the 3 m
+  const travel = { min: [-1.5, 0, -0.2], max: [1.5, 1.8, 0.2], center: [0, 0.9, 0], size: 3 };
+  const b = clipCamera(travel);
+  assert.ok(b.position[2] > 6 && Math.abs(b.position[0]) < 1.1, b.position);
+  // a still point: at least 0.4 m of view
+  const dot = { min: [0, 0, 0], max: [0, 0, 0], center: [0, 0, 0], size: 0.1 };
+  assert.ok(clipCamera(dot).position[2] >= 0.84 - 1e-9);
 });

@@ -64,6 +64,27 @@ export function rangeBounds(motion, start, end) {
   return { min, max, center, size };
 }
 
+/**
+ * Where a clip's camera stands and looks, for a range's box (`rangeBounds`): across the
+ * movement, from the side of the box's shorter horizontal extent (an arm reaching along
+ * the camera's line of sight looked like a dot), far enough for the two extents it sees
+ * (the longer horizontal one and the height) to fill about three quarters of a 35°
+ * view, plus half the depth; a little from above and aside. `{position, target}`.
+ */
+export function clipCamera(box) {
+  const ext = [0, 1, 2].map((ax) => box.max[ax] - box.min[ax]);
+  const alongX = ext[2] > ext[0]; // deeper than wide: look along x
+  const seen = Math.max(alongX ? ext[2] : ext[0], ext[1], 0.4);
+  const depth = alongX ? ext[0] : ext[2];
+  const dist = seen * 2.1 + depth / 2;
+  const cy = (box.min[1] + box.max[1]) / 2;
+  const [cx, , cz] = box.center;
+  const position = alongX
+    ? [cx + dist, cy + seen * 0.35, cz + seen * 0.35]
+    : [cx + seen * 0.35, cy + seen * 0.35, cz + dist];
+  return { position, target: [cx, cy, cz] };
+}
+
 /** Indices of the skeleton's points that belong to `part` in a capture's part map
  * (`part_map.parts[part].points` are names); empty when the map does not say. */
 export function partPoints(skeleton, partMap, part) {
