@@ -213,6 +213,18 @@ def test_docs_screenshots(browser, server, make_user, shot, tmp_path):
                     page.eval_on_selector("#lanes-h", "e => e.scrollIntoView({block: 'start'})")
                     page.wait_for_timeout(600)
                     shot(page, f"ui_capture_gaps_lanes_{w}_{lang}", full_page=False)
+                # the run's notes, opened: the bridged gaps named with their point
+                page.click("#run-notes-summary")
+                notes = page.locator("#run-notes li").all_inner_texts()
+                bridged = (
+                    "gap(s) in its position" if lang == "en" else "の欠測 2 か所を補間しました"
+                )
+                assert any(n.startswith("RAM") and bridged in n for n in notes), notes
+                for w, h in SIZES:
+                    page.set_viewport_size({"width": w, "height": h})
+                    page.eval_on_selector("#lanes-h", "e => e.scrollIntoView({block: 'start'})")
+                    page.wait_for_timeout(300)
+                    shot(page, f"ui_capture_gaps_notes_{w}_{lang}", full_page=False)
                 ticks = page.locator('.lane[data-part="RAM"] .tick.filled')
                 frames = ticks.evaluate_all("els => els.map(e => Number(e.dataset.frame))")
                 assert sorted(frames) == sorted(filled)

@@ -64,5 +64,7 @@ def test_the_cancel_button_stops_a_suggestion_while_it_clusters(browser, server,
     page.reload()
     page.wait_for_selector("body[data-suggestion=canceled]", state="attached", timeout=30_000)
     assert page.inner_text("#s-status") == "Canceled."
+    # the earlier list is fetched after the suggestion itself: wait for it, then count
+    page.wait_for_selector(f'#s-earlier button[data-suggestion="{sid}"]', timeout=10_000)
     assert page.locator(f'#s-earlier button[data-suggestion="{sid}"]').count() == 1
     assert not errors, errors

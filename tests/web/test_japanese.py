@@ -53,6 +53,10 @@ ALLOWED = {
     "English",
     # key names as printed on the keys (a Japanese keyboard prints them so too)
     "Ctrl", "Shift", "Alt", "Esc", "Enter", "Home", "End", "Space",
+    # rotation orders, as the file's channels give them (the reader's report)
+    "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX",
+    # C3D parameters named as the file names them (POINT:Y_SCREEN, POINT:RATE ...)
+    "POINT", "Y_SCREEN", "X_SCREEN", "RATE", "LABELS", "UNITS", "SCALE",
 }
 # fmt: on
 FILE_NAME = re.compile(r"^([\w\-]+)?\.(bvh|c3d|amc|asf|csv|json|png|svg|zip|eaf|xml)$", re.I)
