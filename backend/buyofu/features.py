@@ -152,6 +152,55 @@ def spike_rows(x: np.ndarray, fps: float) -> np.ndarray:
     return np.flatnonzero(hit) + 1
 
 
+def take_out_spikes(x: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
+    """``x`` with each one-frame spike (:func:`spike_rows`) replaced by interpolation
+    between the samples on either side, whatever the longest gap bridged, and the rows
+    replaced.
+
+    Spikes two frames apart make the good frame between them look like one too (it lies
+    far from both neighbours' midpoint); so a candidate is kept only if it also lies that
+    far from the median of the five samples around it (per axis), which the good frame
+    between two spikes does not.
+
+    Parameters
+    ----------
+    x : np.ndarray
+        ``(n_frames, 3)`` positions in metres.
+    fps : float
+        Their rate, frames per second.
+
+    Returns
+    -------
+    tuple of np.ndarray
+        The positions (``x`` itself when there is no spike, else a copy) and the sorted
+        rows replaced.
+
+    >>> x = np.zeros((7, 3)); x[:, 0] = [0.0, 0.01, 1.0, 0.03, 1.0, 0.05, 0.06]
+    >>> y, rows = take_out_spikes(x, 120.0)
+    >>> rows.tolist(), y[:, 0].round(2).tolist()
+    ([2, 4], [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06])
+    """
+    rows = spike_rows(x, fps)
+    if not rows.size:
+        return x, rows
+    x = np.asarray(x, dtype=np.float64)
+    n = x.shape[0]
+    window = np.clip(rows[:, None] + np.arange(-2, 3)[None, :], 0, n - 1)  # edges repeat
+    with np.errstate(invalid="ignore"):
+        off = x[rows] - np.median(x[window], axis=1)
+        far = np.einsum("ij,ij->i", off, off) > max(SPIKE_SPEED / fps, SPIKE_MIN_JUMP) ** 2
+    rows = rows[far]
+    if not rows.size:
+        return x, rows
+    y = x.copy()
+    keep = np.isfinite(x @ np.ones(x.shape[1]))
+    keep[rows] = False
+    good = np.flatnonzero(keep)
+    for k in range(x.shape[1]):
+        y[rows, k] = np.interp(rows, good, x[good, k])
+    return y, rows
+
+
 def defined_runs(mask: np.ndarray) -> list[tuple[int, int]]:
     """``[start, end)`` of each run of True in a 1-d bool array.
 
@@ -621,17 +670,14 @@ def prepare_part(
     def position_pair(index: int) -> tuple[Bridged, Bridged]:
         key = ("position", index)
         if key not in memo:
-            raw = motion.positions[:, index, :]
-            spikes = spike_rows(raw, src_fps)
-            if spikes.size:  # taken out and bridged as a gap of one frame
-                share = float(np.mean(~np.isfinite(raw @ np.ones(raw.shape[1]))))
-                raw = raw.copy()
-                raw[spikes] = np.nan
-                native = fill_missing(raw, max_gap)
-                native.missing_share = share  # what the file misses, not the spikes
+            # a one-frame spike is replaced by its neighbours' midpoint and counted as a
+            # bridged sample (whatever max_gap: a spike is not a gap of the file's)
+            clean, spikes = take_out_spikes(motion.positions[:, index, :], src_fps)
+            native = fill_missing(clean, max_gap)
+            if spikes.size:
+                native.bridged = native.bridged.copy()
+                native.bridged[spikes] = True
                 native.spikes = tuple(spikes.tolist())
-            else:
-                native = fill_missing(raw, max_gap)
             memo[key] = (native, at_rate(native, False))
         return memo[key]
 

@@ -170,6 +170,18 @@ def test_one_frame_spikes_are_taken_out_bridged_and_said(method):
     ) in feed.notes
 
 
+def test_spikes_are_bridged_whatever_the_longest_gap_and_two_apart_are_two():
+    spiky = to_motion(generate(seconds=20, fps=120, seed=1))
+    j = spiky.index("rhand")
+    spiky.positions[[1200, 1202], j, 1] += 3.0  # two spikes, one good frame between
+    res = segment(spiky, params={"max_gap_s": 0.0})
+    ram = res.parts["RAM"]
+    # taken out and bridged, not a gap left open that splits the take (max_gap_s 0)
+    assert ram.pieces == [[0, spiky.n_frames]], ram.pieces
+    assert not any("not bridged" in n for n in ram.notes), ram.notes
+    assert any("2 one-frame spike(s)" in n and "10.00, 10.02 s" in n for n in ram.notes)
+
+
 def test_fast_movement_is_not_a_spike():
     from buyofu.features import spike_rows
 
