@@ -241,15 +241,15 @@ def _bad(text: str | bytes, **kwargs) -> MotionFormatError:
         (
             SIMPLE.rsplit("}", 1)[0].replace("MOTION", ""),
             "line",
-            "1 joint(s) not closed: a '}' is missing in joint 'Hips' (opened at line 2)",
+            "1 '}' missing: the innermost block still open is joint 'Hips' (opened at line 2)",
         ),
         (
             SIMPLE.replace(
                 "        OFFSET -5 0 0\n      }\n    }\n  }\n}", "        OFFSET -5 0 0\n"
             ),
             "line",
-            "4 joint(s) not closed: a '}' is missing in the End Site of 'RightHand' (opened at"
-            " line 14)",
+            "4 '}' missing: the innermost block still open is the End Site of 'RightHand'"
+            " (opened at line 14)",
         ),
         # found by fuzzing: numbers finite as read, beyond float32 as a position
         (

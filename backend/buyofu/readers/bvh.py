@@ -238,8 +238,8 @@ def parse_hierarchy(data: bytes | mmap.mmap, file: str) -> BvhHierarchy:
         raise MotionFormatError(
             file,
             f"line {lines.i}",
-            f"HIERARCHY ends with {len(stack)} joint(s) not closed: a '}}' is missing"
-            f" in {what} (opened at line {inner.line})",
+            f"HIERARCHY ends with {len(stack)} '}}' missing: the innermost block still open"
+            f" is {what} (opened at line {inner.line})",
         )
     if not joints:
         raise MotionFormatError(file, "line 1", "HIERARCHY has no ROOT")
