@@ -81,16 +81,22 @@ def linked_media_warnings(eaf: Any, name: str, take_name: str) -> list[str]:
     """What says an ELAN file may be of another take: it links media files, none of them
     named as the capture's file (``take_name``). An ELAN file that links nothing, or this
     take among others, says nothing."""
+    from urllib.parse import unquote
+
+    def base(url: str) -> str:  # "file:///C:/takes/my%20take.BVH" -> "my take.BVH"
+        return PurePosixPath(unquote(url).replace("\\", "/")).name
+
     linked = [
-        PurePosixPath(str(m.get("RELATIVE_MEDIA_URL") or m.get("MEDIA_URL") or "")).name
+        base(str(m.get("RELATIVE_MEDIA_URL") or m.get("MEDIA_URL") or ""))
         for m in getattr(eaf, "media_descriptors", [])
     ]
-    linked = [n.removeprefix("file:") for n in linked if n]
-    if not linked or PurePosixPath(take_name).name in linked:
+    linked = [n for n in linked if n]
+    own = base(take_name)
+    if not linked or own.casefold() in {n.casefold() for n in linked}:
         return []
     return [
         f"{name}: the ELAN file links the media {linked[0]!r}, not this capture's file"
-        f" {PurePosixPath(take_name).name!r}: it may be of another take"
+        f" {own!r}: it may be of another take"
     ]
 
 

@@ -330,6 +330,14 @@ def test_an_eaf_of_another_take_imports_with_a_warning_naming_both_files(world, 
         f"b.eaf: the ELAN file links the media 'other_take.bvh', not this capture's file"
         f" {a.original_name!r}: it may be of another take"
     ]
+    # the same take as ELAN may write it: an absolute URL, escaped, in another case
+    name = a.original_name
+    url = f"file:///C:/My%20takes/{name.upper().replace(' ', '%20')}".encode()
+    same = re.sub(rb'MEDIA_URL="[^"]*"', b'MEDIA_URL="' + url + b'"', data)
+    same = re.sub(rb' RELATIVE_MEDIA_URL="[^"]*"', b"", same)
+    warned = []
+    import_eaf(owner, a, same, "d.eaf", warned)
+    assert warned == [], warned
     nolink = re.sub(rb"<MEDIA_DESCRIPTOR[^>]*/>", b"", data)
     warned = []
     import_eaf(owner, a, nolink, "c.eaf", warned)
