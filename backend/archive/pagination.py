@@ -23,7 +23,8 @@ class Pagination(PageNumberPagination):
                 raise ValidationError(
                     {
                         self.page_size_query_param: [
-                            f"expected a whole number from 1 to {self.max_page_size}"
+                            "expected a whole number of 1 or more (a page holds at most"
+                            f" {self.max_page_size})"
                         ]
                     }
                 )

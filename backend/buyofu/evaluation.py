@@ -89,8 +89,8 @@ def boundaries_for_scoring(
     result : dict
         A ``buyofu segment --json`` document.
     part : str, optional
-        The part to score; None: ``RAM`` when it is the result's only part, else the
-        union of every available part.
+        The part to score; None: the result's only available part, else the union of
+        every available part (:func:`scored_part`).
     name : str, optional
         The result's file name, for the message.
 
@@ -243,6 +243,7 @@ def evaluate_paths(
         truths = [truth]
     rows = []
     skipped: list[str] = []
+    skipped_stems: list[str] = []
     for t in truths:
         stem = t.name[: -len(".truth.json")] if t.name.endswith(".truth.json") else t.stem
         if results.is_dir():
@@ -252,6 +253,7 @@ def evaluate_paths(
                 if missing is None:
                     raise MotionFormatError(str(results), "", f"no result {stem}.json for {t.name}")
                 skipped.append(t.name)
+                skipped_stems.append(stem)
                 continue
         else:
             rpath = results
@@ -268,7 +270,7 @@ def evaluate_paths(
                 str(results),
                 "",
                 f"no result for any of the {len(truths)} truth files (expected"
-                f" <name>.json or <name>.result.json, such as {skipped[0][: -len('.truth.json')]}.json)",
+                f" <name>.json or <name>.result.json, such as {skipped_stems[0]}.json)",
             )
         missing.extend(skipped)
     return rows

@@ -417,5 +417,7 @@ def test_a_take_under_half_a_second_says_so_beside_its_boundaries(method):
     for part in ("RAM", "LG"):
         notes = short.parts[part].notes
         assert any("the take is 0.20 s long, under 0.5 s: too short" in n for n in notes), notes
+        # segmented whole, and its pieces say so (they were empty)
+        assert short.parts[part].pieces == [[0, short.n_frames]], short.parts[part].pieces
     long = segment(to_motion(generate(seconds=2, fps=60, seed=3)), method=method)
     assert not any("too short" in n for pr in long.parts.values() for n in pr.notes)

@@ -515,10 +515,13 @@ def read_sensor_csv(
             h.header_line,
             "no frame rate: add a '# fps: 30' line before the header row, or a 'time' column"
             + (" with at least two rows" if time_col is not None else "")
-            + "".join(
-                f" (the header's {k!r} is not known; did you mean 'fps'?)"
-                for k in h.other
-                if _close_header_key(k.lower()) == "fps"
+            + next(  # the first slip of 'fps' only
+                (
+                    f" (the header's {k!r} is not known; did you mean 'fps'?)"
+                    for k in h.other
+                    if _close_header_key(k.lower()) == "fps"
+                ),
+                "",
             ),
         )
 

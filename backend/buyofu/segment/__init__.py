@@ -308,7 +308,13 @@ def segment(
         native_ok = np.logical_and.reduce(
             [f.defined_mask() if f.source_defined is None else f.source_defined for f in feeds]
         )
-        pieces = [[a, b] for a, b in defined_runs(native_ok) if b - a >= max(2, MIN_PIECE_S * fps)]
+        runs = defined_runs(native_ok)
+        # a take defined throughout is run whole, however short (_run_pieces)
+        pieces = (
+            [[0, motion.n_frames]]
+            if runs == [(0, motion.n_frames)]
+            else [[a, b] for a, b in runs if b - a >= max(2, MIN_PIECE_S * fps)]
+        )
         res, piece_notes = _run_pieces(m, part, feeds, afps, p)
         boundaries, cases, sources, at = _to_native(res, fps, afps, motion.n_frames)
         check_boundaries(boundaries, motion.n_frames)
