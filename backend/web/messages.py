@@ -544,6 +544,17 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         r"^body word ('.+') \((\w+)\), side ('.+') \((left|right)\)$",
         _("body word {1} ({2}), side {3} ({4})"),
     ),
+    # the marker classes of an inferred map ("head" is a role word)
+    (r"^hand$", _("hand")),
+    (r"^wrist$", _("wrist")),
+    (r"^elbow$", _("elbow")),
+    (r"^shoulder$", _("shoulder")),
+    (r"^toe$", _("toe")),
+    (r"^heel$", _("heel")),
+    (r"^ankle$", _("ankle")),
+    (r"^knee$", _("knee")),
+    (r"^pelvis$", _("pelvis")),
+    (r"^trunk$", _("trunk")),
     (r"^left$", _("left")),
     (r"^right$", _("right")),
     # the notes of a part's result (buyofu.features, buyofu.segment): gaps, pieces, frames
@@ -828,17 +839,17 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         _("joint name {1} is used twice (first at line {2}): joints are told apart by name"),
     ),
     (
-        r"^HIERARCHY ends with (\d+) joint\(s\) not closed: a '\}' is missing in the End Site of"
-        r" ('.+') \(opened at line (\d+)\)$",
+        r"^HIERARCHY ends with (\d+) '\}' missing: the innermost block still open is the End"
+        r" Site of ('.+') \(opened at line (\d+)\)$",
         _(
-            "HIERARCHY ends with {1} joint(s) not closed: a '}' is missing in the End Site of {2} (opened at line {3})"
+            "HIERARCHY ends with {1} '}' missing: the innermost block still open is the End Site of {2} (opened at line {3})"
         ),
     ),
     (
-        r"^HIERARCHY ends with (\d+) joint\(s\) not closed: a '\}' is missing in joint ('.+')"
-        r" \(opened at line (\d+)\)$",
+        r"^HIERARCHY ends with (\d+) '\}' missing: the innermost block still open is joint"
+        r" ('.+') \(opened at line (\d+)\)$",
         _(
-            "HIERARCHY ends with {1} joint(s) not closed: a '}' is missing in joint {2} (opened at line {3})"
+            "HIERARCHY ends with {1} '}' missing: the innermost block still open is joint {2} (opened at line {3})"
         ),
     ),
     (
@@ -1368,6 +1379,12 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         rf"^no frame rate: add a '# fps: 30' line before the header row, or a 'time' column \(the header's {_QUOTED} is not known; did you mean 'fps'\?\)$",
         _(
             "no frame rate: add a '# fps: 30' line before the header row, or a 'time' column (the header's {1} is not known; did you mean 'fps'?)"
+        ),
+    ),
+    (
+        rf"^no frame rate: add a '# fps: 30' line before the header row, or a 'time' column with at least two rows \(the header's {_QUOTED} is not known; did you mean 'fps'\?\)$",
+        _(
+            "no frame rate: add a '# fps: 30' line before the header row, or a 'time' column with at least two rows (the header's {1} is not known; did you mean 'fps'?)"
         ),
     ),
     (

@@ -382,7 +382,9 @@ def test_a_runs_notes_are_listed_under_the_lanes_in_both_languages(
         for p in ("HD", "BD", "RAM", "LAM", "LG")
         if any("too short" in n for n in parts[p]["notes"])
     ]
-    assert short.startswith(", ".join(sharing) + ": the take is 0.20 s long"), short
+    names = {"HD": "head", "BD": "torso", "RAM": "right arm", "LAM": "left arm", "LG": "legs"}
+    who = ", ".join(f"{p} {names[p]}" for p in sharing)  # each part by its name
+    assert short.startswith(f"{who}: the take is 0.20 s long"), short
     assert f"({len(said)})" in page.inner_text("#run-notes-summary")
     notes_shots(page, shot, "en")
     reopen_in_japanese(page, server, href)

@@ -77,7 +77,7 @@ function showRunNotes(run) {
   $("run-notes").replaceChildren(
     ...notes.map(([parts, text]) => {
       const li = document.createElement("li");
-      const who = parts.length === 1 ? partName(parts[0]) : parts.join(", ");
+      const who = parts.map(partName).join(", "); // "RAM right arm, LG legs", in the page's language
       li.textContent = `${who}: ${text}`;
       return li;
     }),

@@ -56,13 +56,15 @@ $("y-toggle").addEventListener("click", () => {
   $("y-toggle").textContent = clip.toggle() ? t("player.pause") : t("player.play");
 });
 
+const baseTitle = document.title;
+
 function about(sym) {
   // the title is the heading; the code (long: genre-who-when-what-show-times) under it,
   // once (a symbol without a title is headed by its code)
   const title = symbolTitle(sym, lang);
   $("y-title").textContent = title;
   $("y-code").textContent = title === sym.code ? "" : `${sym.code} ·`;
-  document.title = `${title} · ${document.title}`;
+  document.title = `${title} · ${baseTitle}`; // once: about() runs again after each edit
   $("y-meta").textContent = t("symbol.meta", { part: partName(sym.part), n: sym.n_members, owner: sym.owner || "", visibility: t(`visibility.${sym.visibility}`) });
   const rows = [
     [t("symbol.code"), sym.code, "mono"],
