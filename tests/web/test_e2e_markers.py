@@ -91,6 +91,22 @@ def test_map_a_marker_take_in_the_browser_rerun_and_reuse_the_map(browser, serve
     assert page.get_attribute("#marker-read", "open") is not None
     assert "Back top → " in page.inner_text("#marker-inferred")
     assert "Hand top" in page.inner_text("#marker-inferred")
+    # five parts not available: the run's notes, opened at 1280×720, make the first
+    # screen taller; the player's controls stay above the lanes' heading (they spilled
+    # over it), the 3-D view keeps its least height
+    page.set_viewport_size({"width": 1280, "height": 720})
+    page.click("#run-notes-summary")
+    page.wait_for_timeout(200)
+    at = page.evaluate(
+        """() => {
+      const box = (s) => document.querySelector(s).getBoundingClientRect();
+      const rows = [...document.querySelectorAll('.player .controls')].map((c) => c.getBoundingClientRect().bottom);
+      return {controls: Math.max(...rows), heading: box('#lanes-h').top, view: box('.player-view').height};
+    }"""
+    )
+    assert at["controls"] <= at["heading"] and at["view"] >= 150, at
+    page.click("#run-notes-summary")
+    page.set_viewport_size({"width": 1440, "height": 900})
 
     # Map: the hand by clicks in the cloud, the rest from the role lists
     page.check("#mr-right_hand")

@@ -15,7 +15,7 @@ import { createEditor } from "../editor.js";
 import { createScorePanel } from "../score.js";
 import { mountSimilarPanel } from "../similar.js";
 import { createMetadataPanel } from "../metadata.js";
-import { PART_ORDER, reportRows, runNotes } from "../model/report.js";
+import { PART_ORDER, formatName, reportRows, runNotes } from "../model/report.js";
 
 const $ = (id) => document.getElementById(id);
 const root = $("capture");
@@ -82,6 +82,7 @@ function showRunNotes(run) {
       return li;
     }),
   );
+  fitWorkspace(); // shown or hidden, the lanes' height changed
 }
 
 async function reloadRuns() {
@@ -134,12 +135,19 @@ createPlots($("plots"), $("plots-status"), hub, () => timelines.lanes.HD.track);
 
 // The first screen: the workspace (player, side panels, ruler, lanes) is as tall as the
 // window below its top, so the player and all five lanes are seen together.
+// When the lanes take more (the run's notes opened), the workspace grows past the window
+// instead: the player keeps the grid's least height (app.css .capture-grid) and its
+// controls stay above the lanes' heading.
 function fitWorkspace() {
   const ws = $("workspace");
   const top = ws.getBoundingClientRect().top + window.scrollY;
-  root.style.setProperty("--workspace-h", `${Math.max(0, window.innerHeight - top - 6)}px`);
+  const grid = ws.querySelector(".capture-grid");
+  const lanes = ws.querySelector(".timelines");
+  const least = grid && lanes ? parseFloat(getComputedStyle(grid).minHeight) + lanes.getBoundingClientRect().height + 12 : 0;
+  root.style.setProperty("--workspace-h", `${Math.max(0, window.innerHeight - top - 6, least)}px`);
 }
 window.addEventListener("resize", fitWorkspace);
+$("run-notes-panel").addEventListener("toggle", fitWorkspace);
 fitWorkspace();
 createRunsPanel(
   {
@@ -168,7 +176,7 @@ function metaLine(capture) {
     capture.piece,
     capture.genre,
     t("capture.meta", {
-      format: (capture.format || "").toUpperCase(),
+      format: formatName(capture.format),
       fps: capture.fps,
       frames: capture.n_frames,
       duration: formatDuration(capture.duration_s),
