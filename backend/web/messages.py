@@ -60,7 +60,7 @@ MESSAGES = {
     "capture.signIn": _("Sign in"),
     "capture.loadError": _("Could not load the capture: {error}"),
     "lane.unavailable": _("not available: {reason}"),
-    "run.notes": _("Notes on this run ({n}): parts not available, gaps, pieces, the body frame"),
+    "run.notes": _("Notes on this run ({n})"),
     "lane.block": _("{part} primitive {index}: {start} – {end} s ({duration} s)"),
     "lane.tick": _("boundary at {time} s (frame {frame}); {cases}"),
     "lane.filled": _("in a short gap of missing samples that was filled in: less certain"),
@@ -634,7 +634,7 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
     (
         r"^marker map '(.+)' has no (.+) point \(or none of its markers is in the file\); .*$",
         _(
-            "the marker map {1} has no {2} point (or none of its markers is in the file): map the part's markers"
+            "the marker map '{1}' has no {2} point (or none of its markers is in the file): map the part's markers"
         ),
     ),
     (

@@ -1,6 +1,6 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { reportRows, rotationOrders, runNotes } from "../src/model/report.js";
+import { formatName, reportRows, rotationOrders, runNotes } from "../src/model/report.js";
 
 // the message lookup as the page has it: the key with its values, so the test sees both
 const t = (key, vars = {}) => (Object.keys(vars).length ? `${key}${JSON.stringify(vars)}` : key);
@@ -107,4 +107,12 @@ test("a run's notes are listed in part order, once for the parts that share one"
   ]);
   assert.deepEqual(runNotes(null), []);
   assert.deepEqual(runNotes({ boundaries: {} }), []); // a manual run has no parts' notes
+});
+
+test("a format is named the same way on every page", () => {
+  assert.equal(formatName("asf_amc"), "ASF/AMC"); // the header and the library said ASF_AMC
+  assert.equal(formatName("sensor_csv"), "CSV");
+  assert.equal(formatName("bvh"), "BVH");
+  assert.equal(formatName("fbx"), "FBX");
+  assert.equal(formatName(undefined), "");
 });

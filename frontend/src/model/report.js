@@ -11,6 +11,11 @@ export const PART_ORDER = ["HD", "BD", "RAM", "LAM", "LG"];
 
 const FORMAT_NAMES = { bvh: "BVH", asf_amc: "ASF/AMC", c3d: "C3D", sensor_csv: "CSV" };
 
+/** A capture's format as the pages name it ("asf_amc" is "ASF/AMC" everywhere). */
+export function formatName(format) {
+  return FORMAT_NAMES[format] || (format || "").toUpperCase();
+}
+
 /** A number as the page shows it: up to 4 significant digits, no trailing zeros. */
 function num(x) {
   return Number.isFinite(x) ? String(Number(x.toPrecision(4))) : "?";

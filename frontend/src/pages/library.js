@@ -3,6 +3,7 @@
 import * as api from "../api.js";
 import { filtersToParams, formatDuration, pageCount, paramsToFilters } from "../model/query.js";
 import { poseStrip } from "../model/poses.js";
+import { formatName } from "../model/report.js";
 import { t } from "../i18n.js";
 
 const $ = (id) => document.getElementById(id);
@@ -107,7 +108,7 @@ function card(c) {
   }
   const meta = document.createElement("p");
   meta.className = "meta";
-  meta.textContent = [`${(c.format || "").toUpperCase()} · ${c.fps} fps`, t(`visibility.${c.visibility}`), runText(c.latest_run)].join(" · ");
+  meta.textContent = [`${formatName(c.format)} · ${c.fps} fps`, t(`visibility.${c.visibility}`), runText(c.latest_run)].join(" · ");
   li.appendChild(meta);
   return li;
 }
