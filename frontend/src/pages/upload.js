@@ -184,6 +184,8 @@ form.addEventListener("submit", async (ev) => {
   $("send").disabled = true;
   $("capture-link").hidden = true;
   delete form.dataset.done;
+  // the progress and what the reader found are below the long form: bring them in view
+  $("progress-h").scrollIntoView({ block: "start", behavior: "smooth" });
   const batch = $("batch");
   batch.replaceChildren();
   const items = files.length > 1 ? files.map((f) => {
