@@ -91,8 +91,21 @@ def e2e_env(django_db_setup, django_db_blocker, tmp_path_factory):
 def worker(e2e_env, tmp_path_factory):
     log = tmp_path_factory.mktemp("e2e-worker") / "worker.log"
     proc = start_worker(e2e_env, log)
+    proc.log = log  # for _worker_idle_at_the_end
     yield proc
     stop(proc)
+
+
+@pytest.fixture(autouse=True)
+def _worker_idle_at_the_end(request):
+    """A browser test ends when the session worker is idle: a task of its (a run, its
+    describe_run) writing while the test database is flushed deadlocked the TRUNCATE
+    (seen once, at the teardown of a test whose take's run was still being described)."""
+    yield
+    if "server" in request.fixturenames or "worker" in request.fixturenames:
+        from tests.service.conftest import wait_worker_idle
+
+        wait_worker_idle(request.getfixturevalue("worker").log)
 
 
 @pytest.fixture(scope="session")
