@@ -193,18 +193,19 @@ def test_corrections_move_by_keys_refuse_short_primitives_ask_and_survive(
     ctx.close()
 
 
+def shot_at(page, shot, selector: str, name: str) -> None:
+    """A screenshot of the window with ``selector`` scrolled to its top."""
+    page.eval_on_selector(selector, "e => e.scrollIntoView({block: 'start'})")
+    page.wait_for_timeout(300)
+    shot(page, name, full_page=False)
+
+
 def runs_shots(page, shot, suffix: str) -> None:
     for w, h in SIZES:
         page.set_viewport_size({"width": w, "height": h})
-        page.eval_on_selector("#runs-h", "e => e.scrollIntoView({block: 'start'})")
-        page.wait_for_timeout(300)
-        shot(page, f"ui_capture_runs_{w}_{suffix}", full_page=False)
-        page.eval_on_selector("#compare-table", "e => e.scrollIntoView({block: 'start'})")
-        page.wait_for_timeout(300)
-        shot(page, f"ui_capture_runs_compare_{w}_{suffix}", full_page=False)
-        page.eval_on_selector("#lanes-h", "e => e.scrollIntoView({block: 'start'})")
-        page.wait_for_timeout(300)
-        shot(page, f"ui_capture_runs_notice_{w}_{suffix}", full_page=False)
+        shot_at(page, shot, "#runs-h", f"ui_capture_runs_{w}_{suffix}")
+        shot_at(page, shot, "#compare-table", f"ui_capture_runs_compare_{w}_{suffix}")
+        shot_at(page, shot, "#lanes-h", f"ui_capture_runs_notice_{w}_{suffix}")
 
 
 def test_runs_are_named_shown_with_their_parameters_and_compared_in_seconds(
@@ -340,9 +341,7 @@ def test_runs_are_named_shown_with_their_parameters_and_compared_in_seconds(
 def notes_shots(page, shot, lang: str) -> None:
     for w, h in SIZES:
         page.set_viewport_size({"width": w, "height": h})
-        page.eval_on_selector("#lanes-h", "e => e.scrollIntoView({block: 'start'})")
-        page.wait_for_timeout(300)
-        shot(page, f"ui_capture_run_notes_{w}_{lang}", full_page=False)
+        shot_at(page, shot, "#lanes-h", f"ui_capture_run_notes_{w}_{lang}")
 
 
 def test_a_runs_notes_are_listed_under_the_lanes_in_both_languages(
