@@ -460,6 +460,7 @@ MESSAGES = {
     "plot.stepSpeed": _("{point} step speed"),
     "plot.rotation": _("{point} rotation"),
     "plot.aria": _("{part}: speed, step speed, rotation"),
+    "plot.noPlotly": _("The plotting library did not load; the curves cannot be drawn."),
     # generic
     "word.or": _(" or "),
     "error.network": _("The server did not answer (network error)."),

@@ -75,7 +75,7 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
       return;
     }
     if (!P) {
-      statusEl.textContent = "Plotly did not load.";
+      statusEl.textContent = t("plot.noPlotly");
       return;
     }
     statusEl.textContent = "";
