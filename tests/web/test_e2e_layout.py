@@ -31,8 +31,10 @@ FIRST_SCREEN = """() => {
             codeClass: first.className, cursorShown: getComputedStyle(cursor).display !== 'none' && cb.height > 0,
             cursorBox: r(cursor)};
   });
+  const start = document.getElementById('run-start');
   return {W, H, scrollY, scrollH: document.documentElement.scrollHeight,
-          viewport: r(document.getElementById('viewport')), ruler: r(document.getElementById('ruler')), lanes};
+          viewport: r(document.getElementById('viewport')), ruler: r(document.getElementById('ruler')), lanes,
+          side: r(document.querySelector('.side')), start: start && start.offsetParent ? r(start) : null};
 }"""
 
 # For every boundary of each part in the view: its tick's x on the lane, and every
@@ -108,6 +110,15 @@ def assert_first_screen(page, where: str) -> None:
         assert lane["cursorShown"], (where, lane)
         c = lane["cursorBox"]
         assert c["top"] >= 0 and c["bottom"] <= H, (where, lane)
+    # "Start a run" is in sight in the side column (it scrolls): the form's button
+    # stays at the column's bottom while the form runs past it
+    start, side = at["start"], at["side"]
+    assert start is not None, where
+    assert start["top"] >= side["top"] and start["bottom"] <= min(side["bottom"], H), (
+        where,
+        start,
+        side,
+    )
 
 
 def assert_aligned(page, where: str) -> int:
