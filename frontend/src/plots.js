@@ -108,17 +108,26 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
           margin: { l: g.l, r: g.r, t: 20, b: 24, pad: 0, autoexpand: false },
           xaxis: { range: view, fixedrange: true, automargin: false, ticks: "outside", ticklen: 3 },
           yaxis: { title: { text: "m/s", standoff: 4 }, fixedrange: true, automargin: false },
-          // the rotation's scale (Qw, no unit), its labels inside the right edge: the margin
-          // is the lanes' (the plots' time axis is theirs), too narrow for them outside
+          // the rotation's scale (Qw = cos of half the angle turned since the first frame,
+          // no unit), in red, left of the speed's: the right margin is the lanes' (the
+          // plots' time axis is theirs), too narrow for labels, and labels inside the plot
+          // lay over the curves; the left margin holds the lanes' labels, wide enough
           yaxis2: {
             overlaying: "y",
-            side: "right",
+            side: "left",
+            anchor: "free",
+            position: 0,
+            shift: -40,
             fixedrange: true,
             showgrid: false,
             showticklabels: true,
-            ticklabelposition: "inside",
+            ticks: "outside",
+            ticklen: 2,
             nticks: 3,
             tickfont: { size: 9, color: "#b3261e" },
+            title: { text: "Qw", font: { size: 11, color: "#b3261e" }, standoff: 2 },
+            linecolor: "#b3261e",
+            showline: true,
             automargin: false,
           },
           yaxis3: { overlaying: "y", range: [0, 1], visible: false, fixedrange: true },

@@ -9,7 +9,7 @@
 import * as api from "./api.js";
 import { diffRuns, diffSummary, formatAt, toleranceFrames } from "./model/diff.js";
 import { PARTS } from "./model/boundaries.js";
-import { isFinished, paramSummary, runLabel, runRequest, runWhat, runsSideBySide } from "./model/runs.js";
+import { isFinished, paramSummary, runLabel, runMenuLabel, runRequest, runWhat, runsSideBySide } from "./model/runs.js";
 import { partName, serverText, t } from "./i18n.js";
 
 /** The comparison marks: a glyph each, so shape tells them apart as well as colour. */
@@ -180,7 +180,7 @@ export function createRunsPanel(els, hub, actions) {
     ]) {
       sel.replaceChildren(new Option("—", ""));
       for (const r of done) {
-        const o = new Option(runLabel(r), r.id);
+        const o = new Option(runMenuLabel(r), r.id);
         o.title = runLabel(r);
         sel.appendChild(o);
       }

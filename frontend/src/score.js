@@ -2,7 +2,7 @@
 
 import * as api from "./api.js";
 import { PARTS } from "./model/boundaries.js";
-import { manualRuns, runLabel } from "./model/runs.js";
+import { manualRuns, runLabel, runMenuLabel } from "./model/runs.js";
 import { partName, serverText, t } from "./i18n.js";
 
 function fmt(v, digits = 2) {
@@ -45,7 +45,11 @@ export function createScorePanel(els, hub) {
     const manual = manualRuns(runs);
     const keep = pick || els.against.value;
     els.against.replaceChildren(new Option("—", ""));
-    for (const r of manual) els.against.appendChild(new Option(runLabel(r), r.id));
+    for (const r of manual) {
+      const o = new Option(runMenuLabel(r), r.id);
+      o.title = runLabel(r);
+      els.against.appendChild(o);
+    }
     els.against.value = manual.some((r) => r.id === keep) ? keep : manual[0] ? manual[0].id : "";
   }
 

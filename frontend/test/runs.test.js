@@ -1,7 +1,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { setMessages } from "../src/i18n.js";
-import { formatParam, paramSummary, runLabel, runsSideBySide } from "../src/model/runs.js";
+import { formatParam, paramSummary, runLabel, runMenuLabel, runsSideBySide } from "../src/model/runs.js";
 
 setMessages({ "runs.defaults": "default parameters", "runs.manual": "manual", "source.hand": "by hand", "source.truth": "truth file {name}", "units.share": "share" });
 
@@ -14,6 +14,14 @@ test("two runs that differ only in thr_d read differently", () => {
   assert.equal(paramSummary(b), "thr_d_s = 0.667 s");
   assert.notEqual(runLabel(a).replace(/·[^·]*$/, ""), runLabel(b).replace(/·[^·]*$/, ""));
   assert.equal(runLabel(b), "yukawa2004 [thr_d_s = 0.667 s] · 12-15 06:40 · fedcba");
+});
+
+test("a menu's label leads with what tells runs apart in a narrow box: the name, then the time", () => {
+  const b = { ...base, id: "fedcba987654", params_changed: { thr_d_s: 20 / 30 } };
+  assert.equal(runMenuLabel(b), "12-15 06:40 · yukawa2004 [thr_d_s = 0.667 s] · fedcba");
+  assert.equal(runMenuLabel({ ...b, label: "slow" }), "slow · 12-15 06:40 · yukawa2004 [thr_d_s = 0.667 s] · fedcba");
+  const later = { ...b, id: "aaaaaa", created_at: "2026-12-15T07:02:00Z" };
+  assert.notEqual(runMenuLabel(b).slice(0, 12), runMenuLabel(later).slice(0, 12));
 });
 
 test("a curator's name leads the label; a manual run says so in the catalogue's words", () => {

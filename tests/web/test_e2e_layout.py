@@ -181,6 +181,17 @@ def test_layout_one_time_axis_ruler_keys_and_figure(browser, server, make_user, 
         "#plots .plot .y2tick text", "els => els.map(e => e.textContent)"
     )
     assert len(y2) >= 2, y2
+    # ... outside the plot area (inside, its labels lay over the curves), and titled
+    outside = page.evaluate(
+        """() => [...document.querySelectorAll('#plots .plot')].map((fig) => {
+          const area = fig.querySelector('.nsewdrag').getBoundingClientRect();
+          const labels = [...fig.querySelectorAll('.y2tick text')].map((e) => e.getBoundingClientRect());
+          const title = fig.querySelector('.g-y2title text');
+          return {inside: labels.filter((b) => b.right > area.left && b.left < area.right).length,
+                  title: title ? title.textContent : null};
+        })"""
+    )
+    assert outside and all(p["inside"] == 0 and p["title"] == "Qw" for p in outside), outside
     fps = page.evaluate("window.buyofu.hub.state.capture.fps")
     duration = page.evaluate(
         "(() => { const c = window.buyofu.hub.state.capture; return c.n_frames / c.fps; })()"

@@ -108,11 +108,26 @@ export function runWhat(run) {
  * id's first six characters.
  */
 export function runLabel(run) {
-  const when = (run.created_at || "").replace("T", " ").slice(5, 16);
-  const params = paramSummary(run);
-  const what = params ? `${runWhat(run)} [${params}]` : runWhat(run);
+  const { when, what } = labelParts(run);
   const head = run.label ? `${run.label} · ${what}` : what;
   return `${head} · ${when} · ${String(run.id).slice(0, 6)}`;
+}
+
+/**
+ * The same line for a menu in the narrow side column, whose closed box shows its first
+ * 30 characters or so: the curator's name if any and the time lead, so two runs of one
+ * method read apart before the box cuts the line (the whole line is the option's title).
+ */
+export function runMenuLabel(run) {
+  const { when, what } = labelParts(run);
+  const head = run.label ? `${run.label} · ${when}` : when;
+  return `${head} · ${what} · ${String(run.id).slice(0, 6)}`;
+}
+
+function labelParts(run) {
+  const when = (run.created_at || "").replace("T", " ").slice(5, 16);
+  const params = paramSummary(run);
+  return { when, what: params ? `${runWhat(run)} [${params}]` : runWhat(run) };
 }
 
 export function manualRuns(runs) {
