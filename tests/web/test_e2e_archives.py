@@ -109,7 +109,12 @@ def test_export_download_and_import_on_the_archives_page(
     ctx.add_cookies([{"name": "django_language", "value": "ja", "url": server}])
     page.reload()
     page.wait_for_selector("html[lang=ja]", state="attached")
+    # the file picker speaks the page's language (the browser's own said "Choose File")
+    pick = page.locator("#import .file-pick")
+    assert pick.locator(".file-button").inner_text() == "ファイルを選択"
+    assert pick.locator(".file-name").inner_text() == "ファイル未選択"
     page.set_input_files("#import-file", str(other))
+    assert pick.locator(".file-name").inner_text() == "other.eaf"
     page.select_option("#import-capture", cid)
     page.click("#import-send")
     page.wait_for_selector("#import-warnings:not([hidden])", timeout=60_000)

@@ -5,8 +5,10 @@ import * as api from "../api.js";
 import { importFields, importProblem, importSummary, jobRows, progressMessage } from "../model/archives.js";
 import { formatBytes } from "../model/query.js";
 import { serverText, t } from "../i18n.js";
+import { initFilePicks } from "../filepick.js";
 
 const $ = (id) => document.getElementById(id);
+initFilePicks();
 
 function line(el, [key, vars]) {
   if (key) el.textContent = t(key, vars);

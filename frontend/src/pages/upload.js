@@ -8,6 +8,7 @@
 import * as api from "../api.js";
 import { formatBytes } from "../model/query.js";
 import { serverText, t } from "../i18n.js";
+import { initFilePicks, showPicked } from "../filepick.js";
 
 const $ = (id) => document.getElementById(id);
 const form = $("upload-form");
@@ -22,18 +23,7 @@ function chosen() {
   return fileInput.files ? [...fileInput.files] : [];
 }
 
-/** The file inputs show the browser's own words ("Choose Files"); ours, in the page's language, beside them. */
-function showPicked(input) {
-  const span = document.querySelector(`.file-name[data-for="${input.id}"]`);
-  if (!span) return;
-  const names = [...(input.files || [])].map((f) => f.name);
-  span.textContent = names.length ? names.join(", ") : span.dataset.none;
-}
-for (const input of document.querySelectorAll(".file-input")) {
-  const span = document.querySelector(`.file-name[data-for="${input.id}"]`);
-  if (span) span.dataset.none = span.textContent;
-  input.addEventListener("change", () => showPicked(input));
-}
+initFilePicks();
 
 function showChosen() {
   const files = chosen();
