@@ -413,6 +413,7 @@ MESSAGES = {
     "report.fileFps": _("(the file says {fps} fps)"),
     "report.units": _("Units"),
     "report.unitsValue": _("{units} (× {scale} to metres)"),
+    "report.unitsAcclaim": _("the ASF's length {length}: a value is 1/{length} inch"),
     "report.up": _("Up axis"),
     "report.upSource.format": _("the format's convention"),
     "report.upSource.override": _("given at upload"),
@@ -1678,9 +1679,9 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         _("fps {1} given (AMC files store no frame rate)"),
     ),
     (
-        r"^the AMC file stores no frame rate: (\S+) fps assumed \(the CMU database's usual rate; some of its takes are 60 fps\): give fps \(--fps\) if the take was captured at another rate$",
+        r"^the AMC file stores no frame rate: (\S+) fps assumed \(the CMU database's usual rate; some of its takes are 60 fps\): give the rate \(fps: --fps on the command line, the frame rate field on the upload page\) if the take was captured at another rate$",
         _(
-            "the AMC file stores no frame rate: {1} fps assumed (the CMU database's usual rate; some of its takes are 60 fps): give fps (--fps) if the take was captured at another rate"
+            "the AMC file stores no frame rate: {1} fps assumed (the CMU database's usual rate; some of its takes are 60 fps): give the rate (fps: --fps on the command line, the frame rate field on the upload page) if the take was captured at another rate"
         ),
     ),
     (

@@ -38,6 +38,11 @@ test("the report names the format, frames, units, up axis, rotation orders and p
   assert.ok(!("report.missing" in byLabel), "nothing missing: no row");
 });
 
+test("an ASF's length multiplier is said in words, not as 'in/0.45'", () => {
+  const { rows } = reportRows({ ...BVH, format: "asf_amc", source_units: "in/0.45", scale_to_metres: 0.0254 / 0.45 }, PART_MAP, t);
+  assert.equal(Object.fromEntries(rows)["report.units"], 'report.unitsValue{"units":"report.unitsAcclaim{\\"length\\":\\"0.45\\"}","scale":"0.05644"}');
+});
+
 test("a rate given at upload is shown beside the file's own", () => {
   const { rows } = reportRows({ ...BVH, fps: 60 }, PART_MAP, t);
   const frames = Object.fromEntries(rows)["report.frames"];

@@ -49,6 +49,8 @@ ALLOWED = {
     "rest_level", "min_rest_s",
     # the score table's symbols (P, R are single letters): F1, C_n, E_n, N_d, N_c
     "F1", "C_n", "E_n", "N_d", "N_c",
+    # the paper's rotation feature (Qw, the quaternion's w), named so on the curves' axis
+    "Qw",
     # a language menu names each language in its own language
     "English",
     # key names as printed on the keys (a Japanese keyboard prints them so too)

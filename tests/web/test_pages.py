@@ -373,7 +373,7 @@ READERS_SAID = [
     "timeslow.csv: time column (its median step): 0.2 fps is outside the supported 1 to 10000 frames per second",
     "fps 60 given (overrides the header and the time column)",
     "ASF :units length 0.45 read as the Acclaim multiplier to inches: a value v is v / 0.45 inches (scale to metres 0.0564444)",
-    "the AMC file stores no frame rate: 120 fps assumed (the CMU database's usual rate; some of its takes are 60 fps): give fps (--fps) if the take was captured at another rate",
+    "the AMC file stores no frame rate: 120 fps assumed (the CMU database's usual rate; some of its takes are 60 fps): give the rate (fps: --fps on the command line, the frame rate field on the upload page) if the take was captured at another rate",
     "rotations about fixed axes in the listed order (dof, root order, axis): XYZ is Rz Ry Rx, the BVH channel order Z Y X; bone rotation G = G_parent C M C^-1",
     "AMC frames are numbered from 1; the motion's frame 0 is the first frame in the file",
     "the ASF declares no up axis; Y up (the Acclaim/CMU convention)",

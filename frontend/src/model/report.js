@@ -45,7 +45,10 @@ export function reportRows(ingest, partMap, t, text = (s) => s) {
   }
   rows.push([t("report.frames"), frames]);
   if (r.source_units) {
-    rows.push([t("report.units"), t("report.unitsValue", { units: r.source_units, scale: num(r.scale_to_metres) })]);
+    // an ASF's ":units length 0.45" is stored as "in/0.45": a value is 1/0.45 inch
+    const acclaim = /^in\/([0-9.eE+-]+)$/.exec(r.source_units);
+    const units = acclaim ? t("report.unitsAcclaim", { length: acclaim[1] }) : r.source_units;
+    rows.push([t("report.units"), t("report.unitsValue", { units, scale: num(r.scale_to_metres) })]);
   }
   if (r.up_axis) {
     const source = r.up_axis_source ? t(`report.upSource.${r.up_axis_source}`) : "";

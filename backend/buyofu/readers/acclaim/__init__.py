@@ -148,8 +148,9 @@ def read_asf_amc(
         fps_source = "default"
         assumptions.append(
             f"the AMC file stores no frame rate: {DEFAULT_FPS:g} fps assumed (the CMU"
-            " database's usual rate; some of its takes are 60 fps): give fps (--fps) if"
-            " the take was captured at another rate"
+            " database's usual rate; some of its takes are 60 fps): give the rate (fps:"
+            " --fps on the command line, the frame rate field on the upload page) if the"
+            " take was captured at another rate"
         )
     assumptions.append(
         "rotations about fixed axes in the listed order (dof, root order, axis): XYZ is"
