@@ -672,6 +672,14 @@ COMMANDS = {
 
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
+    given = sys.argv[1:] if argv is None else argv
+    for flag, value in zip(given, given[1:]):
+        # argparse reads "--up -Z" as two options and says "expected one argument"
+        if flag == "--up" and value.upper() in ("-X", "-Y", "-Z"):
+            parser.error(
+                f"--up {value}: the up axis is Y or Z; a downward axis is not supported"
+                " (turn the take so its up axis points up)"
+            )
     args = parser.parse_args(argv)
     if getattr(args, "curves", False) and not args.json:  # it was ignored without a word
         parser.error("--curves adds the curves to the JSON document: give --json too")

@@ -738,6 +738,10 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         _("unknown length unit {1}; expected one of m, cm, mm, in, ft"),
     ),
     (
+        r"^up axis must be Y or Z, got (.+); a downward axis is not supported$",
+        _("up axis must be Y or Z, got {1}; a downward axis is not supported"),
+    ),
+    (
         r"^up axis must be Y or Z, got (.+)$",
         _("up axis must be Y or Z, got {1}"),
     ),

@@ -175,6 +175,14 @@ def test_curves_without_json_is_an_error_not_ignored(demo_bvh):
     assert run("segment", str(demo_bvh), "--curves", "--json").returncode == 0
 
 
+@pytest.mark.parametrize("given", [["--up", "-Z"], ["--up=-Z"]])
+def test_a_downward_up_axis_is_refused_with_its_reason(demo_bvh, given):
+    out = run("segment", str(demo_bvh), *given)  # "--up -Z": "expected one argument"
+    assert out.returncode == 2 and out.stdout == ""
+    assert "-Z" in out.stderr and "a downward axis is not supported" in out.stderr, out.stderr
+    assert "expected one argument" not in out.stderr
+
+
 def test_the_units_help_lists_every_unit_the_readers_take():
     from buyofu.readers.units import scale_for
 

@@ -294,6 +294,7 @@ READERS_SAID = [
     "ok.bvh: fps: 20000 fps is outside the supported 1 to 10000 frames per second",
     "ok.bvh: units: unknown length unit 'furlong'; expected one of m, cm, mm, in, ft",
     "ok.bvh: up_axis: up axis must be Y or Z, got 'X'",
+    "ok.bvh: up_axis: up axis must be Y or Z, got '-Z'; a downward axis is not supported",
     "x.json: marker map not found (give a JSON file or one of the shipped maps: plug_in_gait, plug_in_gait_upper, plug_in_gait_lower, qualisys_sports, qualisys_animation, optitrack_baseline)",
     "ok.bvh: asf: an ASF skeleton applies to AMC files only; give none for this file",
     "2 ROOTs (hips, hips2): each is its own tree",

@@ -81,7 +81,9 @@ def parse_up_axis(value: str, file: str, where: str = "up_axis") -> str:
     """
     key = str(value).strip().upper().lstrip("+")
     if key not in UP_AXES:
-        raise MotionFormatError(file, where, f"up axis must be Y or Z, got {value!r}")
+        down = key.startswith("-") and key[1:] in ("X", "Y", "Z")
+        why = "; a downward axis is not supported" if down else ""
+        raise MotionFormatError(file, where, f"up axis must be Y or Z, got {value!r}{why}")
     return key
 
 
