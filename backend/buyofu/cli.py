@@ -673,7 +673,7 @@ COMMANDS = {
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     given = sys.argv[1:] if argv is None else argv
-    for flag, value in zip(given, given[1:]):
+    for flag, value in zip(given, given[1:], strict=False):
         # argparse reads "--up -Z" as two options and says "expected one argument"
         if flag == "--up" and value.upper() in ("-X", "-Y", "-Z"):
             parser.error(
