@@ -95,6 +95,13 @@ MAX_GAP_S = 0.2
 # frame-to-frame point speed is 7.9 m/s (CMU 86_01); none has such a frame.
 SPIKE_SPEED = 25.0
 SPIKE_MIN_JUMP = 0.05  # metres: at very high rates a 25 m/s frame is within the jitter
+# The same for orientations: a joint turned out and back in one frame faster than this
+# (rad/s) is a glitch (an Euler solver's flip, a rigid body fitted to a swapped marker).
+# The fastest human joint rotation measured, a pitcher's shoulder turning inwards, is about
+# 120 rad/s (7,000 deg/s) at its peak, and it does not come back within a frame. At 30 fps
+# a frame allows more than half a turn, so there no glitch can be told from movement.
+SPIKE_TURN = 150.0
+SPIKE_MIN_TURN = np.radians(30.0)  # at very high rates
 
 
 @dataclass
@@ -199,6 +206,97 @@ def take_out_spikes(x: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
     for k in range(x.shape[1]):
         y[rows, k] = np.interp(rows, good, x[good, k])
     return y, rows
+
+
+def quaternion_spike_rows(q: np.ndarray, fps: float) -> np.ndarray:
+    """The rows of ``(n_frames, 4)`` orientations that are one-frame spikes: the
+    rotation lies farther than ``SPIKE_TURN / fps`` (and ``SPIKE_MIN_TURN``) from both of
+    its neighbours, which lie nearer than that to each other (it turned out and came back),
+    and from at least three of the four samples within two frames (so the good frame
+    between two spikes two frames apart is not one). ``q`` and ``-q`` are one rotation:
+    the angle between two is ``2 acos |q1 · q2|``.
+
+    Parameters
+    ----------
+    q : np.ndarray
+        ``(n_frames, 4)`` unit quaternions ``(x, y, z, w)``; NaN rows are never spikes,
+        nor their neighbours.
+    fps : float
+        Their rate, frames per second.
+
+    Returns
+    -------
+    np.ndarray
+        Sorted row indices (int), none at the first or last row; none at all when the
+        rate allows a turn of more than half a revolution a frame.
+
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> q = R.from_euler("z", [[0], [1], [90], [3], [4], [5]], degrees=True).as_quat()
+    >>> quaternion_spike_rows(q, 120.0).tolist(), quaternion_spike_rows(q, 30.0).tolist()
+    ([2], [])
+    """
+    q = np.asarray(q, dtype=np.float64)
+    n = q.shape[0]
+    limit = max(SPIKE_TURN / fps, SPIKE_MIN_TURN)
+    if n < 3 or limit >= np.pi:
+        return np.zeros(0, dtype=np.intp)
+    near = np.cos(limit / 2.0)  # |dot| above this: nearer than the limit
+
+    def far(k: int) -> np.ndarray:  # (n - 4,) rows 2 .. n-3 against the row k frames on
+        with np.errstate(invalid="ignore"):
+            dot = np.abs(np.einsum("ij,ij->i", q[2 : n - 2], q[2 + k : n - 2 + k or None]))
+            return dot < near
+
+    def near_pair(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        with np.errstate(invalid="ignore"):
+            return np.abs(np.einsum("ij,ij->i", a, b)) >= near
+
+    # rows 1 .. n-2: out and back against the immediate neighbours
+    with np.errstate(invalid="ignore"):
+        d_prev = np.abs(np.einsum("ij,ij->i", q[1:-1], q[:-2])) < near
+        d_next = np.abs(np.einsum("ij,ij->i", q[1:-1], q[2:])) < near
+    hit = d_prev & d_next & near_pair(q[:-2], q[2:])
+    # the five-sample check: far from at least three of the four around (all three
+    # there are at the second and the last but one row)
+    count = d_prev.astype(np.int8) + d_next
+    if n >= 5:
+        count[1:-1] += far(-2) + far(2)
+    if n >= 4:
+        with np.errstate(invalid="ignore"):
+            count[0] += np.abs(q[1] @ q[3]) < near  # row 1 against row 3
+            count[-1] += np.abs(q[-2] @ q[-4]) < near  # row n-2 against row n-4
+    hit &= count >= 3
+    return np.flatnonzero(hit) + 1
+
+
+def take_out_quaternion_spikes(q: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
+    """``q`` with each one-frame spike (:func:`quaternion_spike_rows`) replaced by slerp
+    between the good samples on either side (in one hemisphere), and the rows replaced.
+
+    Parameters
+    ----------
+    q : np.ndarray
+        ``(n_frames, 4)`` unit quaternions ``(x, y, z, w)``.
+    fps : float
+        Their rate, frames per second.
+
+    Returns
+    -------
+    tuple of np.ndarray
+        The orientations (``q`` itself when there is no spike, else a float64 copy) and
+        the sorted rows replaced.
+    """
+    rows = quaternion_spike_rows(q, fps)
+    if not rows.size:
+        return q, rows
+    out = np.array(q, dtype=np.float64)
+    keep = np.isfinite(out @ np.ones(4))
+    keep[rows] = False
+    good = np.flatnonzero(keep)
+    after = np.searchsorted(good, rows)  # a spike has a defined row on each side
+    i0, i1 = good[after - 1], good[after]
+    out[rows] = slerp(out[i0], out[i1], (rows - i0) / (i1 - i0))  # in one hemisphere
+    return out, rows
 
 
 def defined_runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -444,7 +542,15 @@ def _orientation(
     q = motion.orientations[:, index, :]
     if not np.isfinite(q[:, 3]).any():
         return None
-    return fill_quaternions(q, max_gap, normalise)
+    # a one-frame spike is replaced by slerp between its neighbours and counted as a
+    # bridged sample (whatever max_gap: a spike is not a gap of the file's)
+    clean, spikes = take_out_quaternion_spikes(q, motion.fps)
+    out = fill_quaternions(clean, max_gap, normalise)
+    if spikes.size:
+        out.bridged = out.bridged.copy()
+        out.bridged[spikes] = True
+        out.spikes = tuple(spikes.tolist())
+    return out
 
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -566,9 +672,14 @@ def _gap_notes(name: str, what: str, b: Bridged, fps: float, max_gap: float) -> 
     notes = []
     if b.spikes:
         at = ", ".join([f"{r / fps:.2f}" for r in b.spikes[:5]] + ["…"] * (len(b.spikes) > 5))
+        how = (
+            f"turned out and back faster than {SPIKE_TURN:g} rad/s"
+            if what == "orientation"
+            else f"out and back faster than {SPIKE_SPEED:g} m/s"
+        )
         notes.append(
-            f"{name}: {len(b.spikes)} one-frame spike(s) in its {what} (out and back faster"
-            f" than {SPIKE_SPEED:g} m/s) taken out and bridged, at {at} s"
+            f"{name}: {len(b.spikes)} one-frame spike(s) in its {what} ({how}) taken out"
+            f" and bridged, at {at} s"
         )
     gaps = b.bridged
     if b.spikes:  # said above; a gap of the file's own is counted below

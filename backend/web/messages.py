@@ -592,6 +592,13 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         ),
     ),
     (
+        r"^(.+?): (\d+) one-frame spike\(s\) in its orientation \(turned out and back faster"
+        r" than (\S+) rad/s\) taken out and bridged, at (.+?) s$",
+        _(
+            "{1}: {2} one-frame spike(s) in its orientation (turned out and back faster than {3} rad/s) taken out and bridged, at {4} s"
+        ),
+    ),
+    (
         r"^the waist has no orientation: positions are relative to the waist origin only$",
         _("the waist has no orientation: positions are relative to the waist origin only"),
     ),

@@ -182,6 +182,51 @@ def test_spikes_are_bridged_whatever_the_longest_gap_and_two_apart_are_two():
     assert any("2 one-frame spike(s)" in n and "10.00, 10.02 s" in n for n in ram.notes)
 
 
+def _turned(q: np.ndarray, degrees: float, axis: str = "x") -> np.ndarray:
+    return (Rotation.from_euler(axis, degrees, degrees=True) * Rotation.from_quat(q)).as_quat()
+
+
+@pytest.mark.parametrize("method", ["yukawa2004", "speedvalley2026"])
+def test_one_frame_orientation_spikes_are_taken_out_bridged_and_said(method):
+    # A joint's rotation flipped for one frame (an Euler solver's flip; here 120 and 150
+    # degrees) is a rotation extremum of the hand's Qw: it moved or added boundaries
+    clean = to_motion(generate(seconds=20, fps=120, seed=1))
+    spiky = to_motion(generate(seconds=20, fps=120, seed=1))
+    j = spiky.index("rhand")
+    spiky.orientations[1200, j] = _turned(spiky.orientations[1200, j], 120.0)
+    spiky.orientations[1500, j] = _turned(spiky.orientations[1500, j], -150.0, "z")
+    a, b = segment(clean, method=method), segment(spiky, method=method)
+    assert b.parts["RAM"].boundaries == a.parts["RAM"].boundaries
+    assert (
+        "rhand: 2 one-frame spike(s) in its orientation (turned out and back faster than"
+        " 150 rad/s) taken out and bridged, at 10.00, 12.50 s"
+    ) in b.parts["RAM"].notes
+    assert not any("gap(s)" in n for n in b.parts["RAM"].notes)
+    assert not any("spike" in n for n in a.parts["RAM"].notes)
+
+
+def test_orientation_spikes_two_apart_are_two_and_a_fast_turn_is_none():
+    from buyofu.features import quaternion_spike_rows, take_out_quaternion_spikes
+
+    t = np.arange(240) / 120.0
+    # 100 rad/s about one axis (a pitcher's shoulder): fast, but not out and back
+    turn = Rotation.from_rotvec(np.outer(100.0 * t, [0.0, 1.0, 0.0])).as_quat()
+    assert quaternion_spike_rows(turn, 120.0).tolist() == []
+    slow = Rotation.from_rotvec(np.outer(2.0 * t, [0.0, 0.0, 1.0])).as_quat()
+    assert quaternion_spike_rows(slow, 120.0).tolist() == []
+    spiky = slow.copy()
+    spiky[[100, 102]] = _turned(slow[[100, 102]], 170.0)  # one good frame between
+    spiky[150] = -_turned(slow[150], 90.0, "y")  # the sign of a quaternion does not count
+    assert quaternion_spike_rows(spiky, 120.0).tolist() == [100, 102, 150]
+    fixed, rows = take_out_quaternion_spikes(spiky, 120.0)
+    assert rows.tolist() == [100, 102, 150]
+    err = (Rotation.from_quat(fixed) * Rotation.from_quat(slow).inv()).magnitude()
+    assert err.max() < 1e-6  # slerp between the good neighbours: the slow turn's own
+    assert quaternion_spike_rows(spiky[::4], 30.0).tolist() == []  # no telling at 30 fps
+    spiky[99] = np.nan  # a missing neighbour: never a spike
+    assert quaternion_spike_rows(spiky, 120.0).tolist() == [102, 150]
+
+
 def test_fast_movement_is_not_a_spike():
     from buyofu.features import spike_rows
 
