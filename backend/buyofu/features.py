@@ -160,9 +160,9 @@ def spike_rows(x: np.ndarray, fps: float) -> np.ndarray:
 
 
 def take_out_spikes(x: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
-    """``x`` with each one-frame spike (:func:`spike_rows`) replaced by interpolation
-    between the samples on either side, whatever the longest gap bridged, and the rows
-    replaced.
+    """``x`` with each one-frame spike (:func:`spike_rows`), then each glitch of two or
+    three frames (:func:`glitch_starts`), replaced by interpolation between the samples on
+    either side, whatever the longest gap bridged, and the rows replaced.
 
     Spikes two frames apart make the good frame between them look like one too (it lies
     far from both neighbours' midpoint); so a candidate is kept only if it also lies that
@@ -187,25 +187,89 @@ def take_out_spikes(x: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
     >>> rows.tolist(), y[:, 0].round(2).tolist()
     ([2, 4], [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06])
     """
-    rows = spike_rows(x, fps)
-    if not rows.size:
-        return x, rows
+    x0 = x
     x = np.asarray(x, dtype=np.float64)
-    n = x.shape[0]
-    window = np.clip(rows[:, None] + np.arange(-2, 3)[None, :], 0, n - 1)  # edges repeat
-    with np.errstate(invalid="ignore"):
-        off = x[rows] - np.median(x[window], axis=1)
-        far = np.einsum("ij,ij->i", off, off) > max(SPIKE_SPEED / fps, SPIKE_MIN_JUMP) ** 2
-    rows = rows[far]
+    rows = spike_rows(x, fps)
+    if rows.size:
+        n = x.shape[0]
+        window = np.clip(rows[:, None] + np.arange(-2, 3)[None, :], 0, n - 1)  # edges repeat
+        with np.errstate(invalid="ignore"):
+            off = x[rows] - np.median(x[window], axis=1)
+            far = np.einsum("ij,ij->i", off, off) > max(SPIKE_SPEED / fps, SPIKE_MIN_JUMP) ** 2
+        rows = rows[far]
+    y = _bridge_rows(x, rows)
+    # then glitches of two and three frames, on the samples cleaned of one-frame spikes
+    for length in (2, 3):
+        more = glitch_starts(y, fps, length)
+        if more.size:
+            more = (more[:, None] + np.arange(length)[None, :]).ravel()
+            y = _bridge_rows(y, more)
+            rows = np.union1d(rows, more)
+    return (x0, rows) if not rows.size else (y, rows)
+
+
+def _bridge_rows(x: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """``x`` with ``rows`` replaced by interpolation between the defined rows around."""
     if not rows.size:
-        return x, rows
-    y = x.copy()
+        return x
+    y = np.array(x, dtype=np.float64)
     keep = np.isfinite(x @ np.ones(x.shape[1]))
     keep[rows] = False
     good = np.flatnonzero(keep)
     for k in range(x.shape[1]):
         y[rows, k] = np.interp(rows, good, x[good, k])
-    return y, rows
+    return y
+
+
+def glitch_starts(x: np.ndarray, fps: float, length: int) -> np.ndarray:
+    """The first rows of glitches of ``length`` frames in ``(n_frames, 3)`` positions: a
+    run of samples that each lie farther from the chord between the samples before and
+    after the run than ``SPIKE_SPEED`` allows in one frame (and than those two lie from
+    each other), while the samples one further out on either side follow on from those
+    two within that distance (so the run is out and back, between steady samples). A
+    one-frame spike is :func:`spike_rows`'s; runs longer than three frames are left (the
+    capture lost the point for longer: a gap of its own, not a glitch).
+
+    Parameters
+    ----------
+    x : np.ndarray
+        ``(n_frames, 3)`` positions in metres; NaN rows are never in a glitch, nor next
+        to one.
+    fps : float
+        Their rate, frames per second.
+    length : int
+        Frames in the run, 2 or more.
+
+    Returns
+    -------
+    np.ndarray
+        Sorted first rows (int) of the runs found.
+
+    >>> x = np.zeros((8, 3)); x[:, 0] = np.arange(8) * 0.01; x[[3, 4], 1] = 1.0
+    >>> glitch_starts(x, 120.0, 2).tolist(), glitch_starts(x, 120.0, 3).tolist()
+    ([3], [])
+    """
+    x = np.asarray(x, dtype=np.float64)
+    n = x.shape[0]
+    if n < length + 4:
+        return np.zeros(0, dtype=np.intp)
+    limit = max(SPIKE_SPEED / fps, SPIKE_MIN_JUMP) ** 2
+    m = n - length - 3  # candidate first rows 2 .. n-length-2
+    a, c = x[1 : 1 + m], x[2 + length : 2 + length + m]  # just before and after the run
+    across = c - a
+    d_across = np.einsum("ij,ij->i", across, across)
+    with np.errstate(invalid="ignore"):
+        hit = np.ones(m, dtype=bool)
+        for i in range(length):
+            off = x[2 + i : 2 + i + m] - (a + (i + 1) / (length + 1) * across)
+            d_off = np.einsum("ij,ij->i", off, off)
+            hit &= (d_off > limit) & (d_off > d_across)
+        for outer, inner in ((x[:m], a), (x[3 + length : 3 + length + m], c)):
+            step = outer - inner
+            hit &= np.einsum("ij,ij->i", step, step) <= limit
+    starts = np.flatnonzero(hit) + 2
+    # overlapping candidates (one glitch seen from two starts): the first of each
+    return starts[np.concatenate(([True], np.diff(starts) > length))] if starts.size else starts
 
 
 def quaternion_spike_rows(q: np.ndarray, fps: float) -> np.ndarray:
@@ -671,16 +735,25 @@ BODY_FRAMES = ("waist_origin", "waist", "waist_heading", "world")
 def _gap_notes(name: str, what: str, b: Bridged, fps: float, max_gap: float) -> list[str]:
     notes = []
     if b.spikes:
-        at = ", ".join([f"{r / fps:.2f}" for r in b.spikes[:5]] + ["…"] * (len(b.spikes) > 5))
+        mask = np.zeros(len(b.defined), dtype=bool)
+        mask[list(b.spikes)] = True
+        runs = defined_runs(mask)
         how = (
             f"turned out and back faster than {SPIKE_TURN:g} rad/s"
             if what == "orientation"
             else f"out and back faster than {SPIKE_SPEED:g} m/s"
         )
-        notes.append(
-            f"{name}: {len(b.spikes)} one-frame spike(s) in its {what} ({how}) taken out"
-            f" and bridged, at {at} s"
-        )
+        for kind, chosen in (
+            ("one-frame spike(s)", [r for r in runs if r[1] - r[0] == 1]),
+            ("glitch(es) of two or three frames", [r for r in runs if r[1] - r[0] > 1]),
+        ):
+            if not chosen:
+                continue
+            at = ", ".join([f"{r0 / fps:.2f}" for r0, _ in chosen[:5]] + ["…"] * (len(chosen) > 5))
+            notes.append(
+                f"{name}: {len(chosen)} {kind} in its {what} ({how}) taken out"
+                f" and bridged, at {at} s"
+            )
     gaps = b.bridged
     if b.spikes:  # said above; a gap of the file's own is counted below
         gaps = gaps.copy()

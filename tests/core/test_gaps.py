@@ -182,6 +182,49 @@ def test_spikes_are_bridged_whatever_the_longest_gap_and_two_apart_are_two():
     assert any("2 one-frame spike(s)" in n and "10.00, 10.02 s" in n for n in ram.notes)
 
 
+@pytest.mark.parametrize("method", ["yukawa2004", "speedvalley2026"])
+def test_glitches_of_two_and_three_frames_are_taken_out_bridged_and_said(method):
+    # a marker swapped for two or three frames (0.8 m away): the one-frame check missed it
+    clean = to_motion(generate(seconds=20, fps=120, seed=1))
+    spiky = to_motion(generate(seconds=20, fps=120, seed=1))
+    j = spiky.index("rhand")
+    spiky.positions[1200:1202, j, 1] += 0.8
+    spiky.positions[1500:1503, j, 0] -= 0.8
+    spiky.positions[1800, j, 2] += 0.8  # and a one-frame spike, said on its own
+    a, b = segment(clean, method=method), segment(spiky, method=method)
+    assert b.parts["RAM"].boundaries == a.parts["RAM"].boundaries
+    notes = b.parts["RAM"].notes
+    assert (
+        "rhand: 2 glitch(es) of two or three frames in its position (out and back faster than"
+        " 25 m/s) taken out and bridged, at 10.00, 12.50 s"
+    ) in notes, notes
+    assert any(n.startswith("rhand: 1 one-frame spike(s) in its position") for n in notes)
+    assert not any("gap(s)" in n for n in notes)
+
+
+def test_a_fast_movement_or_a_longer_loss_is_no_glitch():
+    from buyofu.features import glitch_starts, take_out_spikes
+
+    t = np.arange(240) / 120.0
+    x = np.zeros((240, 3))
+    x[:, 0] = 15.0 * t  # 15 m/s one way, then a reversal that slows to turn
+    x[120:, 0] = x[119, 0] - 15.0 * (t[120:] - t[119])
+    x[:, 0] = np.convolve(np.pad(x[:, 0], 3, mode="edge"), np.ones(7) / 7, "valid")
+    assert glitch_starts(x, 120.0, 2).tolist() == glitch_starts(x, 120.0, 3).tolist() == []
+    y = x.copy()
+    y[50:54, 1] += 0.8  # four frames away: a loss of the point, not a glitch
+    assert take_out_spikes(y, 120.0)[1].tolist() == []
+    y[50:54, 1] -= 0.8
+    y[[50, 51, 52, 53]] = np.nan  # missing rows are never in a glitch, nor beside one
+    y[54:56, 1] += 0.8
+    assert glitch_starts(y, 120.0, 2).tolist() == []
+    z = x.copy()
+    z[100:103, 2] += 0.8  # at 15 m/s: farther out than the run's chord is long
+    fixed, rows = take_out_spikes(z, 120.0)
+    assert rows.tolist() == [100, 101, 102]
+    np.testing.assert_allclose(fixed[100:103], x[100:103], atol=0.01)
+
+
 def _turned(q: np.ndarray, degrees: float, axis: str = "x") -> np.ndarray:
     return (Rotation.from_euler(axis, degrees, degrees=True) * Rotation.from_quat(q)).as_quat()
 
