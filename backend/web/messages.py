@@ -236,7 +236,7 @@ MESSAGES = {
     "notation.laneOf": _("lane of the {part}"),
     "notation.unknown": _("unknown"),
     "notation.primitive": _("primitive"),
-    "notation.itemSpan": _("frames {start} + {length} ({seconds} s)"),
+    "notation.itemSpan": _("frames {start} to {end}, {length} frames ({seconds} s)"),
     "notation.stretch": _("Drag to stretch"),
     "notation.refused": _("{code} cannot be placed: {why}"),
     "notation.wrongLane": _("{code} is a symbol of the {part}: drop it on that lane."),
@@ -589,6 +589,13 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
         r" than (\S+) m/s\) taken out and bridged, at (.+?) s$",
         _(
             "{1}: {2} one-frame spike(s) in its {3} (out and back faster than {4} m/s) taken out and bridged, at {5} s"
+        ),
+    ),
+    (
+        r"^(.+?): (\d+) glitch\(es\) of two or three frames in its position \(out and back"
+        r" faster than (\S+) m/s\) taken out and bridged, at (.+?) s$",
+        _(
+            "{1}: {2} glitch(es) of two or three frames in its position (out and back faster than {3} m/s) taken out and bridged, at {4} s"
         ),
     ),
     (

@@ -6,7 +6,7 @@
  * (data type SYMBOL_TYPE, the palette item as JSON).
  */
 
-import { PARTS, frameAt, move, place, stretch } from "./model/notation.js";
+import { PARTS, frameAt, move, place, spanValues, stretch, symbolName } from "./model/notation.js";
 import { t } from "./i18n.js";
 
 export const SYMBOL_TYPE = "application/x-buyofu-symbol";
@@ -96,9 +96,10 @@ export function createLanes(root, info, hub, actions) {
     el.dataset.key = item.key;
     el.style.left = `${item.start * scale}px`;
     el.style.width = `${Math.max(6, item.length * scale)}px`;
-    const name = item.symbol ? item.symbol.code : item.unknown ? t("notation.unknown") : t("notation.primitive");
+    const name = item.symbol ? symbolName(item.symbol, document.body.dataset.lang) : item.unknown ? t("notation.unknown") : t("notation.primitive");
     el.textContent = name;
-    el.title = `${name} · ${t("notation.itemSpan", { start: item.start, length: item.length, seconds: (item.length / fps()).toFixed(2) })}`;
+    const code = item.symbol && item.symbol.code !== name ? ` (${item.symbol.code})` : "";
+    el.title = `${name}${code} · ${t("notation.itemSpan", spanValues(item, fps()))}`;
     el.setAttribute("role", "button");
     el.setAttribute("aria-pressed", item.key === selected ? "true" : "false");
     const grip = document.createElement("span");
@@ -126,7 +127,7 @@ export function createLanes(root, info, hub, actions) {
     if (el && item) {
       el.style.left = `${item.start * scale}px`;
       el.style.width = `${Math.max(6, item.length * scale)}px`;
-      info.textContent = t("notation.itemSpan", { start: item.start, length: item.length, seconds: (item.length / fps()).toFixed(2) });
+      info.textContent = t("notation.itemSpan", spanValues(item, fps()));
     }
   }
 

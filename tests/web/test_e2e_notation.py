@@ -94,6 +94,9 @@ def test_compose_stretch_undo_play_and_export(browser, server, composed, shot):
             (errors, page.inner_text("#n-error"), page.inner_text("#gen-status"))
         ) from None
     assert page.locator(".n-chip").count() == 6
+    # a chip shows the symbol's title, its code under it (a long code left it no width)
+    title = page.locator('.n-chip[data-code="1.6-demo-LG-step"] .title')
+    assert title.inner_text() == "step forward" and title.bounding_box()["width"] > 40
     refused = page.locator('.n-chip[data-code="dfki-RAM-reach"]')
     assert "refused" in refused.get_attribute("class") and "C3D" in refused.inner_text()
 
@@ -120,6 +123,9 @@ def test_compose_stretch_undo_play_and_export(browser, server, composed, shot):
         ) from None
     first = page.evaluate(LANES)[0]
     assert first[0] == "LG" and first[1] == 0 and first[3] == "1.6-demo-LG-step"  # snapped to 0
+    block = page.locator('.n-track[data-part="LG"] .n-item').first
+    assert block.inner_text() == "step forward"  # the title on the lane, the code in its tooltip
+    assert "(1.6-demo-LG-step)" in block.get_attribute("title")
     drop(page, "1.6-demo-LG-turn", "LG", 4 * (first[1] + first[2]) + 2)  # right after it
     drop(page, "1.6-demo-RAM-raise", "RAM", 40)
     drop(page, "1.6-demo-LAM-sweep", "LAM", 120)
@@ -161,8 +167,12 @@ def test_compose_stretch_undo_play_and_export(browser, server, composed, shot):
     assert page.evaluate(LANES)[3][1] == lam_start + 10
     # delete the head item (select, Delete), then undo the deletion
     page.locator('.n-track[data-part="HD"] .n-item').first.click()
+    hd = next(i for i in page.evaluate(LANES) if i[0] == "HD")
+    said = page.inner_text("#n-item-info")  # first and last frame, and the length
+    assert f"frames {hd[1]} to {hd[1] + hd[2] - 1}, {hd[2]} frames" in said, (said, hd)
     page.keyboard.press("Delete")
     assert len(page.evaluate(LANES)) == 4
+    assert page.inner_text("#n-item-info") == ""  # the deleted item is no longer described
     page.keyboard.press("Control+z")
     assert len(page.evaluate(LANES)) == 5
     assert page.inner_text("#n-status")  # unsaved changes
@@ -181,6 +191,24 @@ def test_compose_stretch_undo_play_and_export(browser, server, composed, shot):
     assert head["x"] > track["x"]  # the playhead moved into the lanes
     stored = Notation.objects.get(pk=notation.pk)
     assert stored.items.count() == 5
+    # the visibility changed is an unsaved change; leaving asks first; saved, the line
+    # under the title says it (it kept the old one)
+    page.select_option("#n-visibility", "public")
+    assert page.inner_text("#n-status") == "Unsaved changes"
+    asked: list[str] = []
+
+    def stay(dialog) -> None:
+        asked.append(dialog.type)
+        dialog.dismiss()
+
+    page.once("dialog", stay)
+    page.click("header a.brand")
+    page.wait_for_timeout(500)
+    assert asked == ["beforeunload"] and "/notations/" in page.url, (asked, page.url)
+    page.click("#n-save")
+    page.wait_for_function("document.getElementById('n-status').textContent === 'Saved.'")
+    assert "public" in page.inner_text("#n-meta")
+    assert Notation.objects.get(pk=notation.pk).visibility == "public"
     assert sorted(stored.items.values_list("part", flat=True)) == ["HD", "LAM", "LG", "LG", "RAM"]
     assert stored.items.get(part="RAM").length == stretched
 

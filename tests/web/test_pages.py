@@ -213,6 +213,7 @@ SERVER_SAID = [  # texts the core, the API and the page send, as they send them
     "LFIN: position missing at the end 0.8 s (9.000 to 9.800 s): not bridged, no boundary there",
     "LFIN: position missing for 2.5 s (3.000 to 5.500 s): not bridged, no boundary there",
     "rhand: 2 one-frame spike(s) in its position (out and back faster than 25 m/s) taken out and bridged, at 10.00, 12.50 s",
+    "rhand: 2 glitch(es) of two or three frames in its position (out and back faster than 25 m/s) taken out and bridged, at 4.00, 8.00 s",
     "rhand: 1 one-frame spike(s) in its orientation (turned out and back faster than 150 rad/s) taken out and bridged, at 10.00 s",
     "the waist has no orientation: positions are relative to the waist origin only",
     "no waist point: positions are taken in the world frame",

@@ -162,3 +162,18 @@ export function createHistory(initial) {
 export function frameAt(px, scale) {
   return Math.max(0, Math.round(px / scale));
 }
+
+/**
+ * What a block or a chip shows for a symbol: its title in the page's language (the other
+ * language's when that one is empty), else its code; `lang` is "ja" or "en".
+ */
+export function symbolName(sym, lang) {
+  if (!sym) return "";
+  const title = lang === "ja" ? sym.title_ja || sym.title_en : sym.title_en || sym.title_ja;
+  return title || sym.code;
+}
+
+/** The span of an item in words' values: first and last frame, length, seconds. */
+export function spanValues(item, fps) {
+  return { start: item.start, end: item.start + item.length - 1, length: item.length, seconds: (item.length / fps).toFixed(2) };
+}

@@ -7,7 +7,7 @@
 import * as api from "../api.js";
 import { createHub } from "../hub.js";
 import { decodeMotion } from "../model/motion.js";
-import { createHistory, fromDetail, remove, toPayload } from "../model/notation.js";
+import { createHistory, fromDetail, remove, spanValues, symbolName, toPayload } from "../model/notation.js";
 import { t } from "../i18n.js";
 import { createPlayer } from "../player.js";
 import { SYMBOL_TYPE, createLanes } from "../notation-lanes.js";
@@ -50,7 +50,14 @@ const player = createPlayer(
   hub,
 );
 
-const dirty = () => JSON.stringify(toPayload(history.present)) !== saved;
+/** Unsaved changes: to the items, or to the title or the visibility as typed. */
+function dirty() {
+  if (JSON.stringify(toPayload(history.present)) !== saved) return true;
+  const n = hub.state.notation;
+  if (!n) return false;
+  const title = $("n-title").value.trim();
+  return (title !== "" && title !== n.title) || $("n-visibility").value !== n.visibility;
+}
 
 function refreshButtons() {
   $("n-undo").disabled = !canEdit || !history.canUndo;
@@ -63,7 +70,18 @@ function refreshButtons() {
 function show(items, selected = hub.state.lanes ? hub.state.lanes.selected : null) {
   const keep = items.some((i) => i.key === selected) ? selected : null;
   hub.set("lanes", { items, selected: keep });
+  describe(items.find((i) => i.key === keep));
   refreshButtons();
+}
+
+/** The selected item in words (nothing selected, or it was deleted: no words). */
+function describe(item) {
+  $("n-item-info").textContent = item
+    ? `${item.part} · ${item.symbol ? symbolName(item.symbol, document.body.dataset.lang) : t("notation.unknown")} · ${t(
+        "notation.itemSpan",
+        spanValues(item, hub.state.notation.fps),
+      )}`
+    : "";
 }
 
 const lanes = createLanes($("n-lanes"), $("n-item-info"), hub, {
@@ -73,14 +91,6 @@ const lanes = createLanes($("n-lanes"), $("n-item-info"), hub, {
   },
   select(key) {
     show(history.present, key);
-    const item = history.present.find((i) => i.key === key);
-    $("n-item-info").textContent = item
-      ? `${item.part} · ${item.symbol ? item.symbol.code : t("notation.unknown")} · ${t("notation.itemSpan", {
-          start: item.start,
-          length: item.length,
-          seconds: (item.length / hub.state.notation.fps).toFixed(2),
-        })}`
-      : "";
   },
 });
 
@@ -126,6 +136,7 @@ async function save() {
   const detail = await api.updateNotation(notationId, body);
   hub.set("notation", detail);
   saved = JSON.stringify(toPayload(history.present));
+  showMeta(detail);
   refreshButtons();
   return detail;
 }
@@ -141,9 +152,25 @@ $("n-save").addEventListener("click", () => {
     });
 });
 for (const id of ["n-title", "n-visibility"]) {
-  $(id).addEventListener("change", () => {
-    if (canEdit) $("n-save").disabled = false;
-  });
+  $(id).addEventListener("input", refreshButtons);
+  $(id).addEventListener("change", refreshButtons);
+}
+// leaving the page (a link, a reload, closing the tab) with unsaved changes: the
+// browser asks first (it lost them without a word)
+window.addEventListener("beforeunload", (ev) => {
+  if (canEdit && dirty()) {
+    ev.preventDefault();
+    ev.returnValue = "";
+  }
+});
+
+/** The line under the title: owner, rate, visibility (as saved), draft, read-only. */
+function showMeta(detail) {
+  const shown = [...$("n-visibility").options].find((o) => o.value === detail.visibility);
+  const meta = [t("notation.by", { owner: detail.owner }), `${detail.fps} fps`, shown ? shown.textContent : detail.visibility];
+  if (detail.source_capture) meta.push(t("notation.draftOf", { n: detail.transcription.placed || 0, unknown: detail.transcription.unknown || 0 }));
+  if (!canEdit) meta.push(t("notation.readOnly"));
+  $("n-meta").textContent = meta.join(" · ");
 }
 
 async function loadViewer() {
@@ -222,16 +249,18 @@ function chip(sym) {
   const title = document.createElement("span");
   title.className = "title";
   const lang = document.body.dataset.lang;
-  title.textContent = (lang === "ja" ? sym.title_ja || sym.title_en : sym.title_en || sym.title_ja) || t(`part.${sym.part}`);
+  const named = symbolName(sym, lang);
+  title.textContent = named !== sym.code ? named : t(`part.${sym.part}`);
   const len = document.createElement("span");
   len.className = "len";
   len.textContent = sym.length ? `${(sym.length / 30).toFixed(2)} s` : "";
   li.append(code, title, len);
+  li.title = sym.code;
   if (!sym.usable) {
     const why = document.createElement("span");
     why.className = "why";
     why.textContent = t("notation.noRotations");
-    li.title = sym.refusal || "";
+    li.title = sym.refusal ? `${sym.code}: ${sym.refusal}` : sym.code;
     li.appendChild(why);
   }
   li.addEventListener("dragstart", (ev) => {
@@ -282,10 +311,7 @@ async function main() {
   $("n-title").disabled = !canEdit;
   $("n-visibility").value = detail.visibility;
   $("n-visibility").disabled = !canEdit;
-  const meta = [t("notation.by", { owner: detail.owner }), `${detail.fps} fps`, $("n-visibility").selectedOptions[0].textContent];
-  if (detail.source_capture) meta.push(t("notation.draftOf", { n: detail.transcription.placed || 0, unknown: detail.transcription.unknown || 0 }));
-  if (!canEdit) meta.push(t("notation.readOnly"));
-  $("n-meta").textContent = meta.join(" · ");
+  showMeta(detail);
   const bvh = $("n-bvh");
   bvh.href = api.notationBvhUrl(notationId);
   bvh.addEventListener("click", exportBvh);
