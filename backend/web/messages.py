@@ -343,6 +343,8 @@ MESSAGES = {
     "lib.playMembers": _("Play members"),
     "lib.playingOne": _("Playing (looped): {what}"),
     "lib.playingSymbol": _("{title}: member {i} of {n}, {what}"),
+    "lib.pausedOne": _("Paused: {what}"),
+    "lib.pausedSymbol": _("Paused: {title}, member {i} of {n}, {what}"),
     "lib.showPrimitives": _("Show its primitives"),
     "lib.similar": _("Similar"),
     "lib.symbolMeta": _("{part} · {n} members"),

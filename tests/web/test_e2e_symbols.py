@@ -243,6 +243,13 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
     page.wait_for_selector(f'#l-clip[data-primitive="{pid}"]', state="attached")
     a, b = frames_move(page, "#l-clip")
     assert a != b
+    # paused, the line says so (it said "Playing (looped)" while paused)
+    assert page.inner_text("#l-now").startswith("Playing (looped): ")
+    page.click("#l-toggle")
+    assert page.inner_text("#l-toggle") == "Play"
+    assert page.inner_text("#l-now").startswith("Paused: ")
+    page.click("#l-toggle")
+    assert page.inner_text("#l-now").startswith("Playing (looped): ")
     row.locator("button[data-action=similar]").click()
     page.wait_for_selector("#l-similar[data-loaded]", state="attached", timeout=20_000)
     similar = api(page, server, f"/api/primitives/{pid}/similar/?k=20")[1]

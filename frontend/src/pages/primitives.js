@@ -42,16 +42,28 @@ function caption(p) {
   return `${p.capture_title || String(p.capture).slice(0, 8)} · ${p.part} · ${spanText(p)}`;
 }
 
-function setPlayer(c, text) {
+// what the player holds, said as playing or as paused (it said "Playing" while paused)
+let now = null; // {kind: "one" | "symbol", vars}
+let playing = false;
+function sayNow(next = now) {
+  now = next;
+  if (!now) return;
+  const key = now.kind === "one" ? (playing ? "lib.playingOne" : "lib.pausedOne") : playing ? "lib.playingSymbol" : "lib.pausedSymbol";
+  $("l-now").textContent = t(key, now.vars);
+  $("l-now").dataset.state = playing ? "playing" : "paused";
+}
+
+function setPlayer(c, next) {
   if (clip) clip.destroy();
   clip = c;
+  playing = true;
   $("l-toggle").disabled = false;
   $("l-toggle").textContent = t("player.pause");
-  $("l-now").textContent = text;
+  sayNow(next);
 }
 
 function playOne(p) {
-  setPlayer(playPrimitive($("l-clip"), p), t("lib.playingOne", { what: caption(p) }));
+  setPlayer(playPrimitive($("l-clip"), p), { kind: "one", vars: { what: caption(p) } });
   $("l-clip").dataset.primitive = p.id;
   delete $("l-clip").dataset.symbol;
 }
@@ -65,10 +77,11 @@ async function playSymbol(sym) {
       return;
     }
     const title = `${sym.code} ${symbolTitle(sym, lang)}`;
+    const vars = (i, p) => ({ title, i: i + 1, n: members.length, what: caption(p) });
     const c = playSequence($("l-clip"), members, {
-      onItem: (i, p) => ($("l-now").textContent = t("lib.playingSymbol", { title, i: i + 1, n: members.length, what: caption(p) })),
+      onItem: (i, p) => sayNow({ kind: "symbol", vars: vars(i, p) }),
     });
-    setPlayer(c, t("lib.playingSymbol", { title, i: 1, n: members.length, what: caption(members[0]) }));
+    setPlayer(c, { kind: "symbol", vars: vars(0, members[0]) });
     $("l-clip").dataset.symbol = sym.id;
     $("l-clip").dataset.members = String(members.length);
     delete $("l-clip").dataset.primitive;
@@ -78,7 +91,10 @@ async function playSymbol(sym) {
 }
 
 $("l-toggle").addEventListener("click", () => {
-  if (clip) $("l-toggle").textContent = clip.toggle() ? t("player.pause") : t("player.play");
+  if (!clip) return;
+  playing = clip.toggle();
+  $("l-toggle").textContent = playing ? t("player.pause") : t("player.play");
+  sayNow();
 });
 
 // --- symbols: search by code or title ---
