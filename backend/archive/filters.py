@@ -55,7 +55,8 @@ class StrictOrderingFilter(OrderingFilter):
 class CaptureFilter(django_filters.FilterSet):
     genre = GenreFilter(method="filter_genre", help_text="a genre code and everything under it")
     performer = django_filters.CharFilter(method="filter_performer")
-    tag = django_filters.CharFilter(field_name="tags__name")
+    # case-blind: a curator who typed "Demo" meant the captures tagged "demo"
+    tag = django_filters.CharFilter(field_name="tags__name", lookup_expr="iexact", distinct=True)
     owner = django_filters.CharFilter(field_name="owner__username")
     visibility = django_filters.ChoiceFilter(
         choices=[("private", "private"), ("internal", "internal"), ("public", "public")]

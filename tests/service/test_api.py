@@ -228,6 +228,11 @@ def test_filters_search_and_ordering(owner, other):
     assert titles("performer=yamada") == ["Sanchin"]
     assert titles("owner=other") == ["Hanagasa Ondo"]
     assert titles("search=ondo") == ["Hanagasa Ondo"]
+    from archive.models import Capture, Tag
+
+    sanchin = Capture.objects.get(title="Sanchin")
+    sanchin.tags.add(Tag.objects.create(name="kata"), Tag.objects.create(name="Kata"))
+    assert titles("tag=KATA") == ["Sanchin"]  # case-blind, and listed once
     got = [x["title"] for x in c.get("/api/captures/?ordering=title").json()["results"]]
     assert got == sorted(got)
     page = c.get("/api/captures/?page_size=2").json()
