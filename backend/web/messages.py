@@ -296,6 +296,7 @@ MESSAGES = {
     "gallery.namesSaved": _(
         "The names are saved with the cluster; they are the symbol's when you confirm it."
     ),
+    "gallery.nameRefused": _("Not saved: the reason is under the field."),
     "gallery.rename": _("Rename"),
     "gallery.renamed": _("Renamed."),
     "gallery.resetAsk": _(
@@ -752,6 +753,13 @@ SERVER_TEXTS: list[tuple[str, Any]] = [
     (
         r"^unknown length unit (.+); expected one of m, cm, mm, in, ft$",
         _("unknown length unit {1}; expected one of m, cm, mm, in, ft"),
+    ),
+    (
+        r"^expected genre-who-when-what-show-times: six non-empty fields separated by '-',"
+        r" without spaces \(got (.+)\)$",
+        _(
+            "expected genre-who-when-what-show-times: six non-empty fields separated by '-', without spaces (got {1})"
+        ),
     ),
     (
         r"^up axis must be Y or Z, got (.+); a downward axis is not supported$",

@@ -138,6 +138,21 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
         assert page.evaluate(CLIP_INK, tile) > 30, "the clip shows a skeleton"
     shot(page, "e2e_symbols_gallery")
 
+    # A code that is not one is refused under its field, without the working copy's path
+    # (it was said at the top of the gallery, out of sight, as "working.clusters.2.code: …")
+    last = f'.cluster[data-key="c{clusters[-1]["index"]}"] .confirm-form input.mono'
+    page.fill(last, "bad code!!")
+    page.locator(last).press("Tab")
+    page.wait_for_selector(f"{last}[aria-invalid=true]", state="attached", timeout=15_000)
+    said = page.locator(f"{last} + .field-error").inner_text()
+    assert said.startswith("expected genre-who-when-what-show-times") and "working." not in said
+    assert page.inner_text("#g-status") == "Not saved: the reason is under the field."
+    page.fill(last, "")
+    page.locator(last).press("Tab")
+    page.wait_for_function(
+        "document.getElementById('g-status').textContent.startsWith('The names are saved')"
+    )
+
     # Confirm the two largest clusters (nothing was a symbol before)
     assert api(page, server, "/api/symbols/?part=RAM")[1]["count"] == 0
     big = sorted(clusters, key=lambda c: -len(c["members"]))

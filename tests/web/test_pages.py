@@ -187,6 +187,7 @@ def test_the_api_docs_page_loads_swagger_ui_from_our_static_files():
 
 
 SERVER_SAID = [  # texts the core, the API and the page send, as they send them
+    "expected genre-who-when-what-show-times: six non-empty fields separated by '-', without spaces (got 'bad code!!')",
     "b.eaf: the ELAN file links the media 'other_take.bvh', not this capture's file 'take21.bvh': it may be of another take",
     # how an inferred marker map read each label (the capture page's marker panel)
     "named for no body part (a prop or an unknown marker)",

@@ -12,7 +12,7 @@
 
 import * as api from "../api.js";
 import { playPrimitive } from "../clip.js";
-import { partName, t } from "../i18n.js";
+import { partName, serverText, t } from "../i18n.js";
 import {
   confirmRequest,
   draftLabel,
@@ -306,6 +306,25 @@ function say(text) {
   $("g-status").textContent = text;
 }
 
+/** The server's reason for refusing the working copy's field `name` (code, title_ja,
+ * title_en) of a cluster, translated; null when the refusal is about something else. */
+function fieldRefusal(err, name) {
+  const field = err && err.body && err.body.field;
+  if (typeof field !== "string" || !field.endsWith(`.${name}`)) return null;
+  const said = err.body.errors && err.body.errors[field];
+  return serverText(Array.isArray(said) ? said.join(" ") : String(said || err.message));
+}
+
+function showFieldError(input, text) {
+  const p = el("p", "error field-error", text);
+  p.id = `${input.id}-error`;
+  p.setAttribute("role", "alert");
+  input.setAttribute("aria-invalid", "true");
+  input.setAttribute("aria-describedby", p.id);
+  input.after(p);
+  input.scrollIntoView({ block: "center" });
+}
+
 /** Run an operation, show its refusal, re-render. */
 async function act(fn, done) {
   say(t("gallery.working"));
@@ -377,7 +396,9 @@ function actionsFor(d, card) {
     code.value = d.code || "";
     ja.value = d.title_ja || "";
     en.value = d.title_en || "";
-    // names given before the confirmation are kept with the working copy
+    // names given before the confirmation are kept with the working copy; a name
+    // refused is said under its field (the status line is at the top of the gallery,
+    // out of sight), in the page's language, without the working copy's field path
     for (const [input, name] of [[code, "code"], [ja, "title_ja"], [en, "title_en"]]) {
       input.addEventListener("change", () => {
         state.drafts = nameDraft(state.drafts, d.key, { [name]: input.value });
@@ -385,8 +406,13 @@ function actionsFor(d, card) {
         save().then(
           () => say(t("gallery.namesSaved")),
           (err) => {
-            say(errorText(err));
+            const refused = fieldRefusal(err, name);
+            say(refused ? t("gallery.nameRefused") : errorText(err));
             render();
+            if (refused) {
+              const again = document.getElementById(input.id);
+              if (again) showFieldError(again, refused);
+            }
           },
         );
       });
