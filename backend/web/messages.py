@@ -375,6 +375,7 @@ MESSAGES = {
     "symbol.descriptionEn": _("Description (English)"),
     "symbol.descriptionJa": _("Description (Japanese)"),
     "symbol.exemplar": _("Exemplar"),
+    "symbol.visibility": _("Visibility"),
     "symbol.loadError": _("Could not load the symbol: {error}"),
     "symbol.meta": _("{part} · {n} members · {owner} · {visibility}"),
     "symbol.noHistory": _("No history."),

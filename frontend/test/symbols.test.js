@@ -158,6 +158,8 @@ test("titles fall back to the other language, then the code; history entries hav
   assert.equal(renamed.key, "history.renamed");
   assert.equal(renamed.vars.actor, "kana");
   assert.equal(renamed.vars.changes, "title_ja: — → 招き");
+  const words = historyMessage({ kind: "renamed", data: { changes: { title_ja: ["", "招き"], code: ["a", "b"] } } }, (k) => ({ title_ja: "Title (Japanese)", code: "Code" })[k]);
+  assert.equal(words.vars.changes, "Title (Japanese): — → 招き; Code: a → b");
   assert.equal(historyMessage({ kind: "member_added", actor: null, data: { primitives: ["a", "b"] } }).vars.n, 2);
   const split = historyMessage({ kind: "split", data: { into: "S2", into_code: "X-2", primitives: ["a"] } });
   assert.deepEqual([split.key, split.vars.other, split.vars.n], ["history.split", "X-2", 1]);

@@ -287,6 +287,8 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
     kinds = page.locator("#y-history tr").evaluate_all("rs => rs.map(r => r.dataset.kind)")
     for kind in ("confirmed", "renamed", "merged", "split"):
         assert kind in kinds, kinds
+    renamed = page.locator('#y-history tr[data-kind="renamed"]').first.inner_text()
+    assert "Title (Japanese): — → 招き手" in renamed and "title_ja" not in renamed, renamed
     assert page.locator("#y-members tr").count() == n_total - 2
     frames_move(page, "#y-player")
     shot(page, "e2e_symbols_symbol")

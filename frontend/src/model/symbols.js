@@ -285,13 +285,13 @@ export function symbolTitle(symbol, lang) {
 /** The message key and values of a history entry {kind, actor, at, data} (the data
  * symbols.services records: `members`/`primitives` ids, `changes` {field: [old, new]},
  * `into_code`/`source_code`/`other_code` of the other symbol of a split or merge). */
-export function historyMessage(event) {
+export function historyMessage(event, fieldName = (k) => k) {
   const d = event.data || {};
   const list = d.primitives || d.members || [];
   const vars = {
     actor: event.actor && typeof event.actor === "object" ? event.actor.username || "" : event.actor || "",
     n: Array.isArray(list) ? list.length : 0,
-    changes: changesText(d.changes),
+    changes: changesText(d.changes, fieldName),
     other: d.other_code || d.into_code || d.source_code || d.other || d.into || d.source || "",
     kind: event.kind,
   };
@@ -320,11 +320,12 @@ export function historyMessage(event) {
   return { key, vars };
 }
 
-/** {field: [old, new]} → "title_ja: “” → “招き”; code: a → b". */
-export function changesText(changes) {
+/** {field: [old, new]} → "title_ja: — → 招き; code: a → b", each field named by
+ * `fieldName` (the page gives its words: "Title (Japanese)"). */
+export function changesText(changes, fieldName = (k) => k) {
   if (!changes || typeof changes !== "object") return "";
   return Object.entries(changes)
-    .map(([k, v]) => (Array.isArray(v) ? `${k}: ${show(v[0])} → ${show(v[1])}` : `${k}: ${show(v)}`))
+    .map(([k, v]) => (Array.isArray(v) ? `${fieldName(k)}: ${show(v[0])} → ${show(v[1])}` : `${fieldName(k)}: ${show(v)}`))
     .join("; ");
 }
 

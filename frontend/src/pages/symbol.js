@@ -126,11 +126,25 @@ function renderMembers() {
   });
 }
 
+// a history entry names the fields in the page's words (it said "title_en: …")
+const FIELD_WORDS = {
+  code: "symbol.code",
+  title_ja: "gallery.titleJa",
+  title_en: "gallery.titleEn",
+  description_ja: "symbol.descriptionJa",
+  description_en: "symbol.descriptionEn",
+  exemplar: "symbol.exemplar",
+  visibility: "symbol.visibility",
+};
+function fieldName(k) {
+  return FIELD_WORDS[k] ? t(FIELD_WORDS[k]) : k;
+}
+
 function renderHistory(events) {
   const body = $("y-history");
   body.replaceChildren();
   for (const ev of events) {
-    const { key, vars } = historyMessage(ev);
+    const { key, vars } = historyMessage(ev, fieldName);
     const tr = el("tr");
     tr.dataset.kind = ev.kind;
     tr.append(el("td", "mono", when(ev.at)), el("td", "", vars.actor || "—"), el("td", "", t(key, vars)));
