@@ -31,6 +31,7 @@ MESSAGES = {
     "case.0": _("manual"),
     # library
     "library.empty": _("No captures match these filters."),
+    "library.minOverMax": _("The shortest duration is longer than the longest: nothing can match."),
     "library.count": _("Captures: {n}"),
     "library.page": _("page {page} of {pages}"),
     "library.untitled": _("(untitled)"),

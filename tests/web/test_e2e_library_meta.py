@@ -87,6 +87,23 @@ def test_several_files_one_upload_then_sort_the_library_and_edit_and_delete_a_ca
     page.reload()  # the order is in the URL
     page.wait_for_selector("#cards .card")
     assert page.input_value("#f-ordering") == "-title" and titles(page) == ["Alpha", "take_5.bvh"]
+    # a shortest duration over the longest is said, not sent; nothing matching: no pager
+    page.fill("#f-min", "50")
+    page.fill("#f-max", "10")
+    page.click("#filters button[type=submit]")
+    assert page.inner_text("#library-status").startswith("The shortest duration is longer")
+    assert titles(page) == ["Alpha", "take_5.bvh"]  # the list as it was
+    page.fill("#f-min", "50")
+    page.fill("#f-max", "")
+    page.click("#filters button[type=submit]")
+    page.wait_for_function(
+        "document.getElementById('library-status').textContent.startsWith('No captures')"
+    )
+    assert page.locator("#pager").is_hidden()
+    page.fill("#f-min", "")
+    page.click("#filters button[type=submit]")
+    page.wait_for_selector("#cards .card")
+    assert page.locator("#pager").is_visible()
 
     # the capture page: its metadata, shown and edited by its owner
     page.click("#cards .card h2 a >> text=take_5.bvh")

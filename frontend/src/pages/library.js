@@ -126,6 +126,7 @@ async function load() {
     const pages = pageCount(body.count, PAGE_SIZE);
     status.textContent = body.count ? t("library.count", { n: body.count }) : t("library.empty");
     $("page-label").textContent = t("library.page", { page: state.page, pages });
+    $("pager").hidden = body.count === 0; // nothing to page through (it said "page 1 of 1")
     $("prev").disabled = state.page <= 1;
     $("next").disabled = state.page >= pages;
     document.body.dataset.loaded = "true";
@@ -142,9 +143,24 @@ function fromForm() {
   return { filters: Object.fromEntries(new FormData(form).entries()), page: 1 };
 }
 
+/** A refusal of the filters as typed (a key of the catalogue), or null. */
+function filtersProblem(filters) {
+  const lo = parseFloat(filters.min_duration);
+  const hi = parseFloat(filters.max_duration);
+  if (Number.isFinite(lo) && Number.isFinite(hi) && lo > hi) return "library.minOverMax";
+  return null;
+}
+
 form.addEventListener("submit", (ev) => {
   ev.preventDefault();
-  state = fromForm();
+  const next = fromForm();
+  const problem = filtersProblem(next.filters);
+  if (problem) {
+    // said, not sent: the list would be empty without a reason
+    $("library-status").textContent = t(problem);
+    return;
+  }
+  state = next;
   load();
 });
 // a new sort order applies at once (the filters' text waits for "Filter")
