@@ -138,6 +138,11 @@ def test_suggest_confirm_rename_merge_split_then_play_in_the_library(
         assert page.evaluate(CLIP_INK, tile) > 30, "the clip shows a skeleton"
     shot(page, "e2e_symbols_gallery")
 
+    # the method in words; its name and version in the line's tooltip
+    summary = page.locator("#g-summary")
+    assert "closer than a set distance" in summary.inner_text(), summary.inner_text()
+    assert summary.get_attribute("title").startswith("threshold ")
+
     # A code that is not one is refused under its field, without the working copy's path
     # (it was said at the top of the gallery, out of sight, as "working.clusters.2.code: …")
     last = f'.cluster[data-key="c{clusters[-1]["index"]}"] .confirm-form input.mono'

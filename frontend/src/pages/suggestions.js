@@ -550,9 +550,11 @@ function render() {
   const s = state.suggestion;
   const confirmed = state.drafts.filter((d) => d.symbol).length;
   const clusters = state.drafts.filter((d) => !d.noise).length;
+  $("g-summary").title = `${s.method} ${s.method_version || ""}`.trim();
   $("g-summary").textContent = t("gallery.summary", {
     part: partName(s.part),
-    method: `${s.method} ${s.method_version || ""}`.trim(),
+    // the method in words (its name and version, for a report, in the line's tooltip)
+    method: t(`clusterMethod.${s.method}`) === `clusterMethod.${s.method}` ? s.method : t(`clusterMethod.${s.method}`),
     n: s.result.n_symbols,
     chosen: s.n_symbols ? t("gallery.byCurator") : t("gallery.byMethod"),
     clusters,
