@@ -62,4 +62,4 @@ def test_the_symbol_pages_speak_japanese():
     assert cat["gallery.confirm"] == "舞踊符として確定"
     assert cat["similar.heading"] == "類似する基本動作"
     sym = c.get("/symbols/00000000-0000-0000-0000-000000000000/").content.decode()
-    assert "履歴" in sym and "タイトル(日本語)" in sym
+    assert "履歴" in sym and "タイトル（日本語）" in sym
