@@ -272,7 +272,9 @@ def test_the_library_lists_notations_and_others_cannot_edit(
     ctx = browser.new_context(viewport={"width": 1280, "height": 720})
     page = ctx.new_page()
     sign_in(page, server, "viewer", "viewer-pass-1", "/upload/")
-    page.goto(f"{server}/")
+    page.goto(f"{server}/upload/")
+    page.click("header nav a:has-text('Notations')")  # every page's header leads there
+    page.wait_for_url(f"{server}/#notations")
     page.wait_for_selector(f'#notation-list li[data-notation="{notation.id}"]', timeout=15_000)
     page.click(f'#notation-list li[data-notation="{notation.id}"] a')
     page.wait_for_selector("#notation[data-ready=true]", state="attached", timeout=30_000)
