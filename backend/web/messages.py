@@ -249,6 +249,9 @@ MESSAGES = {
     "notation.transcribing": _("Transcribing…"),
     "notation.generated": _("Generated: {frames} frames, {seconds} s."),
     "notation.nothingToPlay": _("Place a symbol on a lane to generate motion."),
+    "notation.onlyUnknown": _(
+        "Nothing to play: the {n} items are unknown (no symbol matched their movement). Replace them with symbols from the library, or confirm symbols for these primitives first."
+    ),
     "notation.noRotations": _("no joint rotations (C3D)"),
     "notation.symbolCount": _("Symbols: {n}"),
     "notation.noSymbols": _("No symbols yet: confirm symbols on the symbol pages first."),

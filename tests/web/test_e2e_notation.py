@@ -282,3 +282,26 @@ def test_the_library_lists_notations_and_others_cannot_edit(
     assert page.get_attribute('.n-chip[data-code="1.6-demo-LG-step"]', "draggable") == "false"
     assert "read only" in page.inner_text("#n-meta")
     ctx.close()
+
+
+def test_a_draft_of_unknown_items_says_why_nothing_plays(browser, server, composed):
+    from notations.models import NotationItem
+
+    user, _ = composed
+    draft = Notation.objects.create(owner=user, title="Draft of unknowns", visibility="private")
+    for k, part in enumerate(("RAM", "LG", "HD")):
+        NotationItem.objects.create(
+            notation=draft, part=part, start=10 * k, length=20, unknown=True
+        )
+    ctx = browser.new_context(viewport={"width": 1280, "height": 720})
+    page = ctx.new_page()
+    sign_in(page, server, "composer", "composer-pass-1", "/upload/")
+    page.goto(f"{server}/notations/{draft.id}/")
+    page.wait_for_selector("#notation[data-ready=true]", state="attached", timeout=30_000)
+    page.click("#n-generate")
+    page.wait_for_function("document.getElementById('gen-status').textContent.length > 12")
+    said = page.inner_text("#gen-status")  # it said "Place a symbol on a lane" over 3 blocks
+    assert said.startswith("Nothing to play: the 3 items are unknown"), said
+    page.click("#n-bvh")
+    assert page.inner_text("#gen-status").startswith("Nothing to play: the 3 items are unknown")
+    ctx.close()

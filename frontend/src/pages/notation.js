@@ -185,6 +185,13 @@ async function loadViewer() {
   }
 }
 
+/** Why there is nothing to play: no item at all, or only unknown ones (a draft whose
+ * primitives no symbol matched: it said "place a symbol" over lanes full of blocks). */
+function nothingToPlay() {
+  const unknown = history.present.filter((i) => i.unknown).length;
+  return unknown ? t("notation.onlyUnknown", { n: unknown }) : t("notation.nothingToPlay");
+}
+
 let viewerStarted = null;
 async function generateAndPlay(autoplay = true) {
   const status = $("gen-status");
@@ -192,7 +199,7 @@ async function generateAndPlay(autoplay = true) {
   try {
     if (canEdit && dirty()) await save();
     const detail = hub.state.notation;
-    if (!detail.skeleton) throw new Error(t("notation.nothingToPlay"));
+    if (!detail.skeleton) throw new Error(nothingToPlay());
     // the viewer draws bones from the capture's skeleton: the notation's
     hub.set("capture", { skeleton: detail.skeleton, fps: detail.fps, n_frames: 0 });
     if (!viewerStarted) viewerStarted = loadViewer();
@@ -216,7 +223,7 @@ async function exportBvh(ev) {
   ev.preventDefault();
   const status = $("gen-status");
   if (!history.present.some((i) => i.symbol || i.primitive)) {
-    status.textContent = t("notation.nothingToPlay");
+    status.textContent = nothingToPlay();
     return;
   }
   try {
