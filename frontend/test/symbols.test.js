@@ -10,6 +10,7 @@ import {
   draftsFromWorking,
   draftsOf,
   historyMessage,
+  shownHistory,
   libraryFromParams,
   libraryToParams,
   markConfirmed,
@@ -169,3 +170,14 @@ test("titles fall back to the other language, then the code; history entries hav
   assert.equal(historyMessage({ kind: "member_removed", data: { primitives: ["a"], to: "S9" } }).key, "history.movedOut");
   assert.equal(historyMessage({ kind: "weird", data: {} }).key, "history.other");
 });
+
+test("a member_added that repeats what a creation named is not shown twice", () => {
+  const made = { kind: "confirmed", data: { members: ["a", "b"] } };
+  const same = { kind: "member_added", data: { primitives: ["b", "a"], moved_from: {} } };
+  const moved = { kind: "member_added", data: { primitives: ["a", "b"], moved_from: { S2: ["b"] } } };
+  const later = { kind: "member_added", data: { primitives: ["c"] } };
+  assert.deepEqual(shownHistory([made, same, later]), [made, later]);
+  assert.deepEqual(shownHistory([made, moved]), [made, moved]);
+  assert.deepEqual(shownHistory([later, same]), [later, same]);
+});
+

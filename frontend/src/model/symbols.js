@@ -340,3 +340,25 @@ export function spanText(p) {
   const b = Number(p.end_s);
   return `${a.toFixed(2)}–${b.toFixed(2)} s (${(b - a).toFixed(2)} s)`;
 }
+
+/**
+ * The history as a curator reads it: a `member_added` that only repeats the members a
+ * `created` or `confirmed` event just named (the service records both) is left out; one
+ * that moved members from another symbol stays.
+ */
+export function shownHistory(events) {
+  const out = [];
+  for (const ev of events) {
+    const prev = out[out.length - 1];
+    if (ev.kind === "member_added" && prev && (prev.kind === "created" || prev.kind === "confirmed")) {
+      const d = ev.data || {};
+      const moved = d.moved_from && Object.keys(d.moved_from).length;
+      const named = new Set((prev.data && prev.data.members) || []);
+      const added = d.primitives || [];
+      if (!moved && added.length === named.size && added.every((p) => named.has(p))) continue;
+    }
+    out.push(ev);
+  }
+  return out;
+}
+

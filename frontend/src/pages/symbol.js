@@ -7,7 +7,7 @@
 import * as api from "../api.js";
 import { playPrimitive, playSequence } from "../clip.js";
 import { partName, t } from "../i18n.js";
-import { historyMessage, spanText, symbolTitle } from "../model/symbols.js";
+import { historyMessage, shownHistory, spanText, symbolTitle } from "../model/symbols.js";
 import { button, el, when } from "../symbols/dom.js";
 
 const $ = (id) => document.getElementById(id);
@@ -143,7 +143,7 @@ function fieldName(k) {
 function renderHistory(events) {
   const body = $("y-history");
   body.replaceChildren();
-  for (const ev of events) {
+  for (const ev of shownHistory(events)) {
     const { key, vars } = historyMessage(ev, fieldName);
     const tr = el("tr");
     tr.dataset.kind = ev.kind;
