@@ -58,6 +58,7 @@ function setPlayer(c, next) {
   clip = c;
   playing = true;
   $("l-toggle").disabled = false;
+  $("l-toggle").hidden = false; // shown once there is something to pause
   $("l-toggle").textContent = t("player.pause");
   sayNow(next);
 }
