@@ -15,7 +15,11 @@ function entry(n) {
   h.appendChild(a);
   const p = document.createElement("p");
   p.className = "meta";
-  p.textContent = [t("notation.by", { owner: n.owner }), t("notation.items", { n: n.n_items }), t(`visibility.${n.visibility}`)].join(" · ");
+  // when it was last saved (UTC, to the minute): drafts of one capture read alike
+  const saved = (n.updated_at || n.created_at || "").replace("T", " ").slice(0, 16);
+  p.textContent = [t("notation.by", { owner: n.owner }), t("notation.items", { n: n.n_items }), t(`visibility.${n.visibility}`), saved ? `${saved} UTC` : ""]
+    .filter(Boolean)
+    .join(" · ");
   li.append(h, p);
   return li;
 }

@@ -276,6 +276,8 @@ def test_the_library_lists_notations_and_others_cannot_edit(
     page.click("header nav a:has-text('Notations')")  # every page's header leads there
     page.wait_for_url(f"{server}/#notations")
     page.wait_for_selector(f'#notation-list li[data-notation="{notation.id}"]', timeout=15_000)
+    listed = page.inner_text(f'#notation-list li[data-notation="{notation.id}"] .meta')
+    assert listed.endswith(f"{notation.updated_at:%Y-%m-%d %H:%M} UTC"), listed  # drafts apart
     page.click(f'#notation-list li[data-notation="{notation.id}"] a')
     page.wait_for_selector("#notation[data-ready=true]", state="attached", timeout=30_000)
     assert page.is_disabled("#n-title") and page.is_disabled("#n-save")
