@@ -189,22 +189,31 @@ def take_out_spikes(x: np.ndarray, fps: float) -> tuple[np.ndarray, np.ndarray]:
     """
     x0 = x
     x = np.asarray(x, dtype=np.float64)
-    rows = spike_rows(x, fps)
+    # glitches of three, then two frames, found on the samples as they are (a one-frame
+    # pass first would take one frame of an uneven glitch for a spike and bridge it
+    # towards the other, left in place), bridged; then one-frame spikes on what is left
+    runs = np.zeros(0, dtype=np.intp)
+    y = x
+    for length in (3, 2):
+        starts = glitch_starts(y, fps, length)
+        if starts.size:
+            more = (starts[:, None] + np.arange(length)[None, :]).ravel()
+            y = _bridge_rows(y, more)
+            runs = np.concatenate((runs, more))
+    rows = spike_rows(y, fps)
     if rows.size:
-        n = x.shape[0]
+        n = y.shape[0]
         window = np.clip(rows[:, None] + np.arange(-2, 3)[None, :], 0, n - 1)  # edges repeat
         with np.errstate(invalid="ignore"):
-            off = x[rows] - np.median(x[window], axis=1)
+            off = y[rows] - np.median(y[window], axis=1)
             far = np.einsum("ij,ij->i", off, off) > max(SPIKE_SPEED / fps, SPIKE_MIN_JUMP) ** 2
         rows = rows[far]
-    y = _bridge_rows(x, rows)
-    # then glitches of two and three frames, on the samples cleaned of one-frame spikes
-    for length in (2, 3):
-        more = glitch_starts(y, fps, length)
-        if more.size:
-            more = (more[:, None] + np.arange(length)[None, :]).ravel()
-            y = _bridge_rows(y, more)
-            rows = np.union1d(rows, more)
+        y = _bridge_rows(y, rows)
+    if runs.size:  # sorted, once each (np.union1d would import numpy.ma: ~10 ms a start)
+        both = np.zeros(x.shape[0], dtype=bool)
+        both[runs] = True
+        both[rows] = True
+        rows = np.flatnonzero(both)
     return (x0, rows) if not rows.size else (y, rows)
 
 
@@ -259,7 +268,9 @@ def glitch_starts(x: np.ndarray, fps: float, length: int) -> np.ndarray:
     across = c - a
     d_across = np.einsum("ij,ij->i", across, across)
     with np.errstate(invalid="ignore"):
-        hit = np.ones(m, dtype=bool)
+        # the point is back within what it could travel over the run at SPIKE_SPEED (a
+        # loss of four frames split in two shifted halves is not two glitches)
+        hit = d_across <= (length + 1) ** 2 * limit
         for i in range(length):
             off = x[2 + i : 2 + i + m] - (a + (i + 1) / (length + 1) * across)
             d_off = np.einsum("ij,ij->i", off, off)
@@ -737,7 +748,8 @@ def _gap_notes(name: str, what: str, b: Bridged, fps: float, max_gap: float) -> 
     if b.spikes:
         mask = np.zeros(len(b.defined), dtype=bool)
         mask[list(b.spikes)] = True
-        runs = defined_runs(mask)
+        # orientations are checked a frame at a time: neighbouring rows are two spikes
+        runs = [(r, r + 1) for r in b.spikes] if what == "orientation" else defined_runs(mask)
         how = (
             f"turned out and back faster than {SPIKE_TURN:g} rad/s"
             if what == "orientation"

@@ -218,6 +218,16 @@ def test_a_fast_movement_or_a_longer_loss_is_no_glitch():
     y[[50, 51, 52, 53]] = np.nan  # missing rows are never in a glitch, nor beside one
     y[54:56, 1] += 0.8
     assert glitch_starts(y, 120.0, 2).tolist() == []
+    w = x.copy()
+    w[50:54, 1] += [1.0, 1.0, -1.0, -1.0]  # a loss in two shifted halves: not two glitches
+    assert take_out_spikes(w, 120.0)[1].tolist() == []
+    slow = np.zeros((60, 3))
+    slow[:, 0] = 0.01 * np.arange(60)  # 1.2 m/s
+    u = slow.copy()
+    u[30:32, 1] += [0.8, 0.25]  # an uneven glitch: both frames, not one spike and a half
+    fixed_u, rows_u = take_out_spikes(u, 120.0)
+    assert rows_u.tolist() == [30, 31]
+    np.testing.assert_allclose(fixed_u, slow, atol=1e-9)
     z = x.copy()
     z[100:103, 2] += 0.8  # at 15 m/s: farther out than the run's chord is long
     fixed, rows = take_out_spikes(z, 120.0)
