@@ -676,9 +676,10 @@ def main(argv: list[str] | None = None) -> int:
     for flag, value in zip(given, given[1:], strict=False):
         # argparse reads "--up -Z" as two options and says "expected one argument"
         if flag == "--up" and value.upper() in ("-X", "-Y", "-Z"):
+            down = value.upper() != "-X"  # X is no up axis either way
             parser.error(
-                f"--up {value}: the up axis is Y or Z; a downward axis is not supported"
-                " (turn the take so its up axis points up)"
+                f"--up {value}: the up axis is Y or Z"
+                + ("; a downward axis is not supported" if down else "")
             )
     args = parser.parse_args(argv)
     if getattr(args, "curves", False) and not args.json:  # it was ignored without a word

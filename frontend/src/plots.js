@@ -117,7 +117,7 @@ export function createPlots(root, statusEl, hub, trackOf = () => null) {
             side: "left",
             anchor: "free",
             position: 0,
-            shift: -40,
+            shift: -50, // clear of the speed's labels and "m/s" title (up to "12.5")
             fixedrange: true,
             showgrid: false,
             showticklabels: true,

@@ -81,7 +81,7 @@ def parse_up_axis(value: str, file: str, where: str = "up_axis") -> str:
     """
     key = str(value).strip().upper().lstrip("+")
     if key not in UP_AXES:
-        down = key.startswith("-") and key[1:] in ("X", "Y", "Z")
+        down = key in ("-Y", "-Z")  # -X: no up axis either way
         why = "; a downward axis is not supported" if down else ""
         raise MotionFormatError(file, where, f"up axis must be Y or Z, got {value!r}{why}")
     return key

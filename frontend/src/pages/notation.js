@@ -129,13 +129,15 @@ document.addEventListener("keydown", (ev) => {
 $("n-zoom").addEventListener("input", () => lanes.setScale(parseFloat($("n-zoom").value)));
 
 async function save() {
-  const body = { items: toPayload(history.present) };
+  // the lanes as sent: an edit made while the request is on its way stays unsaved
+  const sent = toPayload(history.present);
+  const body = { items: sent };
   const title = $("n-title").value.trim();
   if (title && title !== hub.state.notation.title) body.title = title;
   if ($("n-visibility").value !== hub.state.notation.visibility) body.visibility = $("n-visibility").value;
   const detail = await api.updateNotation(notationId, body);
   hub.set("notation", detail);
-  saved = JSON.stringify(toPayload(history.present));
+  saved = JSON.stringify(sent);
   showMeta(detail);
   refreshButtons();
   return detail;
@@ -189,7 +191,8 @@ async function loadViewer() {
  * primitives no symbol matched: it said "place a symbol" over lanes full of blocks). */
 function nothingToPlay() {
   const unknown = history.present.filter((i) => i.unknown).length;
-  return unknown ? t("notation.onlyUnknown", { n: unknown }) : t("notation.nothingToPlay");
+  const all = unknown > 0 && unknown === history.present.length;
+  return all ? t("notation.onlyUnknown", { n: unknown }) : t("notation.nothingToPlay");
 }
 
 let viewerStarted = null;

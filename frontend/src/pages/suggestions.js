@@ -306,11 +306,11 @@ function say(text) {
   $("g-status").textContent = text;
 }
 
-/** The server's reason for refusing the working copy's field `name` (code, title_ja,
- * title_en) of a cluster, translated; null when the refusal is about something else. */
-function fieldRefusal(err, name) {
+/** The server's reason for refusing the working copy's field `path`
+ * (`working.clusters.3.code`), translated; null when it refused something else. */
+function fieldRefusal(err, path) {
   const field = err && err.body && err.body.field;
-  if (typeof field !== "string" || !field.endsWith(`.${name}`)) return null;
+  if (field !== path) return null;
   const said = err.body.errors && err.body.errors[field];
   return serverText(Array.isArray(said) ? said.join(" ") : String(said || err.message));
 }
@@ -401,17 +401,26 @@ function actionsFor(d, card) {
     // out of sight), in the page's language, without the working copy's field path
     for (const [input, name] of [[code, "code"], [ja, "title_ja"], [en, "title_en"]]) {
       input.addEventListener("change", () => {
+        const before = (state.drafts.find((x) => x.key === d.key) || {})[name] || "";
         state.drafts = nameDraft(state.drafts, d.key, { [name]: input.value });
+        // where the server names this card's field in the working copy it is sent
+        const at = workingFromDrafts(state.drafts).clusters.findIndex((c) => c.key === d.key);
         say(t("gallery.working"));
         save().then(
           () => say(t("gallery.namesSaved")),
           (err) => {
-            const refused = fieldRefusal(err, name);
+            const refused = fieldRefusal(err, `working.clusters.${at}.${name}`);
+            if (refused) {
+              // the refused name leaves the working copy (every later save would fail
+              // on it); the field shows it again with the reason under it
+              state.drafts = nameDraft(state.drafts, d.key, { [name]: before });
+            }
             say(refused ? t("gallery.nameRefused") : errorText(err));
             render();
-            if (refused) {
-              const again = document.getElementById(input.id);
-              if (again) showFieldError(again, refused);
+            const again = refused && document.getElementById(input.id);
+            if (again) {
+              again.value = input.value;
+              showFieldError(again, refused);
             }
           },
         );
