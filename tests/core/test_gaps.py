@@ -140,6 +140,16 @@ def test_speed_is_nan_where_a_position_is_missing_even_in_a_one_frame_take():
     assert np.isnan(speed_of(x, 30.0)[1]) and speed_of(x, 30.0)[0] == 0.0
 
 
+def assert_taken_out(clean: Motion, spiky: Motion, method: str, note: str) -> None:
+    """The glitched take segments as the clean one, its right arm's notes say ``note``,
+    and it is not counted as a gap of the file's."""
+    a, b = segment(clean, method=method), segment(spiky, method=method)
+    assert b.parts["RAM"].boundaries == a.parts["RAM"].boundaries
+    assert note in b.parts["RAM"].notes, b.parts["RAM"].notes
+    assert not any("gap(s)" in n for n in b.parts["RAM"].notes)  # not counted as the file's
+    assert not any("spike" in n for n in a.parts["RAM"].notes)
+
+
 @pytest.mark.parametrize("method", ["yukawa2004", "speedvalley2026"])
 def test_one_frame_spikes_are_taken_out_bridged_and_said(method):
     # A marker misread for one frame (3 m up, 1 m aside) moved yukawa2004's boundaries all
@@ -150,14 +160,13 @@ def test_one_frame_spikes_are_taken_out_bridged_and_said(method):
     j = spiky.index("rhand")
     spiky.positions[1200, j, 1] += 3.0
     spiky.positions[1500, j, 0] -= 1.0
-    a, b = segment(clean, method=method), segment(spiky, method=method)
-    assert b.parts["RAM"].boundaries == a.parts["RAM"].boundaries
-    assert (
+    assert_taken_out(
+        clean,
+        spiky,
+        method,
         "rhand: 2 one-frame spike(s) in its position (out and back faster than 25 m/s)"
-        " taken out and bridged, at 10.00, 12.50 s"
-    ) in b.parts["RAM"].notes
-    assert not any("gap(s)" in n for n in b.parts["RAM"].notes)  # not counted as the file's
-    assert not any("spike" in n for n in a.parts["RAM"].notes)
+        " taken out and bridged, at 10.00, 12.50 s",
+    )
     pm = auto_part_map(spiky)
     (feed,) = prepare_part(spiky, pm, "RAM")
     assert feed.missing_share == 0.0  # the file misses nothing
@@ -248,14 +257,13 @@ def test_one_frame_orientation_spikes_are_taken_out_bridged_and_said(method):
     j = spiky.index("rhand")
     spiky.orientations[1200, j] = _turned(spiky.orientations[1200, j], 120.0)
     spiky.orientations[1500, j] = _turned(spiky.orientations[1500, j], -150.0, "z")
-    a, b = segment(clean, method=method), segment(spiky, method=method)
-    assert b.parts["RAM"].boundaries == a.parts["RAM"].boundaries
-    assert (
+    assert_taken_out(
+        clean,
+        spiky,
+        method,
         "rhand: 2 one-frame spike(s) in its orientation (turned out and back faster than"
-        " 150 rad/s) taken out and bridged, at 10.00, 12.50 s"
-    ) in b.parts["RAM"].notes
-    assert not any("gap(s)" in n for n in b.parts["RAM"].notes)
-    assert not any("spike" in n for n in a.parts["RAM"].notes)
+        " 150 rad/s) taken out and bridged, at 10.00, 12.50 s",
+    )
 
 
 def test_orientation_spikes_two_apart_are_two_and_a_fast_turn_is_none():
