@@ -247,7 +247,7 @@ MESSAGES = {
     "notation.saved": _("Saved."),
     "notation.generating": _("Generating the motion…"),
     "notation.transcribing": _("Transcribing…"),
-    "notation.generated": _("Generated: {frames} frames, {seconds} s."),
+    "notation.generated": _("Generated: {frames} frames (0 to {last}), {seconds} s."),
     "notation.nothingToPlay": _("Place a symbol on a lane to generate motion."),
     "notation.onlyUnknown": _(
         "Nothing to play: the {n} items are unknown (no symbol matched their movement). Replace them with symbols from the library, or confirm symbols for these primitives first."

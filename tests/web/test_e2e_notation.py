@@ -181,6 +181,8 @@ def test_compose_stretch_undo_play_and_export(browser, server, composed, shot):
     page.click("#n-generate")
     page.wait_for_selector("#notation[data-generated]", state="attached", timeout=30_000)
     motion_frames = page.evaluate("window.buyofu.hub.state.motion.nFrames")
+    said = page.inner_text("#gen-status")  # numbered as the player numbers them
+    assert said.startswith(f"Generated: {motion_frames} frames (0 to {motion_frames - 1}), "), said
     end = max(i[1] + i[2] for i in page.evaluate(LANES))
     assert motion_frames == end
     page.wait_for_function("window.buyofu.hub.state.frame >= 20", timeout=15_000)

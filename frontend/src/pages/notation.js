@@ -210,7 +210,8 @@ async function generateAndPlay(autoplay = true) {
     const m = await api.getNotationMotion(notationId);
     hub.set("frame", 0);
     hub.set("motion", decodeMotion(m.buffer, m.nFrames, m.nPoints, m.fps));
-    status.textContent = t("notation.generated", { frames: m.nFrames, seconds: (m.nFrames / m.fps).toFixed(2) });
+    // the frames numbered as the player numbers them (its label says "frame 82 / 82")
+    status.textContent = t("notation.generated", { frames: m.nFrames, last: m.nFrames - 1, seconds: (m.nFrames / m.fps).toFixed(2) });
     root.dataset.generated = String(Number(root.dataset.generated || 0) + 1);
     if (autoplay) player.play(1);
   } catch (err) {
